@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.16)
+project(omnitraj VERSION 0.1.0 LANGUAGES CXX)
+
+# Release with -O3 unless the user asks otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(OMNITRAJ_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OMNITRAJ_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Every module is an OBJECT library so that tests link just the module they exercise
+# and the shared library libomnitraj is the union of all of them.
+function(omnitraj_module name)
+  set(sources ${ARGN})
+  if(NOT sources)  # a module still being written: keep the tree configurable
+    set(sources ${PROJECT_SOURCE_DIR}/cmake/empty_module.cpp)
+  endif()
+  add_library(${name} OBJECT ${sources})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+add_subdirectory(attitude)
+add_subdirectory(core)
+add_subdirectory(penalties)
+add_subdirectory(solvers)
+add_subdirectory(io)
+add_subdirectory(app)
+
+if(OMNITRAJ_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(OMNITRAJ_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,13 @@
+add_library(omnitraj SHARED
+  $<TARGET_OBJECTS:omnitraj_attitude> $<TARGET_OBJECTS:omnitraj_math> $<TARGET_OBJECTS:omnitraj_core>
+  $<TARGET_OBJECTS:omnitraj_penalties> $<TARGET_OBJECTS:omnitraj_solvers>
+  $<TARGET_OBJECTS:omnitraj_io>)
+target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(app_sources)
+  add_executable(omnitraj_cli ${app_sources})
+  set_target_properties(omnitraj_cli PROPERTIES OUTPUT_NAME omnitraj)
+  target_link_libraries(omnitraj_cli PRIVATE omnitraj CLI11::CLI11)
+endif()

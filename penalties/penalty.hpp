@@ -1,0 +1,85 @@
+// Penalty: one integral term of the objective, seen as a function of ONE sampled physical
+// state. A term never sees polynomial coefficients, durations or sigma: the core samples the
+// trajectory, computes the state, calls the term, and chains its state gradient back.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/params.hpp"
+#include "core/polytope.hpp"
+#include "core/problem_spec.hpp"
+#include "core/registry.hpp"
+#include "core/types.hpp"
+
+namespace omnitraj {
+
+// What a term reads besides p, v, a (always available). The core computes the attitude
+// quantities only when some enabled term asks for them.
+enum StateNeeds : unsigned {
+  kNeedAttitude = 1u << 0,            // q, R
+  kNeedAngularVelocity = 1u << 1,     // omega (implies attitude)
+  kNeedAngularAcceleration = 1u << 2, // omega_dot (implies angular velocity)
+  kNeedJerk = 1u << 3,                // j
+};
+
+// One sampled state of the trajectory (world frame, SI units).
+struct SampleState {
+  double t = 0.0;    // time since the start
+  int piece = 0;     // index of the polynomial piece
+  int polytope = 0;  // index of the corridor polytope the piece is assigned to
+  Vec3 p, v, a, j;
+  Vec4 q;            // attitude [w, x, y, z]
+  Mat3 R;            // body -> world
+  Vec3 omega, omega_dot;
+};
+
+// dcost/dstate for the fields a term uses; the core zeroes it before each sample.
+struct StateGradient {
+  Vec3 p, v, a, j;
+  Mat3 R;
+  Vec3 omega, omega_dot;
+  void setZero() {
+    p.setZero(); v.setZero(); a.setZero(); j.setZero();
+    R.setZero(); omega.setZero(); omega_dot.setZero();
+  }
+};
+
+// What a term may know of the problem besides its own parameters.
+struct PenaltyContext {
+  const Vehicle& vehicle;
+  double gravity;                                  // magnitude, along -z
+  const std::vector<ConvexPolytope>& corridor;     // as given, unit normals
+  const std::vector<ConvexPolytope>& shrunk;       // shrunk by the safety margin
+  double safety_margin;
+};
+
+class Penalty {
+ public:
+  virtual ~Penalty() = default;
+
+  // Bitmask of StateNeeds.
+  virtual unsigned needs() const = 0;
+
+  // The integrand f(state) >= 0, zero (with zero gradient) where the constraint holds. Adds
+  // scale * df/dstate to grad and returns f. Must not allocate: it runs in the hot loop.
+  virtual double evaluate(const SampleState& s, double scale, StateGradient& grad) const = 0;
+
+  // The worst violation at s in physical units (<= 0 when satisfied) and that unit.
+  virtual double violation(const SampleState& s) const = 0;
+  virtual std::string unit() const = 0;
+
+  // The limit a violation is compared with when judging "within tolerance" as a fraction
+  // (for norm limits), or 0 when violations are absolute (corridor, metres).
+  virtual double limit() const { return 0.0; }
+};
+
+using PenaltyFactory = Registry<Penalty, const Params&, const PenaltyContext&>;
+
+PenaltyFactory& penalties();
+
+// Adds velocity, acceleration, angular_velocity and corridor.
+void register_builtin_penalties(PenaltyFactory& registry);
+
+}  // namespace omnitraj

@@ -1,0 +1,98 @@
+// The one interface every optimisation backend implements, with one Options struct and one
+// Summary for all of them (in the style of Ceres' GradientProblemSolver).
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "core/registry.hpp"
+#include "core/types.hpp"
+
+namespace omnitraj {
+
+// A smooth function R^n -> R with its gradient.
+class Objective {
+ public:
+  virtual ~Objective() = default;
+  virtual int dimension() const = 0;
+  // Returns f(x) and writes grad f(x) into g (already sized). May return a non-finite value
+  // for x where the function is undefined; solvers treat that as a failed trial point.
+  virtual double evaluate(const VecX& x, VecX& g) = 0;
+};
+
+enum class SolverStatus {
+  converged,           // a tolerance was met
+  max_iterations,
+  time_limit,
+  line_search_failed,  // no acceptable step; the best iterate is returned
+  stopped,             // the iteration callback asked to stop
+  non_finite,          // the objective returned NaN/inf at the start or kept doing so
+  failed,              // anything else (bad options, backend error)
+};
+
+const char* to_string(SolverStatus status);
+
+struct IterationInfo {
+  int iteration = 0;
+  int evaluations = 0;
+  double cost = 0.0;
+  double gradient_norm = 0.0;  // infinity norm
+  double step = 0.0;
+  double elapsed_s = 0.0;
+};
+
+struct SolverOptions {
+  int max_iterations = 2000;
+  double time_limit = std::numeric_limits<double>::infinity();  // s
+  // Converged when |g|_inf <= gradient_tolerance * max(1, |x|_inf).
+  double gradient_tolerance = 1e-6;
+  // Converged when (f_{k-past} - f_k) <= function_tolerance * max(1, |f_k|).
+  double function_tolerance = 1e-9;
+  int past = 3;
+  int memory = 16;             // L-BFGS history length
+  double wolfe_c1 = 1e-4;      // sufficient decrease
+  double wolfe_c2 = 0.9;       // curvature
+  int max_line_search = 40;    // trial steps per line search
+  // Called after every iteration; return false to stop (status `stopped`).
+  std::function<bool(const IterationInfo&)> callback;
+
+  // Ceres-style validation: false with a message when an option is out of range.
+  bool IsValid(std::string* why) const;
+};
+
+struct SolverSummary {
+  SolverStatus status = SolverStatus::failed;
+  std::string message;
+  int iterations = 0;
+  int evaluations = 0;
+  double time_ms = 0.0;
+  double initial_cost = std::numeric_limits<double>::quiet_NaN();
+  double final_cost = std::numeric_limits<double>::quiet_NaN();
+  int raw_code = 0;  // the backend's own result code
+
+  bool usable() const {
+    return status == SolverStatus::converged || status == SolverStatus::max_iterations ||
+           status == SolverStatus::time_limit || status == SolverStatus::stopped ||
+           status == SolverStatus::line_search_failed;
+  }
+  std::string BriefReport() const;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string name() const = 0;
+  // Minimises f from x (in/out). On return x holds the best iterate seen, whatever the status.
+  virtual SolverSummary solve(Objective& f, VecX& x, const SolverOptions& options) = 0;
+};
+
+using SolverRegistry = Registry<Solver>;
+
+SolverRegistry& solvers();
+
+// Adds lbfgs (and the external backends compiled in).
+void register_builtin_solvers(SolverRegistry& registry);
+
+}  // namespace omnitraj

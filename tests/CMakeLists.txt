@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file, linked to the modules it exercises only, so a module's tests
+# build without the rest of the tree.
+function(omnitraj_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+    return()
+  endif()
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "OMNITRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+omnitraj_test(attitude_maps_test LIBS omnitraj_attitude)
+omnitraj_test(polytope_test LIBS omnitraj_math)
+omnitraj_test(waypoint_map_test LIBS omnitraj_math)
+omnitraj_test(minco_test LIBS omnitraj_math)
+omnitraj_test(lbfgs_test LIBS omnitraj_solvers)
+omnitraj_test(problem_reader_test LIBS omnitraj)
+omnitraj_test(penalties_test LIBS omnitraj)
+omnitraj_test(objective_test LIBS omnitraj)
+omnitraj_test(scenario_test LIBS omnitraj)
+omnitraj_test(cli_test LIBS omnitraj)
