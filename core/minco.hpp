@@ -1,0 +1,61 @@
+// MINCO for s-integrator chains with any number of columns (6 here: position and sigma).
+// The coefficients c of the M pieces follow from the intermediate points q, the durations T
+// and the boundary conditions through one banded linear system A(T) c = b(q) of size
+// 2sM x 2sM and bandwidth 2s, factorised once per evaluation and shared by all columns.
+#pragma once
+
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace omnitraj {
+
+class Minco {
+ public:
+  using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  // One row of z or a derivative; at most 16 columns, no heap allocation.
+  using Row = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 16>;
+
+  // order s >= 2, pieces M >= 1, columns (dimension of z) >= 1.
+  void configure(int order, int pieces, int columns = 6);
+
+  // head / tail: s x columns, row k = k-th derivative at the start / end.
+  void set_boundary(const RowMat& head, const RowMat& tail);
+
+  // points: (M-1) x columns (z at the joints); durations: M, all > 0.
+  void generate(const RowMat& points, const VecX& durations);
+
+  int order() const { return s_; }
+  int pieces() const { return M_; }
+  int columns() const { return cols_; }
+  const VecX& durations() const { return T_; }
+  // 2sM x columns; rows 2s*i .. 2s*i+2s-1 are piece i, ascending powers of local time.
+  const RowMat& coefficients() const { return c_; }
+
+  // J = sum_i int_0^{T_i} |z^(s)(t)|^2 dt.
+  double energy() const;
+  // ADDS dJ/dc (holding T) to gc and the explicit dJ/dT_i (holding c) to gT.
+  void add_energy_gradient(RowMat& gc, VecX& gT) const;
+
+  // Chains a cost L(c, T) through c = c(q, T): given gc = dL/dc and gT = explicit dL/dT, writes
+  // the total dL/dq into gq ((M-1) x columns) and turns gT into the total dL/dT.
+  void propagate(const RowMat& gc, VecX& gT, RowMat& gq);
+
+  // k-th derivative of piece i at local time t (0 <= t <= T_i), a row of `columns` values.
+  Row evaluate(int piece, double t, int derivative) const;
+
+ private:
+  void fill_matrix();
+  void factorise();
+  void solve_in_place(RowMat& rhs) const;            // A x = rhs
+  void solve_transposed_in_place(RowMat& rhs) const;  // A^T x = rhs
+
+  int s_ = 0, M_ = 0, cols_ = 0, n_ = 0, band_ = 0;
+  RowMat head_, tail_, c_, adj_;
+  VecX T_;
+  // Banded storage: band_(r, c - r + band) for |c - r| <= band, LU in place (no pivoting;
+  // the row order in fill_matrix keeps the diagonal non-zero).
+  RowMat lu_;
+};
+
+}  // namespace omnitraj

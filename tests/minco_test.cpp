@@ -1,0 +1,184 @@
+// MINCO: boundary conditions, interpolation, continuity up to 2s-2, and the gradients of a
+// cost through c(q, T) against central differences, for s = 2, 3, 4.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/minco.hpp"
+
+namespace omnitraj {
+namespace {
+
+using RowMat = Minco::RowMat;
+
+struct Case {
+  int s;
+  int M;
+};
+
+class MincoTest : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    const auto [s, M] = GetParam();
+    std::mt19937 rng(7 + 13 * s + M);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), ut(0.4, 2.5);
+    head = RowMat(s, 6);
+    tail = RowMat(s, 6);
+    for (int i = 0; i < head.size(); ++i) head.data()[i] = u(rng);
+    for (int i = 0; i < tail.size(); ++i) tail.data()[i] = u(rng);
+    points = RowMat(M - 1, 6);
+    for (int i = 0; i < points.size(); ++i) points.data()[i] = 3.0 * u(rng);
+    T = VecX(M);
+    for (int i = 0; i < M; ++i) T[i] = ut(rng);
+    W = RowMat(2 * s * M, 6);
+    for (int i = 0; i < W.size(); ++i) W.data()[i] = u(rng);
+    minco.configure(s, M, 6);
+    minco.set_boundary(head, tail);
+  }
+
+  // L(c, T) = J + <W, c> + sum_i i * T_i, a cost with explicit dependence on c and T.
+  double cost(const RowMat& q, const VecX& durations) {
+    minco.generate(q, durations);
+    double tsum = 0.0;
+    for (int i = 0; i < durations.size(); ++i) tsum += (i + 1) * durations[i];
+    return minco.energy() + (W.array() * minco.coefficients().array()).sum() + tsum;
+  }
+
+  Minco minco;
+  RowMat head, tail, points, W;
+  VecX T;
+};
+
+TEST_P(MincoTest, MeetsBoundaryConditionsAndPoints) {
+  const auto [s, M] = GetParam();
+  minco.generate(points, T);
+  for (int d = 0; d < s; ++d) {
+    EXPECT_LT((minco.evaluate(0, 0.0, d) - head.row(d)).norm(), 1e-9) << "start d=" << d;
+    EXPECT_LT((minco.evaluate(M - 1, T[M - 1], d) - tail.row(d)).norm(), 1e-8) << "end d=" << d;
+  }
+  for (int i = 0; i + 1 < M; ++i)
+    EXPECT_LT((minco.evaluate(i, T[i], 0) - points.row(i)).norm(), 1e-9) << "point " << i;
+}
+
+TEST_P(MincoTest, ContinuousUpToDerivative2sMinus2) {
+  const auto [s, M] = GetParam();
+  minco.generate(points, T);
+  for (int i = 0; i + 1 < M; ++i)
+    for (int d = 0; d <= 2 * s - 2; ++d) {
+      const auto left = minco.evaluate(i, T[i], d);
+      const auto right = minco.evaluate(i + 1, 0.0, d);
+      EXPECT_LT((left - right).norm(), 1e-8 * (1.0 + left.norm())) << "joint " << i << " d=" << d;
+    }
+}
+
+TEST_P(MincoTest, EnergyMatchesQuadrature) {
+  const auto [s, M] = GetParam();
+  minco.generate(points, T);
+  double J = 0.0;
+  const int n = 4000;  // composite Simpson per piece
+  for (int i = 0; i < M; ++i) {
+    const double h = T[i] / n;
+    for (int k = 0; k <= n; ++k) {
+      const double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+      J += w * h / 3.0 * minco.evaluate(i, k * h, s).squaredNorm();
+    }
+  }
+  EXPECT_NEAR(minco.energy(), J, 1e-8 * std::max(1.0, J));
+}
+
+TEST_P(MincoTest, GradientsMatchCentralDifferences) {
+  const auto [s, M] = GetParam();
+  cost(points, T);
+  RowMat gc = W;
+  VecX gT(M);
+  for (int i = 0; i < M; ++i) gT[i] = i + 1;
+  minco.add_energy_gradient(gc, gT);
+  RowMat gq;
+  minco.propagate(gc, gT, gq);
+
+  const double h = 1e-6;
+  for (int i = 0; i + 1 < M; ++i)
+    for (int k = 0; k < 6; ++k) {
+      RowMat qp = points, qm = points;
+      qp(i, k) += h;
+      qm(i, k) -= h;
+      const double fd = (cost(qp, T) - cost(qm, T)) / (2 * h);
+      EXPECT_NEAR(gq(i, k), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "q(" << i << "," << k << ")";
+    }
+  for (int i = 0; i < M; ++i) {
+    VecX tp = T, tm = T;
+    tp[i] += h;
+    tm[i] -= h;
+    const double fd = (cost(points, tp) - cost(points, tm)) / (2 * h);
+    EXPECT_NEAR(gT[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "T(" << i << ")";
+  }
+}
+
+TEST_P(MincoTest, ExplicitEnergyGradientMatchesDifferencesInCoefficients) {
+  // dJ/dc at fixed T: J is a quadratic form in c, so perturb c directly through W = 0.
+  const auto [s, M] = GetParam();
+  minco.generate(points, T);
+  RowMat gc = RowMat::Zero(2 * s * M, 6);
+  VecX gT = VecX::Zero(M);
+  minco.add_energy_gradient(gc, gT);
+  // J(c + h e) for a coefficient of the highest power of the last piece.
+  const int r = 2 * s * M - 1;
+  const RowMat c0 = minco.coefficients();
+  auto energy_of = [&](const RowMat& c) {
+    Minco probe;
+    probe.configure(s, M, 6);
+    probe.set_boundary(head, tail);
+    probe.generate(points, T);
+    // Replace the coefficients through an equivalent direct formula: energy of row-perturbed c.
+    double J = 0.0;
+    for (int i = 0; i < M; ++i)
+      for (int a = s; a < 2 * s; ++a)
+        for (int b = s; b < 2 * s; ++b) {
+          double fa = 1, fb = 1;
+          for (int k = 0; k < s; ++k) fa *= (a - k), fb *= (b - k);
+          const int e = a + b - 2 * s + 1;
+          J += fa * fb * std::pow(T[i], e) / e * c.row(2 * s * i + a).dot(c.row(2 * s * i + b));
+        }
+    return J;
+  };
+  EXPECT_NEAR(energy_of(c0), minco.energy(), 1e-9 * std::max(1.0, minco.energy()));
+  const double h = 1e-2;  // J is quadratic in c: central differences are exact up to roundoff
+  for (int k = 0; k < 6; ++k) {
+    RowMat cp = c0, cm = c0;
+    cp(r, k) += h;
+    cm(r, k) -= h;
+    const double fd = (energy_of(cp) - energy_of(cm)) / (2 * h);
+    EXPECT_NEAR(gc(r, k), fd, 1e-5 * std::max(1.0, std::abs(fd)));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Orders, MincoTest,
+                         ::testing::Values(Case{2, 1}, Case{2, 4}, Case{3, 1}, Case{3, 3},
+                                           Case{3, 7}, Case{4, 1}, Case{4, 2}, Case{4, 6}),
+                         [](const auto& info) {
+                           return "s" + std::to_string(info.param.s) + "_M" +
+                                  std::to_string(info.param.M);
+                         });
+
+TEST(Minco, WideRangeOfDurationsStaysAccurate) {
+  // Durations from 0.05 s to 20 s in one trajectory: the unpivoted banded LU must still
+  // interpolate the points. (Evaluating a degree-7 piece at t = 20 s in monomials loses about
+  // nine digits to cancellation, hence the micrometre tolerance.)
+  Minco m;
+  const int M = 6;
+  m.configure(4, M, 6);
+  RowMat head = RowMat::Zero(4, 6), tail = RowMat::Zero(4, 6);
+  tail.row(0).setConstant(1.0);
+  m.set_boundary(head, tail);
+  RowMat q(M - 1, 6);
+  for (int i = 0; i < M - 1; ++i) q.row(i).setConstant(0.2 * (i + 1));
+  VecX T(M);
+  T << 0.05, 20.0, 0.3, 5.0, 0.1, 1.0;
+  m.generate(q, T);
+  for (int i = 0; i + 1 < M; ++i)
+    EXPECT_LT((m.evaluate(i, T[i], 0) - q.row(i)).norm(), 2e-6) << i;
+  EXPECT_LT((m.evaluate(M - 1, T[M - 1], 0) - tail.row(0)).norm(), 2e-6);
+}
+
+}  // namespace
+}  // namespace omnitraj
