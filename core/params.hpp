@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
+#include <initializer_list>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -55,6 +57,22 @@ class Params {
       if (!std::isfinite(v[i])) fail(key, "must be finite");
     }
     return v;
+  }
+  // Rejects keys outside `known` (plus the keys every term has: type, weight, enabled), so a
+  // typo such as "maxx" is an error instead of a silently ignored default.
+  void allow_only(std::initializer_list<const char*> known) const {
+    if (!j_.is_object()) return;
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+      const std::string& key = it.key();
+      if (key == "type" || key == "weight" || key == "enabled") continue;
+      bool ok = false;
+      for (const char* k : known) ok = ok || key == k;
+      if (!ok) {
+        std::string list = "type, weight, enabled";
+        for (const char* k : known) list += std::string(", ") + k;
+        fail(key, "is not a known key (known: " + list + ")");
+      }
+    }
   }
   const nlohmann::json& json() const { return j_; }
   const std::string& file() const { return file_; }

@@ -1,0 +1,40 @@
+#include "penalties/corridor.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace omnitraj {
+
+CorridorPenalty::CorridorPenalty(const PenaltyContext& ctx)
+    : shape_(ctx.vehicle.shape), given_(ctx.corridor), shrunk_(ctx.shrunk) {
+  for (const auto& v : shape_) radius_ = std::max(radius_, v.norm());
+}
+
+double CorridorPenalty::evaluate(const SampleState& s, double scale, StateGradient& grad) const {
+  const ConvexPolytope& P = shrunk_[s.polytope];
+  double f = 0.0;
+  for (int k = 0; k < P.size(); ++k) {
+    const Vec3 n = P.normals.row(k).transpose();
+    const double base = n.dot(s.p) - P.offsets[k];
+    if (base + radius_ <= 0.0) continue;  // no vertex can reach this plane
+    const Vec3 m = s.R.transpose() * n;   // n . (R v) = (R^T n) . v
+    for (const Vec3& v : shape_) {
+      const double g = base + m.dot(v);
+      if (g <= 0.0) continue;
+      const double w = scale * 3.0 * g * g;
+      grad.p += w * n;
+      grad.R.noalias() += w * n * v.transpose();
+      f += g * g * g;
+    }
+  }
+  return f;
+}
+
+double CorridorPenalty::violation(const SampleState& s) const {
+  const ConvexPolytope& P = given_[s.polytope];
+  double worst = -std::numeric_limits<double>::infinity();
+  for (const Vec3& v : shape_) worst = std::max(worst, P.signed_distance(s.p + s.R * v));
+  return worst;
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,28 @@
+// Whole-body safety: every vertex p + R v_l of the vehicle's convex shape inside the piece's
+// polytope (shrunk by the safety margin), penalised as sum_{k,l} max(n_k . v_l - d_k, 0)^3.
+#pragma once
+
+#include <vector>
+
+#include "penalties/penalty.hpp"
+
+namespace omnitraj {
+
+class CorridorPenalty final : public Penalty {
+ public:
+  explicit CorridorPenalty(const PenaltyContext& ctx);
+
+  unsigned needs() const override { return kNeedAttitude; }
+  double evaluate(const SampleState& s, double scale, StateGradient& grad) const override;
+  // Metres by which the worst vertex is outside the piece's polytope AS GIVEN (not shrunk).
+  double violation(const SampleState& s) const override;
+  std::string unit() const override { return "m"; }
+
+ private:
+  std::vector<Vec3> shape_;
+  double radius_ = 0.0;  // max |v_l|: a plane farther than this from p cannot be touched
+  const std::vector<ConvexPolytope>& given_;
+  const std::vector<ConvexPolytope>& shrunk_;
+};
+
+}  // namespace omnitraj

@@ -1,0 +1,58 @@
+#include "penalties/norm_limit.hpp"
+
+namespace omnitraj {
+
+NormLimit::NormLimit(StateVector which, double max) : which_(which), max_(max), max_sq_(max * max) {}
+
+unsigned NormLimit::needs() const {
+  switch (which_) {
+    case StateVector::jerk: return kNeedJerk;
+    case StateVector::angular_velocity: return kNeedAttitude | kNeedAngularVelocity;
+    case StateVector::angular_acceleration:
+      return kNeedAttitude | kNeedAngularVelocity | kNeedAngularAcceleration;
+    default: return 0;
+  }
+}
+
+const Vec3& NormLimit::pick(const SampleState& s) const {
+  switch (which_) {
+    case StateVector::velocity: return s.v;
+    case StateVector::acceleration: return s.a;
+    case StateVector::jerk: return s.j;
+    case StateVector::angular_velocity: return s.omega;
+    default: return s.omega_dot;
+  }
+}
+
+Vec3& NormLimit::pick(StateGradient& g) const {
+  switch (which_) {
+    case StateVector::velocity: return g.v;
+    case StateVector::acceleration: return g.a;
+    case StateVector::jerk: return g.j;
+    case StateVector::angular_velocity: return g.omega;
+    default: return g.omega_dot;
+  }
+}
+
+double NormLimit::evaluate(const SampleState& s, double scale, StateGradient& grad) const {
+  const Vec3& x = pick(s);
+  const double g = x.squaredNorm() - max_sq_;
+  if (g <= 0.0) return 0.0;
+  // f = g^3, df/dx = 3 g^2 * 2 x.
+  pick(grad) += (scale * 6.0 * g * g) * x;
+  return g * g * g;
+}
+
+double NormLimit::violation(const SampleState& s) const { return pick(s).norm() - max_; }
+
+std::string NormLimit::unit() const {
+  switch (which_) {
+    case StateVector::velocity: return "m/s";
+    case StateVector::acceleration: return "m/s^2";
+    case StateVector::jerk: return "m/s^3";
+    case StateVector::angular_velocity: return "rad/s";
+    default: return "rad/s^2";
+  }
+}
+
+}  // namespace omnitraj
