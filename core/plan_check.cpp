@@ -1,0 +1,58 @@
+#include "core/plan_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+namespace omnitraj {
+
+CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajectory,
+                             double dt) {
+  const Settings& S = model.spec.settings;
+  CheckReport report;
+  for (const Term& term : model.terms) {
+    TermReport r;
+    r.type = term.type;
+    r.unit = term.penalty->unit();
+    r.enabled = term.enabled;
+    r.max_violation = -std::numeric_limits<double>::infinity();
+    const double limit = term.penalty->limit();
+    r.allowed = limit > 0.0 ? S.check_limit_tolerance * limit : S.check_corridor_tolerance;
+    report.terms.push_back(r);
+  }
+  const double T = trajectory.duration();
+  const int n = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+  report.samples = n + 1;
+  report.min_singularity_margin = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= n; ++k) {
+    const double t = std::min(T, k * dt);
+    const SampleState s = trajectory.sample(t);
+    for (size_t i = 0; i < model.terms.size(); ++i) {
+      double v = model.terms[i].penalty->violation(s);
+      if (std::isnan(v)) v = std::numeric_limits<double>::infinity();  // never "satisfied"
+
+      if (v > report.terms[i].max_violation) {
+        report.terms[i].max_violation = v;
+        report.terms[i].at_time = t;
+      }
+    }
+    const double margin = model.attitude->singularity_margin(trajectory.state(t).sigma);
+    if (margin < report.min_singularity_margin) {
+      report.min_singularity_margin = margin;
+      report.singularity_time = t;
+    }
+  }
+  for (auto& r : report.terms) {
+    r.ok = !r.enabled || r.max_violation <= r.allowed;
+    report.ok = report.ok && r.ok;
+  }
+  if (report.min_singularity_margin < model.attitude->singularity_threshold())
+    report.warning = fmt::format("{}: {} at t = {:.2f} s (margin {:.3g})",
+                                 model.attitude->name(), model.attitude->singularity_note(),
+                                 report.singularity_time, report.min_singularity_margin);
+  return report;
+}
+
+}  // namespace omnitraj

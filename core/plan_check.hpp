@@ -1,0 +1,37 @@
+// The planner's own report on a trajectory: every enabled term's worst violation on dense
+// samples, in physical units, against the documented tolerances. (The tests re-check results
+// with an independent implementation; this is what `omnitraj plan` reports and exits on.)
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/problem_model.hpp"
+#include "core/trajectory.hpp"
+
+namespace omnitraj {
+
+struct TermReport {
+  std::string type;
+  std::string unit;
+  bool enabled = true;
+  double max_violation = 0.0;  // worst over the samples; <= 0 means satisfied everywhere
+  double at_time = 0.0;        // where the worst one is
+  double allowed = 0.0;        // the tolerance it is judged against (same unit)
+  bool ok = true;
+};
+
+struct CheckReport {
+  std::vector<TermReport> terms;
+  bool ok = true;
+  int samples = 0;
+  // The attitude map's singularity margin at its smallest along the trajectory.
+  double min_singularity_margin = 0.0;
+  double singularity_time = 0.0;
+  std::string warning;  // non-empty when the trajectory comes near the map's singular set
+};
+
+CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajectory,
+                             double dt);
+
+}  // namespace omnitraj

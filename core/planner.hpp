@@ -1,0 +1,53 @@
+// Planner: from a ProblemSpec to a verified trajectory. Construction validates the problem
+// (InputError on bad input) and builds the model, the decision-vector layout and the initial
+// guess; plan() runs the chosen solver and reports on dense samples.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/plan_check.hpp"
+#include "core/problem_model.hpp"
+#include "core/trajectory.hpp"
+#include "core/trajectory_objective.hpp"
+#include "solvers/solver.hpp"
+
+namespace omnitraj {
+
+struct PlanResult {
+  SolverSummary summary;
+  std::string solver;
+  std::string attitude_map;
+  CostParts cost;          // at the returned trajectory
+  Trajectory trajectory;
+  CheckReport check;       // dense samples, settings' tolerances
+  // True when the solver returned a point and the dense check accepts it (exit status 0).
+  bool usable() const { return summary.usable() && check.ok; }
+};
+
+class Planner {
+ public:
+  explicit Planner(ProblemSpec spec);
+
+  const ProblemModel& model() const { return *model_; }
+  const VecX& initial_guess() const { return x0_; }
+  TrajectoryObjective& objective() { return *objective_; }
+
+  // Runs the solver from the initial guess. `on_iteration` (optional) sees every iteration
+  // and may stop the run by returning false.
+  PlanResult plan(std::function<bool(const IterationInfo&)> on_iteration = {});
+
+  // The trajectory a decision vector stands for.
+  Trajectory trajectory_of(const VecX& x);
+
+  // Sample spacing of the dense check.
+  double check_dt = 0.01;
+
+ private:
+  std::unique_ptr<ProblemModel> model_;
+  std::unique_ptr<TrajectoryObjective> objective_;
+  VecX x0_;
+};
+
+}  // namespace omnitraj
