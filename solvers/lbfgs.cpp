@@ -287,7 +287,8 @@ SolverSummary LbfgsRun::run(VecX& x_io) {
       clear_history();
       d_ = -g_;
       const double gn = g_.norm();
-      return std::isfinite(last_step) ? last_step / gn : std::min(1.0, 1.0 / gn);
+      const double alpha = last_step / gn;  // the last step's length, if there was one
+      return (alpha > 0.0 && std::isfinite(alpha)) ? alpha : std::min(1.0, 1.0 / gn);
     };
     double alpha0 = 1.0;
     double slope0 = kNaN;

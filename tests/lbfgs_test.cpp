@@ -22,7 +22,15 @@
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
-#if defined(__GLIBC__)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
+#define OMNITRAJ_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define OMNITRAJ_SANITIZED 1
+#endif
+#if defined(__GLIBC__) && !defined(OMNITRAJ_SANITIZED)
 #define OMNITRAJ_COUNTS_MALLOC 1
 extern "C" {
 void* __libc_malloc(std::size_t);
@@ -502,7 +510,7 @@ TEST(Lbfgs, StrongWolfeHoldsAtEveryAcceptedStep) {
 
 TEST(Lbfgs, IterationsDoNotAllocate) {
 #ifndef OMNITRAJ_COUNTS_MALLOC
-  GTEST_SKIP() << "allocation counting needs glibc";
+  GTEST_SKIP() << "allocation counting needs glibc and no sanitizer";
 #endif
   {  // the counter sees Eigen's allocations
     const long before = g_allocations.load();
