@@ -1,0 +1,38 @@
+#include "solvers/external_solvers.hpp"
+
+#include "solvers/ceres_backend.hpp"
+#include "solvers/ipopt_backend.hpp"
+#include "solvers/nlopt_backend.hpp"
+
+namespace omnitraj {
+
+namespace {
+void add_nlopt(SolverRegistry& registry, const char* name, NloptAlgorithm algorithm,
+               const char* description) {
+  const std::string solver_name = name;
+  registry.add(
+      solver_name,
+      [solver_name, algorithm] {
+        return std::unique_ptr<Solver>(new NloptSolver(solver_name, algorithm));
+      },
+      description);
+}
+}  // namespace
+
+void register_external_solvers(SolverRegistry& registry) {
+  add_nlopt(registry, "nlopt_lbfgs", NloptAlgorithm::lbfgs,
+            "NLopt's low-storage BFGS (NLOPT_LD_LBFGS)");
+  add_nlopt(registry, "nlopt_tnewton", NloptAlgorithm::tnewton,
+            "NLopt's preconditioned truncated Newton with restarts "
+            "(NLOPT_LD_TNEWTON_PRECOND_RESTART)");
+  add_nlopt(registry, "nlopt_mma", NloptAlgorithm::mma,
+            "NLopt's method of moving asymptotes (NLOPT_LD_MMA)");
+  registry.add(
+      "ipopt", [] { return std::unique_ptr<Solver>(new IpoptSolver()); },
+      "Ipopt interior point with a limited-memory quasi-Newton Hessian");
+  registry.add(
+      "ceres_lbfgs", [] { return std::unique_ptr<Solver>(new CeresLbfgsSolver()); },
+      "Ceres GradientProblemSolver, L-BFGS with a Wolfe line search");
+}
+
+}  // namespace omnitraj
