@@ -1,0 +1,103 @@
+// Second-order Taylor jets (a value and its first two time derivatives along the trajectory),
+// the few arithmetic steps the attitude maps are built from, and the exact reverse mode of each
+// step. Every map turns (sigma, sigma', sigma'') into a unit-quaternion jet (q, q', q''); the
+// step from that jet to R, omega and omega_dot (and back) is shared by all maps.
+//
+// Reverse functions ADD into their adjoint outputs, so a map's backward is the forward steps
+// read backwards. Everything is fixed-size: nothing here allocates.
+#pragma once
+
+#include "attitude/attitude_map.hpp"
+#include "core/types.hpp"
+
+namespace omnitraj {
+namespace jet {
+
+// A scalar along the curve: x, x', x''.
+struct Scalar {
+  double v = 0.0, d = 0.0, dd = 0.0;
+};
+
+// A quaternion [w, x, y, z] along the curve: q, q', q''.
+struct Quat {
+  Vec4 v = Vec4::Zero(), d = Vec4::Zero(), dd = Vec4::Zero();
+};
+
+// A scalar function's value and first three derivatives at one point (the third is needed
+// by the reverse of the second time derivative).
+struct Taylor3 {
+  double f0, f1, f2, f3;
+};
+
+// n = s.s along the curve.
+inline Scalar self_dot(const Vec3& s, const Vec3& ds, const Vec3& dds) {
+  return {s.dot(s), 2.0 * s.dot(ds), 2.0 * (ds.dot(ds) + s.dot(dds))};
+}
+
+inline void self_dot_backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Scalar& gn,
+                              Vec3& g_s, Vec3& g_ds, Vec3& g_dds) {
+  g_s += 2.0 * gn.v * s + 2.0 * gn.d * ds + 2.0 * gn.dd * dds;
+  g_ds += 2.0 * gn.d * s + 4.0 * gn.dd * ds;
+  g_dds += 2.0 * gn.dd * s;
+}
+
+// F = f(x) along the curve: (f, f' x', f'' x'^2 + f' x'').
+inline Scalar compose(const Taylor3& f, const Scalar& x) {
+  return {f.f0, f.f1 * x.d, f.f2 * x.d * x.d + f.f1 * x.dd};
+}
+
+inline void compose_backward(const Taylor3& f, const Scalar& x, const Scalar& gF, Scalar& gx) {
+  gx.v += gF.v * f.f1 + gF.d * f.f2 * x.d + gF.dd * (f.f3 * x.d * x.d + f.f2 * x.dd);
+  gx.d += gF.d * f.f1 + gF.dd * 2.0 * f.f2 * x.d;
+  gx.dd += gF.dd * f.f1;
+}
+
+// Hamilton product and conjugate of quaternions stored as [w, x, y, z].
+inline Vec4 qmul(const Vec4& a, const Vec4& b) {
+  return Vec4(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+              a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+              a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+              a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
+}
+inline Vec4 qconj(const Vec4& a) { return Vec4(a[0], -a[1], -a[2], -a[3]); }
+
+// P = A (x) B along the curve (Leibniz rule).
+inline Quat qmul(const Quat& a, const Quat& b) {
+  Quat p;
+  p.v = qmul(a.v, b.v);
+  p.d = qmul(a.d, b.v) + qmul(a.v, b.d);
+  p.dd = qmul(a.dd, b.v) + 2.0 * qmul(a.d, b.d) + qmul(a.v, b.dd);
+  return p;
+}
+
+// The transpose of b -> a (x) b is b -> a* (x) b, and of a -> a (x) b is a -> a (x) b*, for
+// any (not only unit) quaternions.
+inline void qmul_backward(const Quat& a, const Quat& b, const Quat& gp, Quat& ga, Quat& gb) {
+  const Vec4 ac = qconj(a.v), adc = qconj(a.d), addc = qconj(a.dd);
+  const Vec4 bc = qconj(b.v), bdc = qconj(b.d), bddc = qconj(b.dd);
+  ga.v += qmul(gp.v, bc) + qmul(gp.d, bdc) + qmul(gp.dd, bddc);
+  ga.d += qmul(gp.d, bc) + 2.0 * qmul(gp.dd, bdc);
+  ga.dd += qmul(gp.dd, bc);
+  gb.v += qmul(ac, gp.v) + qmul(adc, gp.d) + qmul(addc, gp.dd);
+  gb.d += qmul(ac, gp.d) + 2.0 * qmul(adc, gp.dd);
+  gb.dd += qmul(ac, gp.dd);
+}
+
+// A "radial" quaternion q = [f(n), g(n) s] with n = s.s, the shape shared by the stereographic
+// projection and the exponential map. f and g are evaluated at n = s.s by the caller.
+Quat radial(const Taylor3& f, const Taylor3& g, const Vec3& s, const Vec3& ds, const Vec3& dds);
+
+void radial_backward(const Taylor3& f, const Taylor3& g, const Vec3& s, const Vec3& ds,
+                     const Vec3& dds, const Quat& gq, Vec3& g_s, Vec3& g_ds, Vec3& g_dds);
+
+// The shared last step, for a jet of a unit-quaternion curve:
+//   R = R(q), omega = 2 vec(q' (x) q*), omega_dot = 2 vec(q'' (x) q*)
+// (d/dt of q' (x) q* adds q' (x) q'*, which is real, so omega_dot needs no other term).
+void to_state(const Quat& q, AttitudeState& out);
+
+// Adjoint of to_state: ADDS dL/dq, dL/dq', dL/dq'' to gq.
+void to_state_backward(const Quat& q, const Mat3& gR, const Vec3& g_omega,
+                       const Vec3& g_omega_dot, Quat& gq);
+
+}  // namespace jet
+}  // namespace omnitraj
