@@ -1,0 +1,133 @@
+#include "attitude/euler_zyx.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "attitude/quaternion_jet.hpp"
+
+namespace omnitraj {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+// Below this |cos(pitch)| roll and yaw are numerically one angle; from_quaternion then keeps
+// roll at the caller's value (the attitude error this costs is of order this number).
+constexpr double kGimbalLock = 1e-9;
+
+// The elementary rotation about body axis `axis` (0 = x, 1 = y, 2 = z) by the angle jet `a`:
+// [cos(a/2), sin(a/2) e_axis], each a composition with the half angle.
+struct Elementary {
+  jet::Scalar h;            // a / 2
+  jet::Taylor3 cos_h, sin_h;
+  jet::Quat q;
+};
+
+Elementary elementary(int axis, double a, double da, double dda) {
+  Elementary e;
+  e.h = {0.5 * a, 0.5 * da, 0.5 * dda};
+  const double c = std::cos(e.h.v), s = std::sin(e.h.v);
+  e.cos_h = {c, -s, -c, s};
+  e.sin_h = {s, c, -s, -c};
+  const jet::Scalar C = jet::compose(e.cos_h, e.h), S = jet::compose(e.sin_h, e.h);
+  e.q.v[0] = C.v;
+  e.q.d[0] = C.d;
+  e.q.dd[0] = C.dd;
+  e.q.v[axis + 1] = S.v;
+  e.q.d[axis + 1] = S.d;
+  e.q.dd[axis + 1] = S.dd;
+  return e;
+}
+
+// Adds the adjoint of the angle jet (a, a', a'') given the adjoint of e.q.
+void elementary_backward(int axis, const Elementary& e, const jet::Quat& gq, double& ga,
+                         double& gda, double& gdda) {
+  jet::Scalar gh;
+  jet::compose_backward(e.cos_h, e.h, {gq.v[0], gq.d[0], gq.dd[0]}, gh);
+  jet::compose_backward(e.sin_h, e.h, {gq.v[axis + 1], gq.d[axis + 1], gq.dd[axis + 1]}, gh);
+  ga += 0.5 * gh.v;
+  gda += 0.5 * gh.d;
+  gdda += 0.5 * gh.dd;
+}
+
+// The angle equal to `a` modulo 2 pi nearest `target`.
+double wrap_near(double a, double target) {
+  return a + kTwoPi * std::round((target - a) / kTwoPi);
+}
+
+}  // namespace
+
+std::string EulerZyxMap::description() const {
+  return "Z-Y-X Euler angles (roll, pitch, yaw), R = Rz(yaw) Ry(pitch) Rx(roll); "
+         "gimbal lock at pitch = +-90 deg";
+}
+
+void EulerZyxMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                          AttitudeState& out) const {
+  const Elementary ex = elementary(0, s[0], ds[0], dds[0]);
+  const Elementary ey = elementary(1, s[1], ds[1], dds[1]);
+  const Elementary ez = elementary(2, s[2], ds[2], dds[2]);
+  jet::to_state(jet::qmul(jet::qmul(ez.q, ey.q), ex.q), out);
+}
+
+void EulerZyxMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+                           const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
+                           Vec3& g_dds) const {
+  const Elementary ex = elementary(0, s[0], ds[0], dds[0]);
+  const Elementary ey = elementary(1, s[1], ds[1], dds[1]);
+  const Elementary ez = elementary(2, s[2], ds[2], dds[2]);
+  const jet::Quat zy = jet::qmul(ez.q, ey.q);
+  const jet::Quat q = jet::qmul(zy, ex.q);
+
+  jet::Quat gq, gzy, gx, gy, gz;
+  jet::to_state_backward(q, gR, g_omega, g_omega_dot, gq);
+  jet::qmul_backward(zy, ex.q, gq, gzy, gx);
+  jet::qmul_backward(ez.q, ey.q, gzy, gz, gy);
+  elementary_backward(0, ex, gx, g_s[0], g_ds[0], g_dds[0]);
+  elementary_backward(1, ey, gy, g_s[1], g_ds[1], g_dds[1]);
+  elementary_backward(2, ez, gz, g_s[2], g_ds[2], g_dds[2]);
+}
+
+Vec3 EulerZyxMap::from_quaternion(const Vec4& q_in, const Vec3& near) const {
+  const double norm = q_in.norm();
+  if (!(norm > 0.0)) throw std::invalid_argument("euler_zyx: zero or invalid quaternion");
+  const Vec4 q = q_in / norm;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+
+  // The entries of R that Z-Y-X angles read: R20 = -sin p, R21 = cos p sin r,
+  // R22 = cos p cos r, R10 = cos p sin y, R00 = cos p cos y.
+  const double r00 = w * w + x * x - y * y - z * z, r10 = 2.0 * (x * y + w * z);
+  const double r20 = 2.0 * (x * z - w * y), r21 = 2.0 * (y * z + w * x);
+  const double r22 = w * w - x * x - y * y + z * z;
+  const double cp = std::hypot(r00, r10);
+  const double pitch = std::atan2(-r20, cp);
+
+  // Both pitch branches: (r, p, y) and (r + pi, pi - p, y + pi) give the same attitude.
+  const double p1 = wrap_near(pitch, near[1]), p2 = wrap_near(kPi - pitch, near[1]);
+
+  if (cp < kGimbalLock) {
+    // R = Rz(yaw - roll) Ry(+90 deg) or Rz(yaw + roll) Ry(-90 deg): only that combination is
+    // defined. q is then proportional to qz(c) qy(+-90 deg), which gives c robustly.
+    const bool up = -r20 > 0.0;
+    const double c = up ? 2.0 * std::atan2(z - x, w + y) : 2.0 * std::atan2(z + x, w - y);
+    const double roll = near[0];
+    const double p = std::abs(p1 - near[1]) <= std::abs(p2 - near[1]) ? p1 : p2;
+    const double yaw = wrap_near(up ? c + roll : c - roll, near[2]);
+    return Vec3(roll, p, yaw);
+  }
+
+  const double roll = std::atan2(r21, r22), yaw = std::atan2(r10, r00);
+  const Vec3 a(wrap_near(roll, near[0]), p1, wrap_near(yaw, near[2]));
+  const Vec3 b(wrap_near(roll + kPi, near[0]), p2, wrap_near(yaw + kPi, near[2]));
+  return (a - near).squaredNorm() <= (b - near).squaredNorm() ? a : b;
+}
+
+double EulerZyxMap::singularity_margin(const Vec3& s) const { return std::abs(std::cos(s[1])); }
+
+double EulerZyxMap::singularity_threshold() const { return std::cos(80.0 * kPi / 180.0); }
+
+std::string EulerZyxMap::singularity_note() const {
+  return "|cos(pitch)|: below the threshold pitch is within 10 deg of +-90 deg (gimbal lock)";
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,121 @@
+#include "attitude/lie_algebra.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace omnitraj {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// With x = n / 4 and u = sqrt(x) = theta / 2:
+//   C(x) = cos(u),  S(x) = sin(u) / u,  c(n) = C(n / 4),  s(n) = S(n / 4) / 2,
+// and C' = -S / 2 (so C's derivatives follow from S's).
+// Below x = kSeriesEnd the Taylor series of S (alternating, terms (-x)^m / (2m+1)!) is used;
+// above it, Rayleigh's formula S^(k)(x) = (-1/2)^k j_k(u) / u^k with the closed-form spherical
+// Bessel functions j_0..j_3, whose cancellation at u >= 1.5 costs at most two digits in S'''.
+constexpr double kSeriesEnd = 2.25;
+constexpr int kTerms = 16;  // at x = 2.25 the first dropped term of S''' is below 1e-21
+
+struct SeriesCoefficients {
+  double s[kTerms];  // (-1)^m / (2m+1)!
+  constexpr SeriesCoefficients() : s() {
+    double fact = 1.0;  // (2m+1)!
+    for (int m = 0; m < kTerms; ++m) {
+      if (m > 0) fact *= (2.0 * m) * (2.0 * m + 1.0);
+      s[m] = (m % 2 == 0 ? 1.0 : -1.0) / fact;
+    }
+  }
+};
+constexpr SeriesCoefficients kSeries;
+
+// S, S', S'', S''' at x.
+void bessel_scalars(double x, double& C, double S[4]) {
+  if (x < kSeriesEnd) {
+    // Horner for the polynomial and its first three derivatives at once; p_k holds the
+    // k-th derivative divided by k!.
+    double p0 = kSeries.s[kTerms - 1], p1 = 0.0, p2 = 0.0, p3 = 0.0;
+    for (int m = kTerms - 2; m >= 0; --m) {
+      p3 = p3 * x + p2;
+      p2 = p2 * x + p1;
+      p1 = p1 * x + p0;
+      p0 = p0 * x + kSeries.s[m];
+    }
+    S[0] = p0;
+    S[1] = p1;
+    S[2] = 2.0 * p2;
+    S[3] = 6.0 * p3;
+    C = std::cos(std::sqrt(x));
+    return;
+  }
+  const double u = std::sqrt(x), iu = 1.0 / u, iu2 = iu * iu;
+  const double sn = std::sin(u), cs = std::cos(u);
+  const double j0 = sn * iu;
+  const double j1 = sn * iu2 - cs * iu;
+  const double j2 = (3.0 * iu2 - 1.0) * sn * iu - 3.0 * cs * iu2;
+  const double j3 = (15.0 * iu2 * iu - 6.0 * iu) * sn * iu - (15.0 * iu2 - 1.0) * cs * iu;
+  S[0] = j0;
+  S[1] = -0.5 * j1 * iu;
+  S[2] = 0.25 * j2 * iu2;
+  S[3] = -0.125 * j3 * iu2 * iu;
+  C = cs;
+}
+
+}  // namespace
+
+void LieAlgebraMap::scalars(double n, jet::Taylor3& c, jet::Taylor3& s) {
+  double C, S[4];
+  bessel_scalars(0.25 * n, C, S);
+  // d/dn = (1/4) d/dx.
+  c = {C, -S[0] / 8.0, -S[1] / 32.0, -S[2] / 128.0};
+  s = {S[0] / 2.0, S[1] / 8.0, S[2] / 32.0, S[3] / 128.0};
+}
+
+std::string LieAlgebraMap::description() const {
+  return "exponential map of a rotation vector (axis * angle); exact at zero, "
+         "preimages repeat every 2 pi along the axis";
+}
+
+void LieAlgebraMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                            AttitudeState& out) const {
+  jet::Taylor3 c, sc;
+  scalars(s.squaredNorm(), c, sc);
+  jet::to_state(jet::radial(c, sc, s, ds, dds), out);
+}
+
+void LieAlgebraMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+                             const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
+                             Vec3& g_ds, Vec3& g_dds) const {
+  jet::Taylor3 c, sc;
+  scalars(s.squaredNorm(), c, sc);
+  const jet::Quat q = jet::radial(c, sc, s, ds, dds);
+  jet::Quat gq;
+  jet::to_state_backward(q, gR, g_omega, g_omega_dot, gq);
+  jet::radial_backward(c, sc, s, ds, dds, gq, g_s, g_ds, g_dds);
+}
+
+Vec3 LieAlgebraMap::from_quaternion(const Vec4& q_in, const Vec3& near) const {
+  const double norm = q_in.norm();
+  if (!(norm > 0.0)) throw std::invalid_argument("lie_algebra: zero or invalid quaternion");
+  const Vec4 q = q_in / norm;
+  const Vec3 r = q.tail<3>();
+  const double rn = r.norm();
+  const double two_pi = 2.0 * kPi;
+
+  if (rn == 0.0) {
+    // The identity: 0 and every sphere |phi| = 2 pi k. Take the nearest point of the nearest.
+    const double nn = near.norm();
+    const double k = std::round(nn / two_pi);
+    if (k == 0.0 || nn == 0.0) return Vec3::Zero();
+    return near * (k * two_pi / nn);
+  }
+  // Preimages are axis * t for t in theta + 2 pi Z (negative t covers the flipped axis);
+  // take the t nearest the projection of `near` on the axis.
+  const Vec3 axis = r / rn;
+  const double theta = 2.0 * std::atan2(rn, q[0]);  // in (0, 2 pi)
+  const double k = std::round((near.dot(axis) - theta) / two_pi);
+  return axis * (theta + k * two_pi);
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,30 @@
+// The exponential map: sigma = phi is a rotation vector (axis times angle),
+//   q(phi) = [ cos(theta / 2), sin(theta / 2) / theta * phi ],  theta = |phi|.
+// Both scalars are entire functions of n = phi . phi, evaluated by series near n = 0 so the map
+// and all its derivatives are exact at and near phi = 0. Every attitude has infinitely many
+// preimages axis * (theta + 2 pi k) on the line of its axis.
+#pragma once
+
+#include "attitude/attitude_map.hpp"
+#include "attitude/quaternion_jet.hpp"
+
+namespace omnitraj {
+
+class LieAlgebraMap final : public AttitudeMap {
+ public:
+  std::string name() const override { return "lie_algebra"; }
+  std::string description() const override;
+  void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
+               AttitudeState& out) const override;
+  void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+                const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
+                Vec3& g_dds) const override;
+  Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
+
+  // cos(sqrt(n) / 2) and sin(sqrt(n) / 2) / sqrt(n) with their first three derivatives in n.
+  // Public so the tests can check them against finite differences on both sides of the
+  // switch from series to closed form.
+  static void scalars(double n, jet::Taylor3& c, jet::Taylor3& s);
+};
+
+}  // namespace omnitraj

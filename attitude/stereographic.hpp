@@ -1,0 +1,26 @@
+// The paper's attitude map: inverse stereographic projection of R^3 onto the unit-quaternion
+// sphere from the pole (1, 0, 0, 0),
+//   q(sigma) = [ (n - 1) / (n + 1), 2 sigma / (n + 1) ],  n = sigma . sigma.
+// The identity attitude is sigma = 0 (as q = -1); every other attitude has exactly two
+// preimages, sigma and its "shadow point" -sigma / |sigma|^2 (one from q, one from -q). The
+// pole itself (the identity reached as +1) lies at infinity, so there is no singularity at
+// finite sigma.
+#pragma once
+
+#include "attitude/attitude_map.hpp"
+
+namespace omnitraj {
+
+class StereographicMap final : public AttitudeMap {
+ public:
+  std::string name() const override { return "stereographic"; }
+  std::string description() const override;
+  void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
+               AttitudeState& out) const override;
+  void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+                const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
+                Vec3& g_dds) const override;
+  Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
+};
+
+}  // namespace omnitraj
