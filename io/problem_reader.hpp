@@ -1,0 +1,42 @@
+// Reads an `omnitraj-problem/1` file (see docs and /work/shared/interface.md) into a
+// ProblemSpec, checking everything that can be checked from the file alone: structure, JSON
+// types, vector lengths, finite numbers, ranges, registered names and unknown keys. The first
+// problem found is thrown as InputError(file, field, problem) with a field path such as
+// "corridor[2].A[1]" or "settings.order".
+//
+// Left to the planner: the corridor's geometry (empty or unbounded polytopes, overlap of
+// consecutive ones, start and goal inside), a penalty's own parameters beyond type, weight,
+// enabled (and "max" of the built-in limits), and whether the plugin files exist.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/problem_spec.hpp"
+
+namespace omnitraj {
+
+inline constexpr const char* kProblemFormat = "omnitraj-problem/1";
+
+// Reads and parses the file; `path` names it in messages and plugins are resolved relative
+// to its directory.
+ProblemSpec read_problem_file(const std::string& path);
+
+// Validates an already parsed document. `source_name` names it in messages (and becomes
+// ProblemSpec::source); relative plugin paths are resolved against `base_dir` ("" = keep
+// them relative to the working directory).
+//
+// Conversions: principal moments become a diagonal inertia, a symmetric inertia matrix is
+// symmetrised exactly, attitudes are normalised, an absent "penalties" becomes
+// default_penalties(), and an absent weight is the paper's for the built-in terms (1.0 else).
+ProblemSpec parse_problem(const nlohmann::json& document, const std::string& source_name,
+                          const std::string& base_dir);
+
+// Checks that every penalty type, the attitude map and the solver are registered, throwing
+// InputError(spec.source, "penalties[i].type" | "settings.attitude_map" | "settings.solver",
+// "unknown ... (known: ...)"). parse_problem calls it when the problem lists no plugins; with
+// plugins, a name may be one a plugin registers, so whoever loads the plugins calls it after.
+void check_registered_names(const ProblemSpec& spec);
+
+}  // namespace omnitraj
