@@ -1,0 +1,130 @@
+// The whole objective evaluate(x, grad) against central differences, for every attitude map,
+// at points where the terms are active (perturbed initial guesses of the scenario problems):
+// once with all terms, once with each term alone.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+
+#include "core/planner.hpp"
+#include "core/scenarios.hpp"
+#include "support/finite_difference.hpp"
+
+namespace omnitraj {
+namespace {
+
+struct Case {
+  const char* scenario;
+  const char* map;
+  int order;
+};
+
+// only < 0: every term; else only term `only` (plus energy and time). The initial guess is
+// perturbed and sped up step by step until the wanted terms are active (cubic penalties grow
+// fast, and a needlessly huge cost only hides errors under rounding).
+double worst_gradient_error(const Case& c, int only, double noise_sd) {
+  ProblemSpec spec = scenario(c.scenario);
+  spec.settings.attitude_map = c.map;
+  spec.settings.order = c.order;
+  spec.settings.samples_per_piece = 8;
+  if (only >= 0)
+    for (int k = 0; k < static_cast<int>(spec.penalties.size()); ++k)
+      spec.penalties[k].enabled = (k == only);
+  Planner planner(spec);
+  TrajectoryObjective& f = planner.objective();
+  const auto& L = planner.model().layout;
+  // In open space the body is far from every wall: the corridor term cannot be activated.
+  const bool corridor_reachable = std::string(c.scenario) != "open_space";
+  auto wanted_active = [&](const CostParts& parts) {
+    for (int k = 0; k < static_cast<int>(parts.terms.size()); ++k)
+      if ((only < 0 || k == only) && !(k == 3 && !corridor_reachable) && parts.terms[k] <= 0.0)
+        return false;
+    return true;
+  };
+  VecX x, g(L.dimension), scratch(L.dimension);
+  double f0 = 0.0;
+  bool active = false;
+  for (double speed_up = 0.0; speed_up <= 2.0 && !active; speed_up += 0.1) {
+    x = planner.initial_guess();
+    std::mt19937 rng(11 + only);
+    std::normal_distribution<double> noise(0.0, noise_sd);
+    for (int i = 0; i < x.size(); ++i) x[i] += noise(rng);
+    for (int i = 0; i < L.pieces; ++i) x[L.tau_offset + i] -= speed_up;
+    f0 = f.evaluate(x, g);
+    active = wanted_active(f.parts());
+  }
+  EXPECT_TRUE(active) << "could not make the terms active";
+  EXPECT_TRUE(std::isfinite(f0));
+  f0 = f.evaluate(x, g);
+  double worst = 0.0;
+  for (int i = 0; i < x.size(); ++i) {
+    const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
+    auto along = [&](double xi) {
+      VecX y = x;
+      y[i] = xi;
+      return f.evaluate(y, scratch);
+    };
+    const double fd = testing::five_point(along, x[i], h);
+    // Differences of f cannot resolve a slope below about eps |f| / h (f is large where
+    // cubic penalties are active): that rounding floor is allowed on top of 1e-5 relative.
+    const double floor = 64 * std::numeric_limits<double>::epsilon() * std::abs(f0) / h;
+    const double err = std::abs(fd - g[i]);
+    const double scale = std::max({1.0, std::abs(fd), std::abs(g[i])});
+    EXPECT_LT(err, 1e-5 * scale + floor)
+        << "variable " << i << ": analytic " << g[i] << " vs " << fd << " (f = " << f0
+        << ", rounding floor " << floor << ")";
+    worst = std::max(worst, err / scale);
+  }
+  return worst;
+}
+
+class ObjectiveGradient : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ObjectiveGradient, AllTermsMatchCentralDifferences) {
+  RecordProperty("worst", std::to_string(worst_gradient_error(GetParam(), -1, 0.05)));
+}
+
+// Directional derivatives along random directions resolve the whole gradient even where the
+// cost is huge (they are as large as |g|, far above the rounding floor).
+TEST_P(ObjectiveGradient, DirectionalDerivativesMatch) {
+  const Case c = GetParam();
+  ProblemSpec spec = scenario(c.scenario);
+  spec.settings.attitude_map = c.map;
+  spec.settings.order = c.order;
+  Planner planner(spec);
+  TrajectoryObjective& f = planner.objective();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  VecX x = planner.initial_guess();
+  for (int i = 0; i < x.size(); ++i) x[i] += 0.2 * n01(rng);
+  VecX g(x.size()), scratch(x.size());
+  f.evaluate(x, g);
+  for (int trial = 0; trial < 10; ++trial) {
+    VecX d(x.size());
+    for (int i = 0; i < d.size(); ++i) d[i] = n01(rng);
+    d.normalize();
+    auto along = [&](double u) { return f.evaluate(x + u * d, scratch); };
+    const double fd = testing::five_point(along, 0.0, 1e-4);
+    EXPECT_NEAR(g.dot(d), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "direction " << trial;
+  }
+}
+
+TEST_P(ObjectiveGradient, EachTermAloneMatchesCentralDifferences) {
+  for (int term = 0; term < 4; ++term) {
+    SCOPED_TRACE(::testing::Message() << "term " << term);
+    worst_gradient_error(GetParam(), term, 0.1);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllMaps, ObjectiveGradient,
+    ::testing::Values(Case{"slot", "stereographic", 4}, Case{"slot", "euler_zyx", 4},
+                      Case{"slot", "lie_algebra", 4}, Case{"tilted_slot", "stereographic", 3},
+                      Case{"open_space", "lie_algebra", 3}, Case{"open_space", "euler_zyx", 2}),
+    [](const auto& info) {
+      return std::string(info.param.scenario) + "_" + info.param.map + "_s" +
+             std::to_string(info.param.order);
+    });
+
+}  // namespace
+}  // namespace omnitraj
