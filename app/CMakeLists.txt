@@ -3,7 +3,8 @@ add_library(omnitraj SHARED
   $<TARGET_OBJECTS:omnitraj_penalties> $<TARGET_OBJECTS:omnitraj_solvers>
   $<TARGET_OBJECTS:omnitraj_io>)
 target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+  omnitraj_solver_deps ${CMAKE_DL_LIBS})
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(app_sources)

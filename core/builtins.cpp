@@ -4,6 +4,7 @@
 
 #include "attitude/attitude_map.hpp"
 #include "penalties/penalty.hpp"
+#include "solvers/external_solvers.hpp"
 #include "solvers/solver.hpp"
 
 namespace omnitraj {
@@ -14,6 +15,7 @@ void register_builtins() {
     register_builtin_attitude_maps(attitude_maps());
     register_builtin_penalties(penalties());
     register_builtin_solvers(solvers());
+    register_external_solvers(solvers());
   });
 }
 

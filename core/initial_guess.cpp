@@ -45,6 +45,44 @@ void boundary_rates(const ProblemModel& m, const Vec3& sigma, const Vec3& omega,
   dds = E.colPivHouseholderQr().solve(-a.omega_dot);
 }
 
+Vec4 times(const Vec4& a, const Vec4& b) {
+  Eigen::Quaterniond p(a[0], a[1], a[2], a[3]), q(b[0], b[1], b[2], b[3]);
+  Eigen::Quaterniond r = p * q;
+  return Vec4(r.w(), r.x(), r.y(), r.z());
+}
+
+// How far the body at (p, q) sticks out of P: its worst vertex's signed distance.
+double protrusion(const ConvexPolytope& P, const std::vector<Vec3>& shape, const Vec3& p,
+                  const Vec4& q) {
+  const Mat3 R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  double worst = -1e300;
+  for (const Vec3& v : shape) worst = std::max(worst, P.signed_distance(p + R * v));
+  return worst;
+}
+
+// An attitude near `guess` with which the body fits in P at p, from turns about the body axes
+// in 15 degree steps up to 90 degrees. Without it a level body in a narrow slot sits on a
+// saddle: by symmetry the gradient with respect to roll vanishes and the solver cannot start
+// rolling.
+Vec4 fitting_attitude(const ConvexPolytope& P, const std::vector<Vec3>& shape, const Vec3& p,
+                      const Vec4& guess, const Vec4& previous) {
+  Vec4 best = guess;
+  double best_score = 1e300;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int k = -6; k <= 6; ++k) {
+      if (k == 0 && axis > 0) continue;
+      const double a = k * M_PI / 12.0;
+      const Vec3 u = Vec3::Unit(axis) * std::sin(a / 2);
+      const Vec4 q = times(guess, Vec4(std::cos(a / 2), u.x(), u.y(), u.z()));
+      const double out = protrusion(P, shape, p, q);
+      // Fitting wins; among fits prefer the least turn from the guess, then from the previous.
+      const double score = (out > 0.0 ? 1e3 + out : 0.0) + angle_between(q, guess) +
+                           0.5 * angle_between(q, previous);
+      if (score < best_score) best_score = score, best = q;
+    }
+  return best;
+}
+
 }  // namespace
 
 VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angular_speed) {
@@ -66,15 +104,18 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   DecisionLayout& L = m.layout;
   L = DecisionLayout{};
   std::vector<Vec3> joints;
+  std::vector<const ConvexPolytope*> joint_region;
   for (int k = 0; k < N; ++k) {
     for (int p = 0; p < pieces_in[k]; ++p) L.piece_polytope.push_back(k);
     for (int p = 1; p < pieces_in[k]; ++p) {
       joints.push_back(path[k] + (path[k + 1] - path[k]) * (double(p) / pieces_in[k]));
       L.hulls.emplace_back(C.shrunk[k].vertices);
+      joint_region.push_back(&C.shrunk[k]);
     }
     if (k + 1 < N) {
       joints.push_back(path[k + 1]);
       L.hulls.emplace_back(C.overlaps[k].vertices);
+      joint_region.push_back(&C.overlaps[k]);
     }
   }
   const int M = static_cast<int>(L.piece_polytope.size());
@@ -92,22 +133,26 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   std::vector<double> arc(all.size(), 0.0);
   for (size_t i = 1; i < all.size(); ++i) arc[i] = arc[i - 1] + (all[i] - all[i - 1]).norm();
   const double total = std::max(arc.back(), 1e-12);
-  const double turn = angle_between(m.spec.start.attitude, m.spec.goal.attitude);
 
   VecX x(L.dimension);
   const Vec3 sigma_start = m.attitude->from_quaternion(m.spec.start.attitude, Vec3::Zero());
   Vec3 previous = sigma_start;
+  std::vector<Vec4> q_at{m.spec.start.attitude.normalized()};
   for (int j = 0; j + 1 < M; ++j) {
     x.segment(L.xi_offset[j], L.hulls[j].dimension()) = L.hulls[j].inverse(joints[j]);
     const double u = arc.back() > 1e-12 ? arc[j + 1] / total : double(j + 1) / M;
-    previous = m.attitude->from_quaternion(slerp(m.spec.start.attitude, m.spec.goal.attitude, u),
-                                           previous);
+    const Vec4 guess = slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
+    const Vec4 q = fitting_attitude(*joint_region[j], m.spec.vehicle.shape, joints[j], guess,
+                                    q_at.back());
+    q_at.push_back(q);
+    previous = m.attitude->from_quaternion(q, previous);
     x.segment<3>(L.sigma_offset + 3 * j) = previous;
   }
+  q_at.push_back(m.spec.goal.attitude.normalized());
   const Vec3 sigma_goal = m.attitude->from_quaternion(m.spec.goal.attitude, previous);
   for (int i = 0; i < M; ++i) {
     const double len = (all[i + 1] - all[i]).norm();
-    const double rot = turn * (arc.back() > 1e-12 ? len / total : 1.0 / M);
+    const double rot = angle_between(q_at[i], q_at[i + 1]);
     const double T = std::max({len / speed, rot / angular_speed, 0.1});
     x[L.tau_offset + i] = time_map::inverse(T);
   }

@@ -55,7 +55,7 @@ struct Settings {
   int max_iterations = 2000;
   double time_limit = 10.0;              // s of solver time
   double gradient_tolerance = 1e-6;      // relative, see SolverOptions
-  double function_tolerance = 1e-9;      // relative decrease over a few iterations
+  double function_tolerance = 1e-5;      // relative decrease over 3 iterations (see docs)
   int memory = 16;                       // L-BFGS history
   double waypoint_norm_weight = 1.0;     // keeps |xi| near 1, see core/waypoint_map.hpp
   // Tolerances of the dense-sample check behind exit status 0.

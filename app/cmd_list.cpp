@@ -1,0 +1,50 @@
+// omnitraj list [--json]: every registered penalty, attitude map and solver.
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "attitude/attitude_map.hpp"
+#include "penalties/penalty.hpp"
+#include "solvers/solver.hpp"
+
+namespace omnitraj::cli {
+
+namespace {
+
+template <class Registry>
+nlohmann::json entries_json(const Registry& r) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& e : r.entries()) a.push_back({{"name", e.name}, {"description", e.description}});
+  return a;
+}
+
+template <class Registry>
+void print_entries(const char* title, const Registry& r) {
+  std::cout << title << ":\n";
+  for (const auto& e : r.entries()) std::cout << fmt::format("  {:<18} {}\n", e.name, e.description);
+}
+
+}  // namespace
+
+Run add_list_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("list", "List the registered penalties, attitude maps and solvers");
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json, "print the lists as JSON");
+  return [json]() {
+    if (*json) {
+      nlohmann::json j{{"penalties", entries_json(penalties())},
+                       {"attitude_maps", entries_json(attitude_maps())},
+                       {"solvers", entries_json(solvers())}};
+      std::cout << j.dump(2) << "\n";
+    } else {
+      print_entries("penalties", penalties());
+      print_entries("attitude maps", attitude_maps());
+      print_entries("solvers", solvers());
+    }
+    return 0;
+  };
+}
+
+}  // namespace omnitraj::cli

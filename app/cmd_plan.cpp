@@ -1,0 +1,76 @@
+// omnitraj plan PROBLEM.json -o TRAJ.json
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "app/summary.hpp"
+#include "core/error.hpp"
+#include "core/planner.hpp"
+#include "io/problem_reader.hpp"
+#include "io/trajectory_writer.hpp"
+
+namespace omnitraj::cli {
+
+namespace fs = std::filesystem;
+
+// Checks made before any work, so that bad input never costs a solve.
+void check_output_path(const std::string& path) {
+  if (path.empty()) throw InputError("", "-o/--output", "must name a file");
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir))
+    throw InputError(path, "-o/--output", "the directory '" + dir.string() + "' does not exist");
+  if (fs::is_directory(p)) throw InputError(path, "-o/--output", "is a directory");
+}
+
+void check_sample_dt(double dt) {
+  if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 10.0))
+    throw InputError("", "--sample-dt", fmt::format("must be in [1e-4, 10] s (got {})", dt));
+}
+
+Run add_plan_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("plan", "Plan a trajectory for a problem file and write it");
+  struct Args {
+    std::string problem, output, solver, attitude_map;
+    double sample_dt = 0.01;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("problem", args->problem, "omnitraj-problem/1 JSON file")->required();
+  cmd->add_option("-o,--output", args->output, "trajectory file to write (omnitraj-trajectory/1)")
+      ->required();
+  cmd->add_option("--solver", args->solver, "solver backend (overrides settings.solver)");
+  cmd->add_option("--attitude-map", args->attitude_map,
+                  "attitude map (overrides settings.attitude_map)");
+  cmd->add_option("--sample-dt", args->sample_dt, "spacing of the samples in the file, s")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing but errors");
+  return [args]() {
+    check_sample_dt(args->sample_dt);
+    check_output_path(args->output);
+    if (!args->solver.empty() && !solvers().contains(args->solver))
+      throw InputError("", "--solver", fmt::format("unknown solver '{}' (known: {})",
+                                                   args->solver, solvers().known()));
+    if (!args->attitude_map.empty() && !attitude_maps().contains(args->attitude_map))
+      throw InputError("", "--attitude-map",
+                       fmt::format("unknown attitude map '{}' (known: {})", args->attitude_map,
+                                   attitude_maps().known()));
+    ProblemSpec spec = read_problem_file(args->problem);
+    if (!args->solver.empty()) spec.settings.solver = args->solver;
+    if (!args->attitude_map.empty()) spec.settings.attitude_map = args->attitude_map;
+    Planner planner(std::move(spec));
+    if (!args->quiet) std::cout << "omnitraj plan: " << args->problem << "\n";
+    PlanResult result = planner.plan(progress_printer(!args->quiet));
+    write_trajectory(args->output, result, planner.model(), args->sample_dt);
+    if (!args->quiet) {
+      print_summary(std::cout, result, planner.model(), planner.check_dt);
+      std::cout << "  wrote " << args->output << "\n";
+    }
+    return result.usable() ? 0 : 1;
+  };
+}
+
+}  // namespace omnitraj::cli

@@ -1,0 +1,45 @@
+// omnitraj: collision-free 6-DoF trajectories for omnidirectional multirotors.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <map>
+
+#include "app/commands.hpp"
+#include "core/builtins.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"omnitraj: collision-free 6-DoF trajectory generation for omnidirectional "
+               "multirotor aerial vehicles"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "omnitraj 0.1.0");
+  std::map<CLI::App*, omnitraj::cli::Run> runs;
+  auto add = [&](omnitraj::cli::Run run) { runs[app.get_subcommands({}).back()] = run; };
+  add(omnitraj::cli::add_plan_command(app));
+  add(omnitraj::cli::add_list_command(app));
+  add(omnitraj::cli::add_demo_command(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // usage errors are bad input
+  }
+  try {
+    omnitraj::register_builtins();
+    for (auto& [sub, run] : runs)
+      if (sub->parsed()) return run();
+  } catch (const omnitraj::InputError& e) {
+    std::cerr << "omnitraj: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "omnitraj: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,74 @@
+#include "io/problem_writer.hpp"
+
+#include "io/json_file.hpp"
+#include "io/problem_reader.hpp"
+
+namespace omnitraj {
+namespace {
+
+nlohmann::json vec(const Eigen::Ref<const VecX>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+nlohmann::json boundary(const BoundaryState& b) {
+  return {{"position", vec(b.position)},         {"attitude", vec(b.attitude)},
+          {"velocity", vec(b.velocity)},         {"acceleration", vec(b.acceleration)},
+          {"jerk", vec(b.jerk)},                 {"angular_velocity", vec(b.angular_velocity)}};
+}
+
+}  // namespace
+
+nlohmann::json problem_to_json(const ProblemSpec& spec) {
+  nlohmann::json j;
+  j["format"] = kProblemFormat;
+  nlohmann::json shape = nlohmann::json::array();
+  for (const Vec3& v : spec.vehicle.shape) shape.push_back(vec(v));
+  nlohmann::json inertia = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) inertia.push_back(vec(spec.vehicle.inertia.row(r).transpose()));
+  j["vehicle"] = {{"mass", spec.vehicle.mass}, {"inertia", inertia}, {"shape", shape}};
+  j["gravity"] = spec.gravity;
+  j["start"] = boundary(spec.start);
+  j["goal"] = boundary(spec.goal);
+  nlohmann::json corridor = nlohmann::json::array();
+  for (const PolytopeSpec& p : spec.corridor) {
+    nlohmann::json A = nlohmann::json::array();
+    for (int r = 0; r < p.A.rows(); ++r) A.push_back(vec(p.A.row(r).transpose()));
+    corridor.push_back({{"A", A}, {"b", vec(p.b)}});
+  }
+  j["corridor"] = corridor;
+  nlohmann::json terms = nlohmann::json::array();
+  for (const TermSpec& t : spec.penalties) {
+    nlohmann::json o = t.params.is_object() ? t.params : nlohmann::json::object();
+    o["type"] = t.type;
+    o["weight"] = t.weight;
+    if (!t.enabled) o["enabled"] = false;
+    terms.push_back(o);
+  }
+  if (!spec.penalties.empty()) j["penalties"] = terms;
+  const Settings& S = spec.settings;
+  j["settings"] = {{"order", S.order},
+                   {"samples_per_piece", S.samples_per_piece},
+                   {"attitude_map", S.attitude_map},
+                   {"solver", S.solver},
+                   {"time_weight", S.time_weight},
+                   {"piece_length", S.piece_length},
+                   {"min_pieces_per_polytope", S.min_pieces_per_polytope},
+                   {"safety_margin", S.safety_margin},
+                   {"max_iterations", S.max_iterations},
+                   {"time_limit", S.time_limit},
+                   {"gradient_tolerance", S.gradient_tolerance},
+                   {"function_tolerance", S.function_tolerance},
+                   {"memory", S.memory},
+                   {"waypoint_norm_weight", S.waypoint_norm_weight},
+                   {"check_corridor_tolerance", S.check_corridor_tolerance},
+                   {"check_limit_tolerance", S.check_limit_tolerance}};
+  return j;
+}
+
+void write_problem(const std::string& path, const ProblemSpec& spec) {
+  write_file_atomically(path, problem_to_json(spec).dump(1) + "\n");
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,91 @@
+#include "io/trajectory_writer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/json_file.hpp"
+
+namespace omnitraj {
+namespace {
+
+nlohmann::json vec(const Eigen::Ref<const VecX>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+
+}  // namespace
+
+nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model,
+                                  double sample_dt) {
+  const Trajectory& traj = r.trajectory;
+  nlohmann::json j;
+  j["format"] = kTrajectoryFormat;
+  j["status"] = to_string(r.summary.status);
+  j["verified"] = r.check.ok;
+  j["message"] = r.summary.message;
+  j["solver"] = r.solver;
+  j["attitude_map"] = r.attitude_map;
+  j["iterations"] = r.summary.iterations;
+  j["evaluations"] = r.summary.evaluations;
+  j["solve_time_ms"] = r.summary.time_ms;
+  j["duration"] = traj.duration();
+  nlohmann::json cost;
+  cost["total"] = r.cost.total;
+  cost["energy"] = r.cost.energy;
+  cost["time"] = r.cost.time;
+  nlohmann::json viol = nlohmann::json::object();
+  for (size_t i = 0; i < model.terms.size(); ++i) {
+    // Duplicated types (two velocity terms, say) add up in "cost" and keep the worst violation.
+    const std::string& type = model.terms[i].type;
+    cost[type] = cost.value(type, 0.0) + r.cost.terms[i];
+    // Non-finite values become null (JSON has no infinity), never a number that looks safe.
+    const double v = r.check.terms[i].max_violation;
+    const double before = viol.contains(type) && viol[type].is_number() ? viol[type].get<double>()
+                                                                          : -HUGE_VAL;
+    const bool broken = !std::isfinite(v) || (viol.contains(type) && viol[type].is_null());
+    viol[type] = broken ? nlohmann::json(nullptr) : nlohmann::json(std::max(before, v));
+  }
+  j["cost"] = cost;
+  j["max_violation"] = viol;
+  if (!r.check.warning.empty()) j["warnings"] = nlohmann::json::array({r.check.warning});
+
+  const int s = traj.order();
+  nlohmann::json pieces = nlohmann::json::array();
+  for (int i = 0; i < traj.pieces(); ++i) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int k = 0; k < 2 * s; ++k) rows.push_back(vec(traj.coefficients().row(2 * s * i + k).transpose()));
+    pieces.push_back({{"duration", traj.durations()[i]},
+                      {"polytope", traj.piece_polytope()[i]},
+                      {"coefficients", rows}});
+  }
+  j["pieces"] = pieces;
+
+  nlohmann::json samples = nlohmann::json::array();
+  const double T = traj.duration();
+  const int n = std::max(1, static_cast<int>(std::ceil(T / sample_dt - 1e-9)));
+  for (int k = 0; k <= n; ++k) {
+    const double t = k == n ? T : k * sample_dt;
+    const FlatState f = traj.state(t);
+    samples.push_back({{"t", t},
+                       {"position", vec(f.position)},
+                       {"attitude", vec(f.attitude)},
+                       {"velocity", vec(f.velocity)},
+                       {"acceleration", vec(f.acceleration)},
+                       {"jerk", vec(f.jerk)},
+                       {"angular_velocity", vec(f.angular_velocity)},
+                       {"angular_acceleration", vec(f.angular_acceleration)},
+                       {"force", vec(f.force)},
+                       {"torque", vec(f.torque)}});
+  }
+  j["samples"] = samples;
+  return j;
+}
+
+void write_trajectory(const std::string& path, const PlanResult& result,
+                      const ProblemModel& model, double sample_dt) {
+  write_file_atomically(path, trajectory_to_json(result, model, sample_dt).dump(1) + "\n");
+}
+
+}  // namespace omnitraj
