@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 #include <ceres/iteration_callback.h>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include "solvers/tracked_objective.hpp"
 
@@ -46,6 +48,40 @@ class TrackedCallback final : public ceres::IterationCallback {
  private:
   TrackedObjective& tracked_;
   const double* parameters_;
+};
+
+// logging_type = SILENT only quiets the minimiser's progress; Ceres' internals still LOG
+// warnings through glog (e.g. from line-search interpolation). This raises glog's threshold
+// to errors while any Ceres solve runs, and restores it when the last one ends.
+class QuietGlog {
+ public:
+  QuietGlog() {
+    std::lock_guard<std::mutex> lock(mutex());
+    if (depth()++ == 0) {
+      saved() = FLAGS_minloglevel;
+      FLAGS_minloglevel = std::max(saved(), static_cast<int>(google::GLOG_ERROR));
+    }
+  }
+  ~QuietGlog() {
+    std::lock_guard<std::mutex> lock(mutex());
+    if (--depth() == 0) FLAGS_minloglevel = saved();
+  }
+  QuietGlog(const QuietGlog&) = delete;
+  QuietGlog& operator=(const QuietGlog&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static int& depth() {
+    static int d = 0;
+    return d;
+  }
+  static int& saved() {
+    static int level = 0;
+    return level;
+  }
 };
 
 SolverStatus status_of_result(const ceres::GradientProblemSolver::Summary& s,
@@ -95,6 +131,7 @@ SolverSummary CeresLbfgsSolver::solve(Objective& f, VecX& x, const SolverOptions
   const bool valid = ceres_options.IsValid(&invalid);
   if (valid) {
     ceres::GradientProblem problem(new TrackedFunction(tracked));  // takes ownership
+    const QuietGlog quiet;
     ceres::Solve(ceres_options, problem, parameters.data(), &ceres_summary);
   }
   tracked.finish(summary, x);  // rethrows an exception from the objective
@@ -113,6 +150,7 @@ SolverSummary CeresLbfgsSolver::solve(Objective& f, VecX& x, const SolverOptions
                   ceres::TerminationTypeToString(ceres_summary.termination_type),
                   summary.raw_code, ceres_summary.message);
   if (reason != StopReason::none) summary.message += std::string("; ") + describe(reason);
+  tracked.vet_convergence(summary);
   return summary;
 }
 

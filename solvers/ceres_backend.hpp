@@ -7,7 +7,7 @@
 // gradient_tolerance and function_tolerance -> Ceres' own (absolute |g|_inf, relative |df|/f),
 // and our own tests (SolverOptions' definitions) run in an IterationCallback together with
 // the user callback. A non-finite value is an evaluation failure for Ceres, whose line search
-// then contracts the step.
+// then contracts the step. Ceres' internal glog warnings are held back while it runs.
 #pragma once
 
 #include <string>

@@ -193,6 +193,7 @@ SolverSummary IpoptSolver::solve(Objective& f, VecX& x, const SolverOptions& opt
   summary.message = fmt::format("ipopt: Ipopt {} ({})", name_of(code), static_cast<int>(code));
   if (reason != StopReason::none) summary.message += std::string(": ") + describe(reason);
   if (!options_ok) summary.message += ": option '" + refused + "' refused";
+  tracked.vet_convergence(summary);
   return summary;
 }
 

@@ -55,7 +55,7 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   return f;
 }
 
-SolverStatus status_of_result(nlopt::result code) {
+SolverStatus status_of_result(nlopt::result code, NloptAlgorithm algorithm) {
   switch (code) {
     case nlopt::SUCCESS:
     case nlopt::STOPVAL_REACHED:
@@ -64,7 +64,12 @@ SolverStatus status_of_result(nlopt::result code) {
     case nlopt::MAXEVAL_REACHED: return SolverStatus::max_iterations;
     case nlopt::MAXTIME_REACHED: return SolverStatus::time_limit;
     case nlopt::ROUNDOFF_LIMITED: return SolverStatus::line_search_failed;
-    default: return SolverStatus::failed;  // FAILURE, INVALID_ARGS, OUT_OF_MEMORY, FORCED_STOP
+    // The Luksan codes (LBFGS, TNEWTON) return the generic FAILURE for each of their
+    // negative termination codes, i.e. when no descent step can be found any more.
+    case nlopt::FAILURE:
+      return algorithm == NloptAlgorithm::mma ? SolverStatus::failed
+                                              : SolverStatus::line_search_failed;
+    default: return SolverStatus::failed;  // INVALID_ARGS, OUT_OF_MEMORY, FORCED_STOP
   }
 }
 
@@ -109,13 +114,15 @@ SolverSummary NloptSolver::solve(Objective& f, VecX& x, const SolverOptions& opt
   tracked.finish(summary, x);  // rethrows an exception from the objective
 
   const StopReason reason = tracked.stop_reason();
-  summary.status = reason != StopReason::none ? status_of(reason) : status_of_result(code);
+  summary.status =
+      reason != StopReason::none ? status_of(reason) : status_of_result(code, algorithm_);
   summary.raw_code = static_cast<int>(code);
   summary.message = fmt::format("{}: NLopt {} ({})", name_,
                                 nlopt_result_to_string(static_cast<nlopt_result>(code)),
                                 static_cast<int>(code));
   if (reason != StopReason::none) summary.message += std::string(": ") + describe(reason);
   if (!error.empty()) summary.message += ": " + error;
+  tracked.vet_convergence(summary);
   return summary;
 }
 

@@ -8,6 +8,9 @@
 // to function_tolerance, i.e. |df| <= tol * max(1, |f|) between NLopt's iterations), because
 // improving probes (e.g. TNEWTON's finite-difference steps) would trip our `past` test early.
 // NLopt's maxeval is set to max_iterations * (max_line_search + 1) as a backstop.
+// Result codes: SUCCESS/FTOL/XTOL -> converged, MAXEVAL -> max_iterations, MAXTIME ->
+// time_limit, ROUNDOFF_LIMITED -> line_search_failed, and FAILURE -> line_search_failed for
+// LBFGS/TNEWTON (Luksan's codes return it when no descent step is left), failed for MMA.
 // A non-finite value is shown to NLopt as a very high cost with a zero gradient, which every
 // NLopt line search treats as "step too long".
 #pragma once

@@ -35,6 +35,9 @@ bool TrackedObjective::start(const VecX& x0) {
   previous_iterate_ = x0;
   initial_cost_ = evaluate(x0.data(), nullptr);
   history_[0] = initial_cost_;
+  start_stationary_ = std::isfinite(initial_cost_) &&
+                      last_g_inf_ <= options_.gradient_tolerance *
+                                         std::max(1.0, x0.lpNorm<Eigen::Infinity>());
   return std::isfinite(initial_cost_);
 }
 
@@ -132,6 +135,13 @@ void TrackedObjective::finish(SolverSummary& summary, VecX& x) const {
   summary.final_cost = std::isfinite(best_f_) ? best_f_ : initial_cost_;
   x = best_x_;
   if (error_) std::rethrow_exception(error_);
+}
+
+void TrackedObjective::vet_convergence(SolverSummary& summary) const {
+  if (summary.status != SolverStatus::converged || best_f_ < initial_cost_ || start_stationary_)
+    return;
+  summary.status = SolverStatus::line_search_failed;
+  summary.message += "; but no decrease from a non-stationary start, so not converged";
 }
 
 bool prepare_run(const std::string& solver_name, TrackedObjective& tracked, VecX& x,

@@ -71,6 +71,11 @@ class TrackedObjective {
   // raw_code are the adapter's.
   void finish(SolverSummary& summary, VecX& x) const;
 
+  // A backend's "converged" without any decrease from a start that fails the gradient test
+  // (e.g. a wrong gradient, or a line search that never got going) is not convergence: the
+  // status becomes line_search_failed and the message says so. Call after setting status.
+  void vet_convergence(SolverSummary& summary) const;
+
  private:
   Objective& f_;
   const SolverOptions& options_;
@@ -85,6 +90,7 @@ class TrackedObjective {
   VecX best_x_;
   double best_f_;
   double initial_cost_;
+  bool start_stationary_ = false;  // x0 passes the gradient test
   bool last_improved_ = false;
   double last_g_inf_ = 0.0;
 

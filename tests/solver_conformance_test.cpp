@@ -310,6 +310,28 @@ TEST_P(SolverConformance, RosenbrockUndefinedOutsideABoxReachesMinimum) {
   EXPECT_LT((x - VecX::Ones(2)).lpNorm<Eigen::Infinity>(), 1e-3) << x.transpose();
 }
 
+// f = |x|^2 with the gradient's sign flipped: no method can descend along it, and none may
+// call the result converged.
+class UphillGradient : public Recorded {
+ public:
+  UphillGradient() : Recorded(2) {}
+
+ protected:
+  double value(const VecX& x, VecX& g) const override {
+    g = -2.0 * x;
+    return x.squaredNorm();
+  }
+};
+
+TEST_P(SolverConformance, WrongGradientIsNotConvergence) {
+  UphillGradient f;
+  VecX x(2);
+  x << 3.0, -4.0;
+  const SolverSummary s = run(f, x, SolverOptions());
+  EXPECT_NE(s.status, SolverStatus::converged) << s.BriefReport();
+  EXPECT_EQ(s.final_cost, s.initial_cost) << s.BriefReport();
+}
+
 TEST_P(SolverConformance, NanAtStartIsReported) {
   NanBeyondBoundary f;
   VecX x = VecX::Constant(5, 0.75);
