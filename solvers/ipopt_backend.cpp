@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 #include <IpIpoptApplication.hpp>
@@ -168,6 +169,11 @@ bool set_options(Ipopt::OptionsList& list, const SolverOptions& options, std::st
 }  // namespace
 
 SolverSummary IpoptSolver::solve(Objective& f, VecX& x, const SolverOptions& options) {
+  // Ipopt 3.11 calls MUMPS, whose sequential build is not thread-safe, without a lock of its
+  // own: one Ipopt solve at a time per process. The wait is not part of time_limit.
+  static std::mutex mumps;
+  const std::lock_guard<std::mutex> one_at_a_time(mumps);
+
   SolverSummary summary;
   TrackedObjective tracked(f, options);
   if (!prepare_run(name(), tracked, x, options, summary)) return summary;

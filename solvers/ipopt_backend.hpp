@@ -9,6 +9,10 @@
 // gradient and function tests (SolverOptions' definitions) run in intermediate_callback, with
 // the user callback. A non-finite value is reported to Ipopt as an evaluation error, which
 // makes its line search cut the step back.
+//
+// Costs: Ipopt 3.11 with MUMPS spends about 2 ms of CPU per iteration on its own bookkeeping
+// (mostly MUMPS), whatever n, so it only pays off when evaluations are expensive. Solves are
+// serialised process-wide, because MUMPS' sequential build is not thread-safe.
 #pragma once
 
 #include <string>

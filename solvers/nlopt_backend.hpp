@@ -3,11 +3,13 @@
 //
 // NLopt has no per-iteration hook, so an "iteration" here is an evaluation that lowers the
 // best cost so far (each accepted iterate is one; so may be an improving trial point). The
-// callback, max_iterations and the gradient test run there (time_limit after every
-// evaluation), and stop NLopt through nlopt_force_stop. The function test is NLopt's own ftol (relative and absolute both set
-// to function_tolerance, i.e. |df| <= tol * max(1, |f|) between NLopt's iterations), because
-// improving probes (e.g. TNEWTON's finite-difference steps) would trip our `past` test early.
-// NLopt's maxeval is set to max_iterations * (max_line_search + 1) as a backstop.
+// callback, max_iterations and the gradient test run there, time_limit after every
+// evaluation, and they stop NLopt through nlopt_force_stop. The function test is NLopt's own
+// ftol (relative and absolute both set to function_tolerance, i.e. |df| <= tol * max(1, |f|)
+// between NLopt's iterations), because improving probes (e.g. TNEWTON's finite-difference
+// steps) would trip our `past` test early. maxeval = max_iterations * (max_line_search + 1)
+// is a backstop.
+//
 // Result codes: SUCCESS/FTOL/XTOL -> converged, MAXEVAL -> max_iterations, MAXTIME ->
 // time_limit, ROUNDOFF_LIMITED -> line_search_failed, and FAILURE -> line_search_failed for
 // LBFGS/TNEWTON (Luksan's codes return it when no descent step is left), failed for MMA.
