@@ -1,0 +1,141 @@
+// Every built-in penalty: its state gradient against central differences (each field of the
+// state, R as a free 3x3 matrix), and zero value and gradient where its constraint holds.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/builtins.hpp"
+#include "core/scenarios.hpp"
+#include "penalties/penalty.hpp"
+#include "support/finite_difference.hpp"
+
+namespace omnitraj {
+namespace {
+
+struct Fixture {
+  Fixture() {
+    register_builtins();
+    vehicle = paper_vehicle();
+    ConvexPolytope box_p = *make_polytope(box(Vec3(-1, -1, 0), Vec3(1, 1, 2)).A,
+                                          box(Vec3(-1, -1, 0), Vec3(1, 1, 2)).b).polytope;
+    given = {box_p};
+    shrunk = {*shrink(box_p, 0.03).polytope};
+  }
+  std::unique_ptr<Penalty> make(const std::string& type, nlohmann::json params) {
+    params["type"] = type;
+    const PenaltyContext ctx{vehicle, 9.81, given, shrunk, 0.03};
+    return penalties().create(type, Params(params, "test", "penalties[0]"), ctx);
+  }
+  Vehicle vehicle;
+  std::vector<ConvexPolytope> given, shrunk;
+};
+
+SampleState random_state(std::mt19937& rng, double scale) {
+  std::normal_distribution<double> n(0.0, scale);
+  SampleState s;
+  s.p = Vec3(n(rng), n(rng), 1.0 + n(rng));
+  s.v = Vec3(n(rng), n(rng), n(rng));
+  s.a = Vec3(n(rng), n(rng), n(rng)) * 5.0;
+  s.j = Vec3(n(rng), n(rng), n(rng));
+  s.q = Vec4(n(rng), n(rng), n(rng), n(rng)).normalized();
+  s.R = Eigen::Quaterniond(s.q[0], s.q[1], s.q[2], s.q[3]).toRotationMatrix();
+  s.omega = Vec3(n(rng), n(rng), n(rng));
+  s.omega_dot = Vec3(n(rng), n(rng), n(rng));
+  return s;
+}
+
+// Every scalar of the state a term may read, by index, for perturbation.
+double& field(SampleState& s, int k) {
+  if (k < 3) return s.p[k];
+  if (k < 6) return s.v[k - 3];
+  if (k < 9) return s.a[k - 6];
+  if (k < 12) return s.j[k - 9];
+  if (k < 21) return s.R(( k - 12) / 3, (k - 12) % 3);
+  if (k < 24) return s.omega[k - 21];
+  return s.omega_dot[k - 24];
+}
+double gradient_field(const StateGradient& g, int k) {
+  if (k < 3) return g.p[k];
+  if (k < 6) return g.v[k - 3];
+  if (k < 9) return g.a[k - 6];
+  if (k < 12) return g.j[k - 9];
+  if (k < 21) return g.R((k - 12) / 3, (k - 12) % 3);
+  if (k < 24) return g.omega[k - 21];
+  return g.omega_dot[k - 24];
+}
+
+class PenaltyGradient : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PenaltyGradient, MatchesCentralDifferences) {
+  Fixture fx;
+  auto term = fx.make(GetParam(), nlohmann::json::object());
+  std::mt19937 rng(3);
+  int active = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    SampleState s = random_state(rng, 0.9);
+    StateGradient g;
+    g.setZero();
+    const double scale = 0.7;
+    const double f = term->evaluate(s, scale, g);
+    if (f > 0.0) ++active;
+    for (int k = 0; k < 27; ++k) {
+      auto along = [&](double u) {
+        SampleState t = s;
+        field(t, k) = u;
+        StateGradient unused;
+        unused.setZero();
+        return scale * term->evaluate(t, scale, unused);
+      };
+      const double fd = testing::five_point(along, field(s, k), 1e-4);
+      EXPECT_LT(testing::relative_error(gradient_field(g, k), fd), 1e-6)
+          << GetParam() << " trial " << trial << " field " << k;
+    }
+  }
+  EXPECT_GT(active, 5) << "the test states should often violate the limit";
+}
+
+TEST_P(PenaltyGradient, ZeroWhereSatisfied) {
+  Fixture fx;
+  auto term = fx.make(GetParam(), nlohmann::json::object());
+  SampleState s;
+  s.p = Vec3(0, 0, 1);
+  s.v = Vec3(0.1, 0.2, 0.0);
+  s.a = Vec3(1, 0, 0);
+  s.j = Vec3(0, 0, 0);
+  s.q = Vec4(1, 0, 0, 0);
+  s.R = Mat3::Identity();
+  s.omega = Vec3(0.1, 0, 0.2);
+  s.omega_dot = Vec3::Zero();
+  StateGradient g;
+  g.setZero();
+  EXPECT_EQ(term->evaluate(s, 1.0, g), 0.0);
+  EXPECT_EQ(g.p.norm() + g.v.norm() + g.a.norm() + g.R.norm() + g.omega.norm(), 0.0);
+  EXPECT_LE(term->violation(s), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltIns, PenaltyGradient,
+                         ::testing::Values("velocity", "acceleration", "angular_velocity",
+                                           "corridor"));
+
+TEST(Penalties, ViolationIsInPhysicalUnits) {
+  Fixture fx;
+  SampleState s = random_state(*std::make_unique<std::mt19937>(1), 0.0);
+  s.v = Vec3(1.0, 0, 0);
+  EXPECT_NEAR(fx.make("velocity", {{"max", 0.8}})->violation(s), 0.2, 1e-12);
+  s.omega = Vec3(0, 0, -1.5);
+  EXPECT_NEAR(fx.make("angular_velocity", {{"max", 1.0}})->violation(s), 0.5, 1e-12);
+  // Body at x = 0.7 with identity attitude: its +x face is at 1.2, 0.2 m beyond the box.
+  s.p = Vec3(0.7, 0, 1);
+  s.R.setIdentity();
+  EXPECT_NEAR(fx.make("corridor", nlohmann::json::object())->violation(s), 0.2, 1e-12);
+}
+
+TEST(Penalties, UnknownParameterIsAnInputError) {
+  Fixture fx;
+  EXPECT_THROW(fx.make("velocity", {{"maxx", 1.0}}), InputError);
+  EXPECT_THROW(fx.make("velocity", {{"max", -1.0}}), InputError);
+  EXPECT_THROW(fx.make("corridor", {{"margin", 0.1}}), InputError);
+}
+
+}  // namespace
+}  // namespace omnitraj
