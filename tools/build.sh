@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Configures and builds omnitraj in build/ (Release, -O3): build/bin/omnitraj and tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian packages omnitraj builds with, when any is missing. Needs root (or sudo).
+set -euo pipefail
+packages=(build-essential cmake pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
+          libcli11-dev libgtest-dev libbenchmark-dev libnlopt-cxx-dev coinor-libipopt-dev
+          libceres-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+if [ "$(id -u)" -eq 0 ]; then
+  as_root=()
+elif command -v sudo >/dev/null 2>&1; then
+  as_root=(sudo)
+else
+  echo "install-deps: need root to run: apt-get install -y ${missing[*]}" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+"${as_root[@]}" apt-get update -qq
+"${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
