@@ -1,16 +1,13 @@
 #include "io/problem_writer.hpp"
 
 #include "io/json_file.hpp"
+#include "io/json_vector.hpp"
 #include "io/problem_reader.hpp"
 
 namespace omnitraj {
 namespace {
 
-nlohmann::json vec(const Eigen::Ref<const VecX>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
+nlohmann::json vec(const Eigen::Ref<const VecX>& v) { return json_array(v); }
 
 nlohmann::json boundary(const BoundaryState& b) {
   return {{"position", vec(b.position)},         {"attitude", vec(b.attitude)},

@@ -4,15 +4,12 @@
 #include <cmath>
 
 #include "io/json_file.hpp"
+#include "io/json_vector.hpp"
 
 namespace omnitraj {
 namespace {
 
-nlohmann::json vec(const Eigen::Ref<const VecX>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
+nlohmann::json vec(const Eigen::Ref<const VecX>& v) { return json_array(v); }
 
 
 }  // namespace
