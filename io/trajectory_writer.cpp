@@ -62,9 +62,14 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   nlohmann::json samples = nlohmann::json::array();
   const double T = traj.duration();
   const int n = std::max(1, static_cast<int>(std::ceil(T / sample_dt - 1e-9)));
+  // q and -q are the same attitude: keep the samples' sign continuous and starting in the
+  // start attitude's hemisphere, so files compare element by element with the problem.
+  Vec4 previous = model.spec.start.attitude;
   for (int k = 0; k <= n; ++k) {
     const double t = k == n ? T : k * sample_dt;
-    const FlatState f = traj.state(t);
+    FlatState f = traj.state(t);
+    if (f.attitude.dot(previous) < 0.0) f.attitude = -f.attitude;
+    previous = f.attitude;
     samples.push_back({{"t", t},
                        {"position", vec(f.position)},
                        {"attitude", vec(f.attitude)},

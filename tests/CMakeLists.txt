@@ -26,3 +26,10 @@ omnitraj_test(objective_test LIBS omnitraj)
 omnitraj_test(scenario_test LIBS omnitraj)
 omnitraj_test(cli_test LIBS omnitraj)
 omnitraj_test(solver_conformance_test LIBS omnitraj_solvers)
+
+# These run the real program.
+foreach(t scenario_test cli_test)
+  if(TARGET ${t})
+    add_dependencies(${t} omnitraj_cli)
+  endif()
+endforeach()
