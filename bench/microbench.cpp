@@ -1,0 +1,5 @@
+// The entry point of omnitraj-microbench; the benchmarks register themselves from
+// objective_bench.cpp and minco_bench.cpp. See bench/README.md.
+#include <benchmark/benchmark.h>
+
+BENCHMARK_MAIN();
