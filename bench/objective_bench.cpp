@@ -102,8 +102,9 @@ ObjectiveCase make_case(const std::string& map, int pieces) {
     m.attitude->forward(sigma, Vec3::Zero(), Vec3::Zero(), a);
     Vec3 turn;
     for (int k = 0; k < 3; ++k) turn[k] = turn_noise(rng);
-    const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(turn.norm(),
-        turn.normalized())) * Eigen::Quaterniond(a.q[0], a.q[1], a.q[2], a.q[3]);
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(Eigen::AngleAxisd(turn.norm(), turn.normalized())) *
+        Eigen::Quaterniond(a.q[0], a.q[1], a.q[2], a.q[3]);
     c.x.segment<3>(L.sigma_offset + 3 * j) =
         m.attitude->from_quaternion(Vec4(q.w(), q.x(), q.y(), q.z()), sigma);
   }
@@ -115,7 +116,8 @@ ObjectiveCase make_case(const std::string& map, int pieces) {
   return c;
 }
 
-// Building a 1000-piece planner takes a while; benchmark calls a case several times.
+// Google Benchmark calls a case's function several times (to pick the iteration count, and
+// once per repetition): build each planner and point once.
 ObjectiveCase& cached_case(const std::string& map, int pieces) {
   static std::map<std::pair<std::string, int>, ObjectiveCase> cache;
   auto key = std::make_pair(map, pieces);
