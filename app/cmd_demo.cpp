@@ -52,4 +52,6 @@ Run add_demo_command(CLI::App& app) {
   };
 }
 
+OMNITRAJ_COMMAND(5, add_demo_command);
+
 }  // namespace omnitraj::cli

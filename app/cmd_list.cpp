@@ -47,4 +47,6 @@ Run add_list_command(CLI::App& app) {
   };
 }
 
+OMNITRAJ_COMMAND(90, add_list_command);
+
 }  // namespace omnitraj::cli

@@ -73,4 +73,6 @@ Run add_plan_command(CLI::App& app) {
   };
 }
 
+OMNITRAJ_COMMAND(10, add_plan_command);
+
 }  // namespace omnitraj::cli

@@ -2,11 +2,19 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <algorithm>
 #include <map>
 
 #include "app/commands.hpp"
 #include "core/builtins.hpp"
 #include "core/error.hpp"
+
+namespace omnitraj::cli {
+std::vector<std::pair<int, AddCommand>>& command_table() {
+  static std::vector<std::pair<int, AddCommand>> table;
+  return table;
+}
+}  // namespace omnitraj::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"omnitraj: collision-free 6-DoF trajectory generation for omnidirectional "
@@ -14,10 +22,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "omnitraj 0.1.0");
   std::map<CLI::App*, omnitraj::cli::Run> runs;
-  auto add = [&](omnitraj::cli::Run run) { runs[app.get_subcommands({}).back()] = run; };
-  add(omnitraj::cli::add_plan_command(app));
-  add(omnitraj::cli::add_list_command(app));
-  add(omnitraj::cli::add_demo_command(app));
+  auto table = omnitraj::cli::command_table();
+  std::stable_sort(table.begin(), table.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& entry : table) {
+    omnitraj::cli::Run run = entry.second(app);
+    runs[app.get_subcommands({}).back()] = std::move(run);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

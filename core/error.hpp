@@ -22,9 +22,10 @@ class InputError : public std::runtime_error {
  private:
   static std::string compose(const std::string& file, const std::string& field,
                              const std::string& problem) {
-    std::string s = file.empty() ? std::string("<input>") : file;
-    if (!field.empty()) s += ": " + field;
-    return s + ": " + problem;
+    // A command-line option has no file: the message starts with the option's name.
+    std::string s = file;
+    if (!field.empty()) s += (s.empty() ? "" : ": ") + field;
+    return (s.empty() ? "" : s + ": ") + problem;
   }
   std::string file_, field_, problem_;
 };
