@@ -42,6 +42,12 @@ add_subdirectory(penalties)
 add_subdirectory(solvers)
 add_subdirectory(io)
 add_subdirectory(app)
+# Optional parts, each built when its folder exists.
+foreach(part frontend plugins fuzz)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
 
 if(OMNITRAJ_BUILD_TESTS)
   enable_testing()

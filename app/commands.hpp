@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -21,7 +22,29 @@ struct CommandRegistrar {
   CommandRegistrar(int position, AddCommand add) { command_table().emplace_back(position, add); }
 };
 
+// Subcommands of a command (e.g. "bench paper", "bench robustness"), added to the parent's
+// CLI11 app by the parent command itself (see add_subcommands_of).
+struct Subcommand {
+  std::string parent;
+  int position;
+  AddCommand add;
+};
+std::vector<Subcommand>& subcommand_table();
+
+struct SubcommandRegistrar {
+  SubcommandRegistrar(const char* parent, int position, AddCommand add) {
+    subcommand_table().push_back({parent, position, add});
+  }
+};
+
+// Adds every registered subcommand of `parent_name` to `parent`; returns (sub app, action)
+// pairs so the parent can run the one that was parsed.
+std::vector<std::pair<CLI::App*, Run>> add_subcommands_of(const std::string& parent_name,
+                                                          CLI::App& parent);
+
 }  // namespace omnitraj::cli
 
 #define OMNITRAJ_COMMAND(position, function) \
   static const ::omnitraj::cli::CommandRegistrar function##_registrar(position, function)
+#define OMNITRAJ_SUBCOMMAND(parent, position, function) \
+  static const ::omnitraj::cli::SubcommandRegistrar function##_registrar(parent, position, function)

@@ -14,6 +14,24 @@ std::vector<std::pair<int, AddCommand>>& command_table() {
   static std::vector<std::pair<int, AddCommand>> table;
   return table;
 }
+std::vector<Subcommand>& subcommand_table() {
+  static std::vector<Subcommand> table;
+  return table;
+}
+std::vector<std::pair<CLI::App*, Run>> add_subcommands_of(const std::string& parent_name,
+                                                          CLI::App& parent) {
+  std::vector<Subcommand> subs;
+  for (const auto& s : subcommand_table())
+    if (s.parent == parent_name) subs.push_back(s);
+  std::stable_sort(subs.begin(), subs.end(),
+                   [](const auto& a, const auto& b) { return a.position < b.position; });
+  std::vector<std::pair<CLI::App*, Run>> out;
+  for (const auto& s : subs) {
+    Run run = s.add(parent);
+    out.emplace_back(parent.get_subcommands({}).back(), std::move(run));
+  }
+  return out;
+}
 }  // namespace omnitraj::cli
 
 int main(int argc, char** argv) {

@@ -25,10 +25,17 @@ omnitraj_test(penalties_test LIBS omnitraj)
 omnitraj_test(objective_test LIBS omnitraj)
 omnitraj_test(scenario_test LIBS omnitraj)
 omnitraj_test(cli_test LIBS omnitraj)
+# Later parts (built once their files exist).
+foreach(t map_test path_search_test corridor_generation_test pipeline_test
+          bench_command_test constrained_test plugin_test check_test omav_limits_test
+          simulate_test determinism_test failure_handling_test)
+  omnitraj_test(${t} LIBS omnitraj)
+endforeach()
 omnitraj_test(solver_conformance_test LIBS omnitraj_solvers)
 
 # These run the real program.
-foreach(t scenario_test cli_test)
+foreach(t scenario_test cli_test pipeline_test bench_command_test plugin_test check_test
+          simulate_test determinism_test failure_handling_test)
   if(TARGET ${t})
     add_dependencies(${t} omnitraj_cli)
   endif()
