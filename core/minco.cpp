@@ -17,8 +17,11 @@ double falling(int n, int k) {
 }  // namespace
 
 void Minco::configure(int order, int pieces, int columns) {
-  if (order < 2 || pieces < 1 || columns < 1)
-    throw std::invalid_argument("Minco: order >= 2, pieces >= 1 and columns >= 1 required");
+  if (order < 2 || order > 8 || pieces < 1 || columns < 1 || columns > 16)
+    throw std::invalid_argument(
+        "Minco: 2 <= order <= 8, pieces >= 1 and 1 <= columns <= 16 required");
+  for (int k = 0; k <= kMaxTerms; ++k)
+    for (int n = 0; n < kMaxTerms; ++n) falling_[k][n] = n >= k ? falling(n, k) : 0.0;
   s_ = order;
   M_ = pieces;
   cols_ = columns;
@@ -55,7 +58,7 @@ void Minco::fill_matrix() {
     for (int k = 1; k < two_s; ++k) pw[k] = pw[k - 1] * T_[i];
     // Row of the d-th derivative of piece i at its end.
     auto end_derivative_row = [&](int r, int d) {
-      for (int n = d; n < two_s; ++n) put(r, base + n, falling(n, d) * pw[n - d]);
+      for (int n = d; n < two_s; ++n) put(r, base + n, falling_[d][n] * pw[n - d]);
     };
     if (i + 1 < M_) {
       for (int d = s; d <= two_s - 2; ++d) {
@@ -76,52 +79,74 @@ void Minco::fill_matrix() {
 }
 
 void Minco::factorise() {
+  const int w = 2 * band_ + 1;
+  double* B = lu_.data();
   for (int k = 0; k < n_; ++k) {
-    const double pivot = lu_(k, band_);
+    const double* rk = B + static_cast<size_t>(k) * w + band_ - k;  // rk[j] = A(k, j)
+    const double inv_pivot = 1.0 / rk[k];
     const int last = std::min(n_ - 1, k + band_);
     for (int i = k + 1; i <= last; ++i) {
-      double& lik = lu_(i, k - i + band_);
-      if (lik == 0.0) continue;
-      lik /= pivot;
-      const double l = lik;
-      for (int j = k + 1; j <= last; ++j) lu_(i, j - i + band_) -= l * lu_(k, j - k + band_);
+      double* ri = B + static_cast<size_t>(i) * w + band_ - i;  // ri[j] = A(i, j)
+      if (ri[k] == 0.0) continue;  // most of the band below the diagonal is structurally zero
+      const double l = ri[k] * inv_pivot;
+      ri[k] = l;
+      for (int j = k + 1; j <= last; ++j) ri[j] -= l * rk[j];
     }
   }
 }
 
+// The solves run over contiguous rows of the row-major right-hand side (one row = all columns),
+// so the inner loops are short and vectorise.
 void Minco::solve_in_place(RowMat& x) const {
+  const int m = cols_, w = 2 * band_ + 1;
+  double* X = x.data();
+  const double* B = lu_.data();
   for (int i = 0; i < n_; ++i) {
-    const int first = std::max(0, i - band_);
-    for (int j = first; j < i; ++j) {
-      const double l = lu_(i, j - i + band_);
-      if (l != 0.0) x.row(i) -= l * x.row(j);
+    double* xi = X + static_cast<size_t>(i) * m;
+    const double* li = B + static_cast<size_t>(i) * w + band_ - i;  // li[j] = L(i, j)
+    for (int j = std::max(0, i - band_); j < i; ++j) {
+      const double l = li[j];
+      const double* xj = X + static_cast<size_t>(j) * m;
+      for (int c = 0; c < m; ++c) xi[c] -= l * xj[c];
     }
   }
   for (int i = n_ - 1; i >= 0; --i) {
+    double* xi = X + static_cast<size_t>(i) * m;
+    const double* ui = B + static_cast<size_t>(i) * w + band_ - i;  // ui[j] = U(i, j)
     const int last = std::min(n_ - 1, i + band_);
     for (int j = i + 1; j <= last; ++j) {
-      const double u = lu_(i, j - i + band_);
-      if (u != 0.0) x.row(i) -= u * x.row(j);
+      const double u = ui[j];
+      const double* xj = X + static_cast<size_t>(j) * m;
+      for (int c = 0; c < m; ++c) xi[c] -= u * xj[c];
     }
-    x.row(i) /= lu_(i, band_);
+    const double inv = 1.0 / ui[i];
+    for (int c = 0; c < m; ++c) xi[c] *= inv;
   }
 }
 
 void Minco::solve_transposed_in_place(RowMat& x) const {
   // A^T = U^T L^T: forward with U^T (lower), then backward with L^T (unit upper).
+  const int m = cols_, w = 2 * band_ + 1;
+  double* X = x.data();
+  const double* B = lu_.data();
+  auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band_]; };
   for (int i = 0; i < n_; ++i) {
-    const int first = std::max(0, i - band_);
-    for (int j = first; j < i; ++j) {
-      const double u = lu_(j, i - j + band_);
-      if (u != 0.0) x.row(i) -= u * x.row(j);
+    double* xi = X + static_cast<size_t>(i) * m;
+    for (int j = std::max(0, i - band_); j < i; ++j) {
+      const double u = at(j, i);
+      const double* xj = X + static_cast<size_t>(j) * m;
+      for (int c = 0; c < m; ++c) xi[c] -= u * xj[c];
     }
-    x.row(i) /= lu_(i, band_);
+    const double inv = 1.0 / at(i, i);
+    for (int c = 0; c < m; ++c) xi[c] *= inv;
   }
   for (int i = n_ - 1; i >= 0; --i) {
+    double* xi = X + static_cast<size_t>(i) * m;
     const int last = std::min(n_ - 1, i + band_);
     for (int j = i + 1; j <= last; ++j) {
-      const double l = lu_(j, i - j + band_);
-      if (l != 0.0) x.row(i) -= l * x.row(j);
+      const double l = at(j, i);
+      const double* xj = X + static_cast<size_t>(j) * m;
+      for (int c = 0; c < m; ++c) xi[c] -= l * xj[c];
     }
   }
 }
@@ -139,16 +164,22 @@ void Minco::generate(const RowMat& points, const VecX& durations) {
   solve_in_place(c_);
 }
 
+// int_0^T beta_a^(s) beta_b^(s) dt = f_a f_b T^e / e with f = falling(., s), e = a + b - 2s + 1.
 double Minco::energy() const {
   const int s = s_, two_s = 2 * s_;
   double J = 0.0;
   for (int i = 0; i < M_; ++i) {
-    const auto ci = c_.middleRows(two_s * i, two_s);
+    double pw[2 * kMaxTerms];
+    pw[0] = 1.0;
+    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
+    const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
     for (int a = s; a < two_s; ++a)
       for (int b = s; b < two_s; ++b) {
         const int e = a + b - two_s + 1;
-        const double q = falling(a, s) * falling(b, s) * std::pow(T_[i], e) / e;
-        J += q * ci.row(a).dot(ci.row(b));
+        const double q = falling_[s][a] * falling_[s][b] * pw[e] / e;
+        double dot = 0.0;
+        for (int k = 0; k < cols_; ++k) dot += ci[a * cols_ + k] * ci[b * cols_ + k];
+        J += q * dot;
       }
   }
   return J;
@@ -157,16 +188,26 @@ double Minco::energy() const {
 void Minco::add_energy_gradient(RowMat& gc, VecX& gT) const {
   const int s = s_, two_s = 2 * s_;
   for (int i = 0; i < M_; ++i) {
-    const auto ci = c_.middleRows(two_s * i, two_s);
-    const double T = T_[i];
+    double pw[2 * kMaxTerms];
+    pw[0] = 1.0;
+    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
+    const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
+    double* gi = gc.data() + static_cast<size_t>(two_s * i) * cols_;
     for (int a = s; a < two_s; ++a)
       for (int b = s; b < two_s; ++b) {
         const int e = a + b - two_s + 1;
-        const double q = falling(a, s) * falling(b, s) * std::pow(T, e) / e;
-        gc.row(two_s * i + a) += 2.0 * q * ci.row(b);
+        const double q2 = 2.0 * falling_[s][a] * falling_[s][b] * pw[e] / e;
+        for (int k = 0; k < cols_; ++k) gi[a * cols_ + k] += q2 * ci[b * cols_ + k];
       }
     // d/dT of int_0^T |z^(s)|^2 = |z^(s)(T)|^2.
-    gT[i] += evaluate(i, T, s).squaredNorm();
+    double z[16] = {0.0};
+    for (int n = s; n < two_s; ++n) {
+      const double f = falling_[s][n] * pw[n - s];
+      for (int k = 0; k < cols_; ++k) z[k] += f * ci[n * cols_ + k];
+    }
+    double sq = 0.0;
+    for (int k = 0; k < cols_; ++k) sq += z[k] * z[k];
+    gT[i] += sq;
   }
 }
 
@@ -178,15 +219,35 @@ void Minco::propagate(const RowMat& gc, VecX& gT, RowMat& gq) {
   for (int i = 0; i + 1 < M_; ++i) gq.row(i) = adj_.row(two_s * i + two_s - 1);
   // dL/dT_i -= adj_r . (dA_r/dT_i c) for every row r that involves piece i's end; the T-
   // derivative of "derivative d of piece i at T_i" is derivative d + 1 there.
+  double der[kMaxTerms + 1][16];
   for (int i = 0; i < M_; ++i) {
     const int base = two_s * i;
+    const double T = T_[i];
+    double pw[kMaxTerms];
+    pw[0] = 1.0;
+    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T;
+    // All end derivatives 1..2s-1 of piece i in one pass.
+    const double* ci = c_.data() + static_cast<size_t>(base) * cols_;
+    for (int d = 1; d < two_s; ++d) {
+      for (int k = 0; k < cols_; ++k) der[d][k] = 0.0;
+      for (int n = d; n < two_s; ++n) {
+        const double f = falling_[d][n] * pw[n - d];
+        for (int k = 0; k < cols_; ++k) der[d][k] += f * ci[n * cols_ + k];
+      }
+    }
+    auto adj_dot = [&](int row, int d) {
+      const double* a2 = adj_.data() + static_cast<size_t>(row) * cols_;
+      double acc = 0.0;
+      for (int k = 0; k < cols_; ++k) acc += a2[k] * der[d][k];
+      return acc;
+    };
     double acc = 0.0;
     if (i + 1 < M_) {
-      for (int d = s; d <= two_s - 2; ++d) acc += adj_.row(base + d).dot(evaluate(i, T_[i], d + 1));
-      acc += adj_.row(base + two_s - 1).dot(evaluate(i, T_[i], 1));
-      for (int d = 0; d < s; ++d) acc += adj_.row(base + two_s + d).dot(evaluate(i, T_[i], d + 1));
+      for (int d = s; d <= two_s - 2; ++d) acc += adj_dot(base + d, d + 1);
+      acc += adj_dot(base + two_s - 1, 1);
+      for (int d = 0; d < s; ++d) acc += adj_dot(base + two_s + d, d + 1);
     } else {
-      for (int d = 0; d < s; ++d) acc += adj_.row(base + s + d).dot(evaluate(i, T_[i], d + 1));
+      for (int d = 0; d < s; ++d) acc += adj_dot(base + s + d, d + 1);
     }
     gT[i] -= acc;
   }
@@ -197,7 +258,7 @@ Minco::Row Minco::evaluate(int piece, double t, int derivative) const {
   Row out = Row::Zero(cols_);
   double tp = 1.0;
   for (int n = derivative; n < two_s; ++n) {
-    out += falling(n, derivative) * tp * c_.row(two_s * piece + n);
+    out += falling_[derivative][n] * tp * c_.row(two_s * piece + n);
     tp *= t;
   }
   return out;

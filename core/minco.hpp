@@ -50,7 +50,9 @@ class Minco {
   void solve_in_place(RowMat& rhs) const;            // A x = rhs
   void solve_transposed_in_place(RowMat& rhs) const;  // A^T x = rhs
 
+  static constexpr int kMaxTerms = 16;  // 2s for s <= 8
   int s_ = 0, M_ = 0, cols_ = 0, n_ = 0, band_ = 0;
+  double falling_[kMaxTerms + 1][kMaxTerms] = {};  // falling_[k][n] = n! / (n - k)!
   RowMat head_, tail_, c_, adj_;
   VecX T_;
   // Banded storage: band_(r, c - r + band) for |c - r| <= band, LU in place (no pivoting;
