@@ -30,6 +30,28 @@ double CorridorPenalty::evaluate(const SampleState& s, double scale, StateGradie
   return f;
 }
 
+int CorridorPenalty::residual_count(int polytope) const {
+  return shrunk_[polytope].size() * static_cast<int>(shape_.size());
+}
+
+void CorridorPenalty::residuals(const SampleState& s, double* r, StateGradient* rows) const {
+  const ConvexPolytope& P = shrunk_[s.polytope];
+  int idx = 0;
+  for (int k = 0; k < P.size(); ++k) {
+    const Vec3 n = P.normals.row(k).transpose();
+    const double base = n.dot(s.p) - P.offsets[k];
+    const Vec3 m = s.R.transpose() * n;
+    for (const Vec3& v : shape_) {
+      r[idx] = base + m.dot(v);
+      if (rows) {
+        rows[idx].p += n;
+        rows[idx].R.noalias() += n * v.transpose();
+      }
+      ++idx;
+    }
+  }
+}
+
 double CorridorPenalty::violation(const SampleState& s) const {
   const ConvexPolytope& P = given_[s.polytope];
   double worst = -std::numeric_limits<double>::infinity();

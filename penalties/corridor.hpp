@@ -17,6 +17,10 @@ class CorridorPenalty final : public Penalty {
   // Metres by which the worst vertex is outside the piece's polytope AS GIVEN (not shrunk).
   double violation(const SampleState& s) const override;
   std::string unit() const override { return "m"; }
+  // One residual per (plane k of the shrunk polytope, vertex l), plane-major:
+  // r = n_k . (p + R v_l) - d_k, in metres.
+  int residual_count(int polytope) const override;
+  void residuals(const SampleState& s, double* r, StateGradient* rows) const override;
 
  private:
   std::vector<Vec3> shape_;

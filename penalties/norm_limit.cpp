@@ -43,6 +43,12 @@ double NormLimit::evaluate(const SampleState& s, double scale, StateGradient& gr
   return g * g * g;
 }
 
+void NormLimit::residuals(const SampleState& s, double* r, StateGradient* rows) const {
+  const Vec3& x = pick(s);
+  r[0] = (x.squaredNorm() - max_sq_) / (2.0 * max_);
+  if (rows) pick(rows[0]) += x / max_;
+}
+
 double NormLimit::violation(const SampleState& s) const { return pick(s).norm() - max_; }
 
 std::string NormLimit::unit() const {

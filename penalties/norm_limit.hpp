@@ -17,6 +17,10 @@ class NormLimit final : public Penalty {
   double violation(const SampleState& s) const override;
   std::string unit() const override;
   double limit() const override { return max_; }
+  // One residual per sample, r = (|x|^2 - max^2) / (2 max): smooth even at x = 0 (unlike
+  // |x| - max) and equal to |x| - max to first order at the limit, so it is in the limit's unit.
+  int residual_count(int) const override { return 1; }
+  void residuals(const SampleState& s, double* r, StateGradient* rows) const override;
 
  private:
   const Vec3& pick(const SampleState& s) const;

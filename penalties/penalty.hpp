@@ -73,6 +73,25 @@ class Penalty {
   // The limit a violation is compared with when judging "within tolerance" as a fraction
   // (for norm limits), or 0 when violations are absolute (corridor, metres).
   virtual double limit() const { return 0.0; }
+
+  // --- The hard-constrained form (optional) ---------------------------------------------
+  // For solvers that take inequality constraints instead of penalties
+  // (core/constraint_problem.hpp), a term may state itself as residuals r_k(state) <= 0 at
+  // every sample. A term that keeps the default (no residuals) is simply ABSENT from the
+  // constrained form: its penalty is not added either, so say so in its docs.
+  //
+  // How many residuals one sample has. It may depend on the polytope of the sample's piece
+  // (the corridor has one per vertex-plane pair) but never on the state's values: the
+  // constraint structure stays fixed during a solve.
+  virtual int residual_count(int /*polytope*/) const { return 0; }
+
+  // Writes the residual_count(s.polytope) residuals at s into r: <= 0 where the constraint
+  // holds, smooth (C1) in the state, and best in physical units near the boundary (the
+  // solver's feasibility tolerance applies to them). When rows is not null, rows[k] receives
+  // dr_k/dstate for the fields the term reads (the caller zeroes every row first). Runs in
+  // the hot loop: must not allocate.
+  virtual void residuals(const SampleState& /*s*/, double* /*r*/,
+                         StateGradient* /*rows*/) const {}
 };
 
 using PenaltyFactory = Registry<Penalty, const Params&, const PenaltyContext&>;
