@@ -29,6 +29,7 @@ void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& m
     out << fmt::format("    {:<18} {:>+10.4f} {:<7} at t = {:6.2f} s  (allowed {:.4g})  {}\n",
                        t.type, t.max_violation, t.unit, t.at_time, t.allowed, verdict);
   }
+  for (const std::string& w : model.warnings) out << "  warning: " << w << "\n";
   if (!r.check.warning.empty()) out << "  warning: " << r.check.warning << "\n";
   if (r.usable())
     out << "  verified: every enabled term is within its tolerance on the dense samples\n";

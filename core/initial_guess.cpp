@@ -144,6 +144,13 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
     const Vec4 guess = slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
     const Vec4 q = fitting_attitude(*joint_region[j], m.spec.vehicle.shape, joints[j], guess,
                                     q_at.back());
+    const double out = protrusion(*joint_region[j], m.spec.vehicle.shape, joints[j], q);
+    if (out > 0.0 && joint_region[j] != &C.shrunk[L.piece_polytope[j]])
+      m.warnings.push_back(fmt::format(
+          "the overlap of corridor[{}] and corridor[{}] may be too small for the body: at its "
+          "centre no tried attitude fits (best: {:.3f} m out). At a joint the body must be "
+          "inside both polytopes; enlarge the overlap",
+          L.piece_polytope[j], L.piece_polytope[j] + 1, out));
     q_at.push_back(q);
     previous = m.attitude->from_quaternion(q, previous);
     x.segment<3>(L.sigma_offset + 3 * j) = previous;

@@ -44,6 +44,8 @@ struct ProblemModel {
   unsigned needs = 0;           // union of the enabled terms' StateNeeds
   DecisionLayout layout;
   Minco::RowMat head, tail;     // s x 6 boundary conditions in z = [p; sigma]
+  // Found while setting up (e.g. an overlap too small for the body): reported with the result.
+  std::vector<std::string> warnings;
 };
 
 }  // namespace omnitraj

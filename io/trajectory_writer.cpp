@@ -46,7 +46,10 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   }
   j["cost"] = cost;
   j["max_violation"] = viol;
-  if (!r.check.warning.empty()) j["warnings"] = nlohmann::json::array({r.check.warning});
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const std::string& w : model.warnings) warnings.push_back(w);
+  if (!r.check.warning.empty()) warnings.push_back(r.check.warning);
+  if (!warnings.empty()) j["warnings"] = warnings;
 
   const int s = traj.order();
   nlohmann::json pieces = nlohmann::json::array();
