@@ -1,0 +1,56 @@
+// The initial guess: pieces per polytope, joints inside their regions, a body that fits at
+// every joint where it can, and a warning where an overlap cannot hold the body.
+#include <gtest/gtest.h>
+
+#include "core/planner.hpp"
+#include "core/scenarios.hpp"
+
+namespace omnitraj {
+namespace {
+
+TEST(InitialGuess, PiecesFollowTheDocumentedRule) {
+  ProblemSpec spec = slot_problem();
+  spec.settings.piece_length = 1.0;
+  spec.settings.min_pieces_per_polytope = 2;
+  Planner planner(spec);
+  const auto& L = planner.model().layout;
+  std::vector<int> count(3, 0);
+  for (int p : L.piece_polytope) ++count[p];
+  // Segments: start (0,0,1.5) -> centre of overlap 0 -> centre of overlap 1 -> goal (9,0,1.5).
+  const auto& C = planner.model().corridor;
+  const Vec3 a = C.overlaps[0].centroid(), b = C.overlaps[1].centroid();
+  const double len[3] = {(a - spec.start.position).norm(), (b - a).norm(),
+                         (spec.goal.position - b).norm()};
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(count[k], std::max(2, static_cast<int>(std::ceil(len[k] - 1e-9)))) << k;
+  EXPECT_TRUE(planner.model().warnings.empty());
+}
+
+TEST(InitialGuess, BodyIsTurnedToFitTheSlotAtTheOverlapJoints) {
+  Planner planner(slot_problem());
+  TrajectoryObjective& f = planner.objective();
+  Minco::RowMat points;
+  VecX T;
+  f.decode(planner.initial_guess(), points, T);
+  const auto& m = planner.model();
+  AttitudeState a;
+  for (int j = 0; j + 1 < m.layout.pieces; ++j) {
+    if (m.layout.piece_polytope[j] != 0 || m.layout.piece_polytope[j + 1] != 1) continue;
+    // The joint between the free space and the slot: the body must fit in the slot there.
+    m.attitude->forward(points.row(j).tail<3>().transpose(), Vec3::Zero(), Vec3::Zero(), a);
+    const Vec3 p = points.row(j).head<3>().transpose();
+    for (const Vec3& v : m.spec.vehicle.shape)
+      EXPECT_LE(m.corridor.given[1].signed_distance(p + a.R * v), 1e-9);
+  }
+}
+
+TEST(InitialGuess, WarnsWhenAnOverlapCannotHoldTheBody) {
+  ProblemSpec spec = slot_problem();
+  spec.corridor[1].b[1] = -3.4;  // the slot now reaches only 0.6 m out of the wall
+  Planner planner(spec);
+  ASSERT_FALSE(planner.model().warnings.empty());
+  EXPECT_NE(planner.model().warnings[0].find("corridor[0] and corridor[1]"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace omnitraj
