@@ -25,11 +25,7 @@ find_package(CLI11 REQUIRED)
 # Every module is an OBJECT library so that tests link just the module they exercise
 # and the shared library libomnitraj is the union of all of them.
 function(omnitraj_module name)
-  set(sources ${ARGN})
-  if(NOT sources)  # a module still being written: keep the tree configurable
-    set(sources ${PROJECT_SOURCE_DIR}/cmake/empty_module.cpp)
-  endif()
-  add_library(${name} OBJECT ${sources})
+  add_library(${name} OBJECT ${ARGN})
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
   target_link_libraries(${name} PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
