@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/registry.hpp"
 #include "core/types.hpp"
@@ -20,6 +21,22 @@ class Objective {
   // Returns f(x) and writes grad f(x) into g (already sized). May return a non-finite value
   // for x where the function is undefined; solvers treat that as a failed trial point.
   virtual double evaluate(const VecX& x, VecX& g) = 0;
+};
+
+// min f(x) subject to m inequality constraints c_k(x) <= 0, for the solvers that take
+// constraints (Solver::takes_constraints). The Jacobian dc/dx has a sparsity pattern that is
+// fixed for a whole solve, in compressed-row form: row k's entries are at the columns
+// jacobian_columns()[jacobian_row_start()[k] .. jacobian_row_start()[k + 1]).
+class ConstrainedObjective : public Objective {
+ public:
+  virtual int constraint_count() const = 0;
+  virtual const std::vector<int>& jacobian_row_start() const = 0;  // m + 1 entries
+  virtual const std::vector<int>& jacobian_columns() const = 0;
+  // Writes c(x) into c (already sized m) and, when jacobian is not null, the Jacobian's
+  // entries in the pattern's order. False when c is undefined at x (a failed trial point).
+  virtual bool constraints(const VecX& x, VecX& c, double* jacobian) = 0;
+  // The largest max_k c_k(x) that counts as feasible, in the constraints' own units.
+  virtual double constraint_tolerance() const { return 1e-6; }
 };
 
 enum class SolverStatus {
@@ -86,6 +103,20 @@ class Solver {
   virtual std::string name() const = 0;
   // Minimises f from x (in/out). On return x holds the best iterate seen, whatever the status.
   virtual SolverSummary solve(Objective& f, VecX& x, const SolverOptions& options) = 0;
+
+  // Whether this solver wants the hard-constrained form of a problem: a caller that has one
+  // (core/constraint_problem.hpp) then calls solve_constrained instead of solve.
+  virtual bool takes_constraints() const { return false; }
+  // Minimises f subject to its constraints; x (in/out) holds the best iterate on return
+  // (feasible ones first). The default, for solvers that do not take constraints, returns
+  // status `failed` without touching x.
+  virtual SolverSummary solve_constrained(ConstrainedObjective& /*f*/, VecX& /*x*/,
+                                          const SolverOptions& /*options*/) {
+    SolverSummary summary;
+    summary.status = SolverStatus::failed;
+    summary.message = name() + ": does not take constraints";
+    return summary;
+  }
 };
 
 using SolverRegistry = Registry<Solver>;
