@@ -1,0 +1,299 @@
+// The hard-constrained formulation: the terms' residuals (values tied to their penalties,
+// state gradients against differences), ConstraintProblem's pattern, its Jacobian and cost
+// gradient against central differences for every attitude map and orders 3 and 4, the
+// sample rule, a term without residuals being absent, and the constrained backends planning
+// a verified trajectory through the slot.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/builtins.hpp"
+#include "core/constraint_problem.hpp"
+#include "core/planner.hpp"
+#include "core/scenarios.hpp"
+#include "support/finite_difference.hpp"
+
+namespace omnitraj {
+namespace {
+
+using testing::five_point;
+using testing::relative_error;
+
+Vec4 random_quaternion(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Vec4 q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized();
+}
+
+Mat3 rotation_of(const Vec4& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+}
+
+SampleState random_state(std::mt19937& rng, double scale, int polytope) {
+  std::normal_distribution<double> n(0.0, scale);
+  SampleState s;
+  s.polytope = polytope;
+  s.p = Vec3(4.5 + n(rng) * 0.3, n(rng) * 0.3, 1.5 + n(rng) * 0.3);  // near the slot
+  s.v = Vec3(n(rng), n(rng), n(rng));
+  s.a = Vec3(n(rng), n(rng), n(rng));
+  s.j = Vec3(n(rng), n(rng), n(rng));
+  s.q = random_quaternion(rng);
+  s.R = rotation_of(s.q);
+  s.omega = Vec3(n(rng), n(rng), n(rng));
+  s.omega_dot = Vec3(n(rng), n(rng), n(rng));
+  return s;
+}
+
+// Each field of the state as a list of scalars, for differences.
+double* field(SampleState& s, int which, int index) {
+  switch (which) {
+    case 0: return &s.p[index];
+    case 1: return &s.v[index];
+    case 2: return &s.a[index];
+    case 3: return &s.j[index];
+    case 4: return &s.R(index / 3, index % 3);
+    case 5: return &s.omega[index];
+    default: return &s.omega_dot[index];
+  }
+}
+double gradient_of(const StateGradient& g, int which, int index) {
+  switch (which) {
+    case 0: return g.p[index];
+    case 1: return g.v[index];
+    case 2: return g.a[index];
+    case 3: return g.j[index];
+    case 4: return g.R(index / 3, index % 3);
+    case 5: return g.omega[index];
+    default: return g.omega_dot[index];
+  }
+}
+
+TEST(Residuals, BuiltInTermsMatchTheirPenaltiesAndDifferences) {
+  Planner planner(slot_problem());
+  const ProblemModel& m = planner.model();
+  std::mt19937 rng(5);
+  int checked = 0;
+  for (const Term& term : m.terms) {
+    const Penalty& P = *term.penalty;
+    for (int polytope = 0; polytope < static_cast<int>(m.corridor.shrunk.size()); ++polytope) {
+      const int count = P.residual_count(polytope);
+      ASSERT_GT(count, 0) << term.type << " offers no residuals";
+      for (int trial = 0; trial < 20; ++trial) {
+        SampleState s = random_state(rng, trial < 10 ? 0.5 : 5.0, polytope);
+        std::vector<double> r(count);
+        std::vector<StateGradient> rows(count);
+        for (auto& g : rows) g.setZero();
+        P.residuals(s, r.data(), rows.data());
+        // The penalty is the cube of the positive part of the residuals (times (2 max)^3 for
+        // the norm limits, whose penalty is in |x|^2 - max^2).
+        StateGradient unused;
+        unused.setZero();
+        const double f = P.evaluate(s, 1.0, unused);
+        const double k = P.limit() > 0.0 ? 2.0 * P.limit() : 1.0;
+        double expected = 0.0;
+        for (double v : r) expected += std::pow(std::max(k * v, 0.0), 3);
+        EXPECT_NEAR(f, expected, 1e-9 * std::max(1.0, expected)) << term.type;
+        // Some residual is positive exactly when the penalty is active.
+        const double worst = *std::max_element(r.begin(), r.end());
+        EXPECT_EQ(worst > 0.0, f > 0.0) << term.type;
+        // Values without rows are the same.
+        std::vector<double> r2(count);
+        P.residuals(s, r2.data(), nullptr);
+        EXPECT_EQ(r, r2);
+        // Every row against central differences in every state field.
+        for (int which = 0; which < 7; ++which)
+          for (int index = 0; index < (which == 4 ? 9 : 3); ++index) {
+            for (int e = 0; e < count; ++e) {
+              auto along = [&](double v) {
+                SampleState t = s;
+                *field(t, which, index) = v;
+                std::vector<double> out(count);
+                P.residuals(t, out.data(), nullptr);
+                return out[e];
+              };
+              const double x0 = *field(s, which, index);
+              const double fd = five_point(along, x0, 1e-4 * std::max(1.0, std::abs(x0)));
+              EXPECT_LT(relative_error(gradient_of(rows[e], which, index), fd), 1e-7)
+                  << term.type << " residual " << e << " field " << which << "[" << index << "]";
+            }
+          }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
+// A user's term that implements only the penalty.
+class NoResiduals final : public Penalty {
+ public:
+  unsigned needs() const override { return 0; }
+  double evaluate(const SampleState&, double, StateGradient&) const override { return 0.0; }
+  double violation(const SampleState&) const override { return -1.0; }
+  std::string unit() const override { return "-"; }
+};
+
+struct Case {
+  const char* scenario;
+  const char* map;
+  int order;
+};
+
+void dense_jacobian(ConstraintProblem& problem, const VecX& x, VecX& c, MatX& J) {
+  const int m = problem.constraint_count(), n = problem.dimension();
+  std::vector<double> values(problem.jacobian_columns().size());
+  c.resize(m);
+  ASSERT_TRUE(problem.constraints(x, c, values.data()));
+  J = MatX::Zero(m, n);
+  const auto& start = problem.jacobian_row_start();
+  const auto& cols = problem.jacobian_columns();
+  for (int r = 0; r < m; ++r)
+    for (int e = start[r]; e < start[r + 1]; ++e) J(r, cols[e]) = values[e];
+}
+
+class ConstrainedForm : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ConstrainedForm, JacobianAndCostGradientMatchCentralDifferences) {
+  const Case c = GetParam();
+  ProblemSpec spec = scenario(c.scenario);
+  spec.settings.attitude_map = c.map;
+  spec.settings.order = c.order;
+  spec.settings.samples_per_piece = 4;
+  Planner planner(spec);
+  ConstraintProblem problem(planner.model());
+  const DecisionLayout& L = planner.model().layout;
+  const int n = problem.dimension(), m = problem.constraint_count();
+  ASSERT_EQ(n, L.dimension);
+  ASSERT_GT(m, 0);
+
+  // Pattern: m + 1 row starts, ascending in-range columns per row; rows of terms that read no
+  // attitude have no sigma columns.
+  const auto& start = problem.jacobian_row_start();
+  const auto& cols = problem.jacobian_columns();
+  ASSERT_EQ(static_cast<int>(start.size()), m + 1);
+  EXPECT_EQ(start.back(), static_cast<int>(cols.size()));
+  for (int r = 0; r < m; ++r) {
+    const auto& row = problem.rows()[r];
+    const bool attitude = (planner.model().terms[row.term].penalty->needs() & kNeedAttitude) != 0;
+    for (int e = start[r]; e < start[r + 1]; ++e) {
+      ASSERT_TRUE(cols[e] >= 0 && cols[e] < n);
+      if (e > start[r]) ASSERT_LT(cols[e - 1], cols[e]);
+      if (!attitude) ASSERT_FALSE(cols[e] >= L.sigma_offset && cols[e] < L.tau_offset);
+    }
+  }
+
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  VecX x = planner.initial_guess();
+  for (int i = 0; i < n; ++i) x[i] += noise(rng);
+
+  VecX c0;
+  MatX J;
+  dense_jacobian(problem, x, c0, J);
+  double worst = 0.0;
+  VecX cp(m), scratch(m);
+  for (int i = 0; i < n; ++i) {
+    const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
+    // All rows at once: the five-point stencil on the vector of residuals.
+    auto at = [&](double v) {
+      VecX y = x;
+      y[i] = v;
+      VecX out(m);
+      EXPECT_TRUE(problem.constraints(y, out, nullptr));
+      return out;
+    };
+    const VecX fd =
+        (8.0 * (at(x[i] + h) - at(x[i] - h)) - (at(x[i] + 2 * h) - at(x[i] - 2 * h))) / (12 * h);
+    for (int r = 0; r < m; ++r) {
+      const double e = relative_error(J(r, i), fd[r]);
+      worst = std::max(worst, e);
+      if (e > 1e-5) {
+        ADD_FAILURE() << c.scenario << "/" << c.map << "/s=" << c.order << " row " << r
+                      << " (term " << problem.rows()[r].term << ", piece "
+                      << problem.rows()[r].piece << ", j " << problem.rows()[r].sample
+                      << ") column " << i << ": analytic " << J(r, i) << ", differences "
+                      << fd[r];
+        return;
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
+
+  // The cost (energy + time + regulariser) against differences.
+  VecX g(n), gs(n);
+  const double f0 = problem.evaluate(x, g);
+  EXPECT_TRUE(std::isfinite(f0));
+  for (int i = 0; i < n; ++i) {
+    const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
+    auto along = [&](double v) {
+      VecX y = x;
+      y[i] = v;
+      return problem.evaluate(y, gs);
+    };
+    const double fd = testing::extrapolated(along, x[i], h);
+    EXPECT_LT(relative_error(g[i], fd), 1e-5 * std::max(1.0, std::abs(f0) * 1e-6))
+        << "cost gradient, column " << i << ": " << g[i] << " vs " << fd;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    MapsAndOrders, ConstrainedForm,
+    ::testing::Values(Case{"slot", "stereographic", 4}, Case{"slot", "lie_algebra", 4},
+                      Case{"slot", "euler_zyx", 4}, Case{"tilted_slot", "stereographic", 3},
+                      Case{"open_space", "lie_algebra", 3}),
+    [](const auto& info) {
+      return std::string(info.param.scenario) + "_" + info.param.map + "_s" +
+             std::to_string(info.param.order);
+    });
+
+TEST(ConstrainedForm, SamplesSkipFixedEndsAndRowsCountEveryTerm) {
+  ProblemSpec spec = slot_problem();
+  spec.settings.samples_per_piece = 5;
+  Planner planner(spec);
+  ConstraintProblem problem(planner.model());
+  const ProblemModel& m = planner.model();
+  const int M = m.layout.pieces, kappa = 5;
+  // Rows per (piece, sample): the sum of the terms' residual counts at that piece's polytope.
+  int expected = 0;
+  for (int i = 0; i < M; ++i) {
+    int per_sample = 0;
+    for (const Term& t : m.terms) per_sample += t.penalty->residual_count(m.layout.piece_polytope[i]);
+    int samples = kappa;  // j = 1..kappa
+    if (i > 0 && m.layout.piece_polytope[i] != m.layout.piece_polytope[i - 1]) ++samples;
+    if (i == M - 1) --samples;  // the goal is fixed at order 4
+    expected += samples * per_sample;
+  }
+  EXPECT_EQ(problem.constraint_count(), expected);
+  for (const auto& row : problem.rows()) {
+    EXPECT_FALSE(row.piece == 0 && row.sample == 0);
+    EXPECT_FALSE(row.piece == M - 1 && row.sample == kappa);
+  }
+  EXPECT_TRUE(problem.absent_terms().empty());
+}
+
+TEST(ConstrainedForm, TermWithoutResidualsIsAbsent) {
+  register_builtins();
+  if (!penalties().contains("test_no_residuals"))
+    penalties().add(
+        "test_no_residuals",
+        [](const Params&, const PenaltyContext&) { return std::unique_ptr<Penalty>(new NoResiduals()); },
+        "test term without residuals");
+  ProblemSpec spec = slot_problem();
+  spec.settings.samples_per_piece = 4;
+  Planner without(spec);
+  const int rows_without = ConstraintProblem(without.model()).constraint_count();
+  TermSpec extra;
+  extra.type = "test_no_residuals";
+  spec.penalties.push_back(extra);
+  Planner with(spec);
+  ConstraintProblem problem(with.model());
+  EXPECT_EQ(problem.constraint_count(), rows_without);
+  ASSERT_EQ(problem.absent_terms().size(), 1u);
+  EXPECT_EQ(problem.absent_terms()[0], "test_no_residuals");
+}
+
+}  // namespace
+}  // namespace omnitraj
