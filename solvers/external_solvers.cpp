@@ -2,7 +2,9 @@
 
 #include "solvers/ceres_backend.hpp"
 #include "solvers/ipopt_backend.hpp"
+#include "solvers/ipopt_constrained.hpp"
 #include "solvers/nlopt_backend.hpp"
+#include "solvers/nlopt_constrained.hpp"
 
 namespace omnitraj {
 
@@ -33,6 +35,14 @@ void register_external_solvers(SolverRegistry& registry) {
   registry.add(
       "ceres_lbfgs", [] { return std::unique_ptr<Solver>(new CeresLbfgsSolver()); },
       "Ceres GradientProblemSolver, L-BFGS with a Wolfe line search");
+  // On the hard-constrained form (core/constraint_problem.hpp).
+  registry.add(
+      "ipopt_constrained",
+      [] { return std::unique_ptr<Solver>(new IpoptConstrainedSolver()); },
+      "Ipopt with the sampled limits and corridor as inequality constraints (sparse Jacobian)");
+  registry.add(
+      "nlopt_slsqp_constrained", [] { return std::unique_ptr<Solver>(new NloptSlsqpSolver()); },
+      "NLopt's SLSQP with the sampled limits and corridor as inequality constraints");
 }
 
 }  // namespace omnitraj

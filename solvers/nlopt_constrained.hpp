@@ -1,0 +1,35 @@
+// NLopt's SLSQP (Kraft's sequential least-squares quadratic programming with a dense BFGS
+// Hessian, NLOPT_LD_SLSQP) on the hard-constrained form, with every c_k(x) <= 0 as one vector
+// constraint (nlopt_add_inequality_mconstraint). NLopt takes that Jacobian dense (m x n); the
+// sparse pattern is scattered into it.
+//
+// Why SLSQP and not MMA or CCSAQ, NLopt's other methods with inequality constraints: their
+// dual subproblem has one variable per constraint, and with the ~9000 constraints of the slot
+// problem at 16 samples per piece neither finished its first iteration in 10 s, while SLSQP
+// (whose subproblem is in the n variables) makes steady progress.
+//
+// As for the penalty-form NLopt backends, an "iteration" is an evaluation that gives a new
+// best point (here: feasibility first, then cost), where the callback, max_iterations and the
+// time limit are checked; the function test is NLopt's ftol (relative and absolute, both
+// function_tolerance). A point where the cost or a constraint is not finite is shown to NLopt
+// as a very high cost with a zero gradient and violated constraints.
+//
+// Handed a plain Objective it solves that without constraints (SLSQP is then a BFGS method).
+#pragma once
+
+#include <string>
+
+#include "solvers/solver.hpp"
+
+namespace omnitraj {
+
+class NloptSlsqpSolver final : public Solver {
+ public:
+  std::string name() const override { return "nlopt_slsqp_constrained"; }
+  bool takes_constraints() const override { return true; }
+  SolverSummary solve(Objective& f, VecX& x, const SolverOptions& options) override;
+  SolverSummary solve_constrained(ConstrainedObjective& f, VecX& x,
+                                  const SolverOptions& options) override;
+};
+
+}  // namespace omnitraj
