@@ -4,10 +4,13 @@
 #include <iostream>
 #include <algorithm>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
 #include "core/builtins.hpp"
 #include "core/error.hpp"
+#include "core/plugin_loader.hpp"
 
 namespace omnitraj::cli {
 std::vector<std::pair<int, AddCommand>>& command_table() {
@@ -39,6 +42,16 @@ int main(int argc, char** argv) {
                "multirotor aerial vehicles"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "omnitraj 0.1.0");
+  // --plugin is global and may follow any subcommand (`omnitraj plan p.json --plugin x.so`):
+  // fallthrough lets a subcommand hand options it does not know to this app. Subcommands
+  // inherit the setting when they are created, so it is set before the commands are added.
+  app.fallthrough();
+  std::vector<std::string> plugin_paths;
+  app.add_option("--plugin", plugin_paths,
+                 "shared library with more penalties, attitude maps or solvers, loaded before the "
+                 "command runs (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("PATH");
   std::map<CLI::App*, omnitraj::cli::Run> runs;
   auto table = omnitraj::cli::command_table();
   std::stable_sort(table.begin(), table.end(),
@@ -61,6 +74,7 @@ int main(int argc, char** argv) {
   }
   try {
     omnitraj::register_builtins();
+    for (const std::string& path : plugin_paths) omnitraj::load_plugin(path, "", "--plugin");
     for (auto& [sub, run] : runs)
       if (sub->parsed()) return run();
   } catch (const omnitraj::InputError& e) {

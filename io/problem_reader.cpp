@@ -13,6 +13,7 @@
 #include "attitude/attitude_map.hpp"
 #include "core/builtins.hpp"
 #include "core/error.hpp"
+#include "core/plugin_loader.hpp"
 #include "io/json_file.hpp"
 #include "penalties/penalty.hpp"
 #include "solvers/solver.hpp"
@@ -476,7 +477,14 @@ ProblemSpec parse_problem(const json& doc, const std::string& source_name,
 
 ProblemSpec read_problem_file(const std::string& path) {
   const json doc = read_json_file(path);
-  return parse_problem(doc, path, std::filesystem::path(path).parent_path().string());
+  ProblemSpec spec = parse_problem(doc, path, std::filesystem::path(path).parent_path().string());
+  // Reading a problem makes it usable: its plugins are loaded (an error names the file and
+  // "plugins[i]"), and only then can the names it uses be checked.
+  if (!spec.plugins.empty()) {
+    load_plugins(spec.plugins, path, "plugins");
+    check_registered_names(spec);
+  }
+  return spec;
 }
 
 }  // namespace omnitraj
