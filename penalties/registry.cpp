@@ -1,10 +1,130 @@
+#include <cmath>
+#include <cstdio>
 #include <memory>
+#include <string>
 
+#include "penalties/body_axis_limit.hpp"
+#include "penalties/body_wrench.hpp"
 #include "penalties/corridor.hpp"
+#include "penalties/force_cone.hpp"
 #include "penalties/norm_limit.hpp"
 #include "penalties/penalty.hpp"
+#include "penalties/tilt_limit.hpp"
 
 namespace omnitraj {
+namespace {
+
+std::string number_text(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// A number or [x, y, z] (a number is the same bound on every axis).
+Vec3 per_axis(const Params& p, const std::string& key) {
+  if (p.has(key) && p.json().at(key).is_number()) {
+    const double v = p.required_number(key);
+    return Vec3::Constant(v);
+  }
+  if (p.has(key) && !p.json().at(key).is_array())
+    p.fail(key, "must be a number or an array of 3 numbers");
+  return p.vec3(key, Vec3::Zero());
+}
+
+// "max" (required) and "min" (default -max) of a per-axis box; min < max on every axis.
+void axis_box(const Params& p, Vec3& lower, Vec3& upper) {
+  if (!p.has("max")) p.fail("max", "is required (a number or [x, y, z])");
+  upper = per_axis(p, "max");
+  if (p.has("min")) {
+    lower = per_axis(p, "min");
+  } else {
+    for (int i = 0; i < 3; ++i)
+      if (!(upper[i] > 0.0))
+        p.fail("max", "must be > 0 on every axis when there is no \"min\" (got " +
+                          number_text(upper[i]) + ")");
+    lower = -upper;
+  }
+  for (int i = 0; i < 3; ++i)
+    if (!(lower[i] < upper[i]))
+      p.fail("min", "must be below max on every axis (axis " + std::to_string(i) + ": min " +
+                        number_text(lower[i]) + ", max " + number_text(upper[i]) + ")");
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A required angle in (0, pi) rad.
+double angle(const Params& p, const std::string& key) {
+  const double a = p.required_number(key);
+  if (!(a > 0.0 && a < kPi))
+    p.fail(key, "must be an angle in (0, pi) rad (got " + number_text(a) + ")");
+  return a;
+}
+
+double required_positive(const Params& p, const std::string& key) {
+  const double v = p.required_number(key);
+  if (!(v > 0.0)) p.fail(key, "must be > 0 (got " + number_text(v) + ")");
+  return v;
+}
+
+// The OMAV's own limits, on the flatness maps Psi_x and Psi_u.
+void register_omav_limits(PenaltyFactory& registry) {
+  registry.add(
+      "jerk",
+      [](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
+        p.allow_only({"max"});
+        return std::make_unique<NormLimit>(StateVector::jerk, required_positive(p, "max"));
+      },
+      "jerk |j| <= max (m/s^3, required), cubic penalty on |j|^2 - max^2");
+  registry.add(
+      "angular_acceleration",
+      [](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
+        p.allow_only({"max"});
+        return std::make_unique<NormLimit>(StateVector::angular_acceleration,
+                                           required_positive(p, "max"));
+      },
+      "angular acceleration |omega_dot| <= max (rad/s^2, required), cubic penalty");
+  registry.add(
+      "body_force",
+      [](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {
+        p.allow_only({"max", "min"});
+        Vec3 lower, upper;
+        axis_box(p, lower, upper);
+        return std::make_unique<BodyAxisLimit>(BodyVector::force, RigidBody::of(ctx), lower,
+                                               upper);
+      },
+      "body-frame force m R^T (a - g) per axis: min <= f_i <= max (N; max a number or [x, y, "
+      "z], required; min default -max)");
+  registry.add(
+      "body_torque",
+      [](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {
+        p.allow_only({"max", "min"});
+        Vec3 lower, upper;
+        axis_box(p, lower, upper);
+        return std::make_unique<BodyAxisLimit>(BodyVector::torque, RigidBody::of(ctx), lower,
+                                               upper);
+      },
+      "body-frame torque w_b x J w_b + J dw_b per axis: min <= tau_i <= max (N m; max a "
+      "number or [x, y, z], required; min default -max)");
+  registry.add(
+      "body_force_cone",
+      [](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {
+        p.allow_only({"half_angle", "axis"});
+        const Vec3 axis = p.vec3("axis", Vec3::UnitZ());
+        if (!(axis.norm() > 0.0)) p.fail("axis", "must not be the zero vector");
+        return std::make_unique<ForceCone>(RigidBody::of(ctx), angle(p, "half_angle"), axis);
+      },
+      "body force inside a cone of half_angle (rad, required) around the body axis (default "
+      "[0, 0, 1]), as fixed tilted rotors allow");
+  registry.add(
+      "tilt",
+      [](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
+        p.allow_only({"max"});
+        return std::make_unique<TiltLimit>(angle(p, "max"));
+      },
+      "angle between the body z axis and the vertical <= max (rad, required)");
+}
+
+}  // namespace
 
 PenaltyFactory& penalties() {
   static PenaltyFactory registry("penalty");
@@ -36,6 +156,7 @@ void register_builtin_penalties(PenaltyFactory& registry) {
       },
       "whole body inside the corridor: every shape vertex inside the piece's polytope, "
       "shrunk by settings.safety_margin");
+  register_omav_limits(registry);
 }
 
 }  // namespace omnitraj

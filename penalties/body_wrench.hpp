@@ -1,0 +1,33 @@
+// The flatness map Psi_u of an OMAV at one sampled state: the body-frame force
+//   f_b = m R^T (a - g),  g = (0, 0, -gravity),
+// and torque
+//   tau_b = w_b x (J w_b) + J dw_b,  w_b = R^T omega,  dw_b = R^T omega_dot,
+// with their vector-Jacobian products, for the terms that limit them (R as a free 3x3 matrix,
+// like every state gradient).
+#pragma once
+
+#include "penalties/penalty.hpp"
+
+namespace omnitraj {
+
+struct RigidBody {
+  double mass = 1.0;
+  Mat3 inertia = Mat3::Identity();  // body frame, symmetric
+  double gravity = 9.81;            // along -z
+
+  static RigidBody of(const PenaltyContext& ctx) {
+    return RigidBody{ctx.vehicle.mass, ctx.vehicle.inertia, ctx.gravity};
+  }
+};
+
+Vec3 body_force(const RigidBody& body, const SampleState& s);
+// ADDS (d f_b / d state)^T w to grad (fields a and R).
+void add_body_force_vjp(const RigidBody& body, const SampleState& s, const Vec3& w,
+                        StateGradient& grad);
+
+Vec3 body_torque(const RigidBody& body, const SampleState& s);
+// ADDS (d tau_b / d state)^T w to grad (fields R, omega and omega_dot).
+void add_body_torque_vjp(const RigidBody& body, const SampleState& s, const Vec3& w,
+                         StateGradient& grad);
+
+}  // namespace omnitraj
