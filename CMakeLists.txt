@@ -52,3 +52,14 @@ endif()
 if(OMNITRAJ_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Installation and the CMake package for plugins and outside projects.
+include(${PROJECT_SOURCE_DIR}/cmake/omnitrajInstall.cmake)
+# The plugin and check tests load the plugins built in plugins/.
+if(TARGET omnitraj_test_plugins)
+  foreach(t plugin_test check_test)
+    if(TARGET ${t})
+      add_dependencies(${t} omnitraj_test_plugins)
+    endif()
+  endforeach()
+endif()

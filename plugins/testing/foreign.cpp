@@ -1,0 +1,18 @@
+// Test plugin built "for another omnitraj": its entry point returns only what every plugin ABI
+// shares (the ABI version first, then, for this ABI, the omnitraj version). Compiled twice by
+// plugins/CMakeLists.txt: with another ABI version, and with this ABI but another version.
+// Deliberately does not include core/plugin_api.hpp: an old plugin would not have this one.
+#include <cstdint>
+
+struct ForeignInfo {
+  std::uint32_t abi_version;
+  const char* omnitraj_version;
+  const char* layout;
+  const char* name;
+  void* register_plugin;
+};
+
+extern "C" __attribute__((visibility("default"))) const ForeignInfo* omnitraj_plugin_entry() {
+  static const ForeignInfo info{FOREIGN_ABI, FOREIGN_VERSION, "", "foreign", nullptr};
+  return &info;
+}

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The plugin examples as an outside user builds them: installs omnitraj from a finished build
+# to a temporary prefix, then for every plugins/<name>/ (a standalone CMake project that uses
+# find_package(omnitraj) and builds lib<name>.so):
+#   - configures and builds it against the INSTALLED package only, and runs its own tests;
+#   - `omnitraj list --plugin` must show it, `omnitraj plan --plugin` must plan its
+#     problem.json (exit 0) and `omnitraj check --plugin` must pass;
+#   - plans the problem once more with the plugin named in the file's "plugins" instead, as a
+#     path relative to the problem file.
+# Usage: bash tools/ci-plugins.sh [BUILD_DIR]   (default: build, already built)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+jobs=$(nproc 2>/dev/null || echo 2)
+work=$(mktemp -d "${TMPDIR:-/tmp}/omnitraj-ci-plugins.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+
+step() { echo "ci-plugins: $*"; }
+
+step "installing $build to a temporary prefix"
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+omnitraj="$work/prefix/bin/omnitraj"
+"$omnitraj" --version
+
+count=0
+for dir in plugins/*/; do
+  dir=${dir%/}
+  name=$(basename "$dir")
+  [ -f "$dir/CMakeLists.txt" ] || continue  # e.g. plugins/testing: built in-tree only
+  out="$work/$name"
+  step "$name: building against the installed package"
+  cmake -S "$dir" -B "$out" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$out" -j"$jobs" >/dev/null
+  plugin="$out/lib$name.so"
+  [ -f "$plugin" ] || { echo "ci-plugins: $name did not build $plugin" >&2; exit 1; }
+  if [ -f "$out/CTestTestfile.cmake" ]; then
+    step "$name: its own tests"
+    (cd "$out" && ctest --output-on-failure)
+  fi
+  step "$name: omnitraj list / plan / check with --plugin"
+  "$omnitraj" list --plugin "$plugin" | grep -q "\[plugin $name\]" ||
+    { echo "ci-plugins: 'omnitraj list --plugin' does not show $name" >&2; exit 1; }
+  "$omnitraj" plan "$dir/problem.json" -o "$out/trajectory.json" --plugin "$plugin"
+  "$omnitraj" check "$dir/problem.json" --plugin "$plugin"
+  step "$name: plan with \"plugins\": [\"lib$name.so\"] in the problem file"
+  sed "0,/{/s//{\n  \"plugins\": [\"lib$name.so\"],/" "$dir/problem.json" >"$out/problem.json"
+  "$omnitraj" plan "$out/problem.json" -o "$out/trajectory2.json" -q
+  count=$((count + 1))
+done
+[ "$count" -gt 0 ] || { echo "ci-plugins: no plugin examples found" >&2; exit 1; }
+step "all $count plugin examples build, plan and pass the check"
