@@ -1,0 +1,288 @@
+// omnitraj bench PROBLEMS... [--solvers a,b] [--attitude-maps x,y] [--set key=v1,v2]...
+//                            [--repeat N] [--jsonl FILE] [--csv FILE]
+// Solver comparisons and ablations: every combination of solver, attitude map and swept
+// settings planned on the same problems in one process, each result checked independently on
+// dense samples (the check the tests use), a progress line per run, a table at the end, and
+// every row as JSON lines and CSV. Subcommands (bench paper, bench robustness, ...) attach
+// here and run instead when one is given.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "attitude/attitude_map.hpp"
+#include "core/bench_runner.hpp"
+#include "core/error.hpp"
+#include "io/json_file.hpp"
+#include "io/problem_reader.hpp"
+#include "io/problem_writer.hpp"
+#include "io/trajectory_writer.hpp"
+#include "solvers/solver.hpp"
+#include "tests/support/independent_check.hpp"
+
+namespace omnitraj::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::string item;
+  for (char c : text) {
+    if (c == sep) {
+      out.push_back(item);
+      item.clear();
+    } else {
+      item += c;
+    }
+  }
+  out.push_back(item);
+  return out;
+}
+
+// "a,b" or repeated flags -> names; "all" -> every registered one.
+template <class Registry>
+std::vector<std::string> names_from(const std::vector<std::string>& args, const Registry& known,
+                                    const char* flag, const char* what) {
+  std::vector<std::string> out;
+  for (const std::string& arg : args)
+    for (const std::string& name : split(arg, ',')) {
+      if (name == "all") {
+        for (const auto& e : known.entries())
+          if (std::find(out.begin(), out.end(), e.name) == out.end()) out.push_back(e.name);
+        continue;
+      }
+      if (!known.contains(name))
+        throw InputError("", flag,
+                         fmt::format("unknown {} '{}' (known: {})", what, name, known.known()));
+      if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+    }
+  return out;
+}
+
+struct Sweep {
+  std::string key;
+  std::vector<json> values;
+};
+
+// "key=v1,v2": each value as JSON when it parses (numbers, true/false), else as a string.
+Sweep parse_sweep(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+    throw InputError("", "--set", fmt::format("'{}' is not key=value[,value...]", arg));
+  Sweep s{arg.substr(0, eq), {}};
+  for (const std::string& v : split(arg.substr(eq + 1), ',')) {
+    if (v.empty()) throw InputError("", "--set", fmt::format("'{}' has an empty value", arg));
+    json parsed = json::parse(v, nullptr, /*allow_exceptions=*/false);
+    s.values.push_back(parsed.is_discarded() ? json(v) : parsed);
+  }
+  return s;
+}
+
+// Applies key = value to a problem document. Keys: a settings field ("samples_per_piece" or
+// "settings.samples_per_piece"), "<term type>.<parameter>" for every penalty of that type
+// ("velocity.max", "corridor.weight", "corridor.enabled"), or a dotted path to an existing
+// field ("vehicle.mass", "gravity").
+void apply_setting(json& doc, const std::string& key, const json& value) {
+  const auto parts = split(key, '.');
+  json& settings = doc["settings"];
+  if (parts.size() == 1 && settings.contains(key)) {
+    settings[key] = value;
+    return;
+  }
+  if (parts.size() == 2 && parts[0] == "settings") {
+    if (!settings.contains(parts[1]))
+      throw InputError("", "--set", fmt::format("unknown setting '{}'", parts[1]));
+    settings[parts[1]] = value;
+    return;
+  }
+  if (parts.size() == 2 && doc.contains("penalties")) {
+    bool found = false;
+    for (json& term : doc["penalties"])
+      if (term.value("type", std::string()) == parts[0]) {
+        term[parts[1]] = value;
+        found = true;
+      }
+    if (found) return;
+  }
+  json* node = &doc;
+  for (const std::string& p : parts) {
+    if (!node->is_object() || !node->contains(p))
+      throw InputError("", "--set",
+                       fmt::format("'{}' is neither a setting, a '<penalty type>.<parameter>' of "
+                                   "this problem nor a field of its file",
+                                   key));
+    node = &(*node)[p];
+  }
+  *node = value;
+}
+
+// Files named, and the *.json files of folders named, in order.
+std::vector<std::string> problem_files(const std::vector<std::string>& args) {
+  std::vector<std::string> files;
+  for (const std::string& a : args) {
+    if (fs::is_directory(a)) {
+      std::vector<std::string> here;
+      for (const auto& e : fs::directory_iterator(a))
+        if (e.is_regular_file() && e.path().extension() == ".json") here.push_back(e.path().string());
+      std::sort(here.begin(), here.end());
+      if (here.empty()) throw InputError(a, "problems", "the folder has no .json files");
+      files.insert(files.end(), here.begin(), here.end());
+    } else {
+      files.push_back(a);
+    }
+  }
+  return files;
+}
+
+void check_output(const std::string& path, const char* flag) {
+  if (path.empty()) return;
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir))
+    throw InputError(path, flag, "the directory '" + dir.string() + "' does not exist");
+  if (fs::is_directory(p)) throw InputError(path, flag, "is a directory");
+}
+
+// The tests' independent check, on the trajectory file the plan would write.
+bench::Verification independent_verification(const PlanResult& result, const ProblemModel& model) {
+  bench::Verification v;
+  const json traj = trajectory_to_json(result, model, 0.01);
+  const testing::IndependentReport report = testing::independent_check(traj, model.spec, 0.01);
+  v.ok = report.ok();
+  v.failures = report.failures;
+  return v;
+}
+
+struct Args {
+  std::vector<std::string> problems, solvers, maps, sets;
+  int repeat = 1;
+  std::string jsonl, csv, reference = "lbfgs";
+  bool quiet = false;
+};
+
+int run_bench(const Args& a) {
+  if (a.problems.empty())
+    throw InputError("", "problems", "name at least one problem file or folder");
+  if (a.repeat < 1 || a.repeat > 1000)
+    throw InputError("", "--repeat", fmt::format("must be in [1, 1000] (got {})", a.repeat));
+  check_output(a.jsonl, "--jsonl");
+  check_output(a.csv, "--csv");
+  const std::vector<std::string> solver_names = names_from(a.solvers, solvers(), "--solvers", "solver");
+  const std::vector<std::string> map_names =
+      names_from(a.maps, attitude_maps(), "--attitude-maps", "attitude map");
+  std::vector<Sweep> sweeps;
+  for (const std::string& s : a.sets) sweeps.push_back(parse_sweep(s));
+
+  // Every combination of the swept values (the first sweep varies slowest).
+  std::vector<std::vector<bench::Setting>> combos(1);
+  for (const Sweep& s : sweeps) {
+    std::vector<std::vector<bench::Setting>> next;
+    for (const auto& c : combos)
+      for (const json& v : s.values) {
+        auto d = c;
+        d.push_back({s.key, v});
+        next.push_back(d);
+      }
+    combos = next;
+  }
+
+  // All cases are built (and every swept value validated) before the first plan.
+  std::vector<bench::Case> cases;
+  for (const std::string& file : problem_files(a.problems)) {
+    const ProblemSpec base = read_problem_file(file);
+    const std::string name = fs::path(file).stem().string();
+    const std::string dir = fs::path(file).has_parent_path() ? fs::path(file).parent_path().string() : "";
+    for (const auto& combo : combos) {
+      json doc = problem_to_json(base);
+      for (const bench::Setting& s : combo) apply_setting(doc, s.key, s.value);
+      ProblemSpec spec;
+      try {
+        spec = parse_problem(doc, file, dir);
+      } catch (const InputError& e) {
+        throw InputError(file, "--set " + bench::settings_label(combo), e.what());
+      }
+      spec.plugins = base.plugins;
+      const std::vector<std::string> ss = solver_names.empty() ? std::vector<std::string>{spec.settings.solver} : solver_names;
+      const std::vector<std::string> ms = map_names.empty() ? std::vector<std::string>{spec.settings.attitude_map} : map_names;
+      for (const std::string& solver : ss)
+        for (const std::string& map : ms) {
+          bench::Case c{name, solver, map, combo, spec};
+          c.spec.settings.solver = solver;
+          c.spec.settings.attitude_map = map;
+          cases.push_back(std::move(c));
+        }
+    }
+  }
+
+  if (!a.quiet)
+    std::cerr << fmt::format("omnitraj bench: {} cases x {} repeat(s)\n", cases.size(), a.repeat);
+  auto progress = [&a](int done, int total, const bench::Case& c, int rep, const bench::Row& r) {
+    if (a.quiet) return;
+    const std::string verdict = rep > 0 ? "" : r.verified ? ", verified" : ", NOT verified";
+    std::cerr << fmt::format("[{:>{}}/{}] {} {} {} {} #{}: {}{}, {:.2f} ms\n", done,
+                             std::to_string(total).size(), total, c.problem, c.solver,
+                             c.attitude_map, bench::settings_label(c.settings), rep + 1, r.status,
+                             verdict, r.solve_time_ms);
+  };
+  const std::vector<bench::Row> rows =
+      bench::run_cases(cases, a.repeat, independent_verification, progress);
+
+  std::cout << bench::format_table(rows, a.reference);
+  if (!a.jsonl.empty()) {
+    std::string text;
+    for (const auto& r : rows) text += bench::to_json(r).dump() + "\n";
+    write_file_atomically(a.jsonl, text);
+    if (!a.quiet) std::cerr << "wrote " << a.jsonl << "\n";
+  }
+  if (!a.csv.empty()) {
+    write_file_atomically(a.csv, bench::to_csv(rows));
+    if (!a.quiet) std::cerr << "wrote " << a.csv << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Run add_bench_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "bench", "Compare solvers, attitude maps and settings on problem files (see docs/solvers.md)");
+  auto args = std::make_shared<Args>();
+  cmd->add_option("problems", args->problems, "problem files or folders of them");
+  cmd->add_option("--solvers", args->solvers, "solvers, comma-separated, or 'all' (default: each problem's own)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  cmd->add_option("--attitude-maps", args->maps,
+                  "attitude maps, comma-separated, or 'all' (default: each problem's own)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  cmd->add_option("--set", args->sets,
+                  "sweep a setting: key=v1,v2,... (repeatable; a settings field, "
+                  "<penalty type>.<parameter>, or a field path such as vehicle.mass)")
+      ->allow_extra_args(false);
+  cmd->add_option("--repeat", args->repeat, "runs of every case; times are the median")
+      ->capture_default_str();
+  cmd->add_option("--jsonl", args->jsonl, "write every row as JSON lines to this file");
+  cmd->add_option("--csv", args->csv, "write every row as CSV to this file");
+  cmd->add_option("--reference", args->reference,
+                  "solver the table's time ratios are taken against")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  auto subs = std::make_shared<std::vector<std::pair<CLI::App*, Run>>>(
+      add_subcommands_of("bench", *cmd));
+  return [args, subs]() {
+    for (auto& [sub, run] : *subs)
+      if (sub->parsed()) return run();
+    return run_bench(*args);
+  };
+}
+
+OMNITRAJ_COMMAND(40, add_bench_command);
+
+}  // namespace omnitraj::cli
