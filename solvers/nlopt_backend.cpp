@@ -32,16 +32,17 @@ double rejected_cost(double best) { return best + 1e6 * std::max(1.0, std::abs(b
 struct Context {
   TrackedObjective& tracked;
   nlopt::opt* opt;
+  double scale;  // NLopt sees scale * f and scale * grad f
 };
 
 // Asks NLopt to stop without disturbing the current evaluation: throwing nlopt::forced_stop
 // instead would hand NLopt HUGE_VAL, which makes its Luksan codes report FAILURE.
 double objective(unsigned n, const double* x, double* grad, void* data) {
-  auto& [tracked, opt] = *static_cast<Context*>(data);
+  auto& [tracked, opt, scale] = *static_cast<Context*>(data);
   if (tracked.should_stop()) {  // NLopt is winding down: no more evaluations or iterations
     opt->force_stop();
     if (grad) std::fill(grad, grad + n, 0.0);
-    return rejected_cost(tracked.best_cost());
+    return scale * rejected_cost(tracked.best_cost());
   }
   double f = tracked.evaluate(x, grad);
   if (!std::isfinite(f)) {
@@ -52,7 +53,22 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   }
   if (!tracked.should_stop() && tracked.time_up()) tracked.request_stop(StopReason::time_limit);
   if (tracked.should_stop()) opt->force_stop();
-  return f;
+  if (grad && scale != 1.0)
+    for (unsigned i = 0; i < n; ++i) grad[i] *= scale;
+  return scale * f;
+}
+
+// Luksan's LBFGS and TNEWTON try the step -grad f first and then halve it at most ten times:
+// from a start with |grad f| ~ 1e6 (the scenario problems' penalties) every trial lands in
+// overflow and the run ends with FAILURE before its first iteration. Scaling the function so
+// that |grad f(x0)|_2 = 1 makes the first trial step one unit long; the method is otherwise
+// invariant to the scale (ftol_rel is relative; ftol_abs is scaled alike). MMA keeps scale 1.
+double nlopt_scale(TrackedObjective& tracked, const VecX& x0, NloptAlgorithm algorithm) {
+  if (algorithm == NloptAlgorithm::mma) return 1.0;
+  std::vector<double> g(static_cast<size_t>(x0.size()));
+  tracked.evaluate(x0.data(), g.data());  // cached: the start was just evaluated
+  const double norm = Eigen::Map<const VecX>(g.data(), x0.size()).norm();
+  return std::isfinite(norm) && norm > 1.0 ? 1.0 / norm : 1.0;
 }
 
 SolverStatus status_of_result(nlopt::result code, NloptAlgorithm algorithm) {
@@ -85,10 +101,10 @@ SolverSummary NloptSolver::solve(Objective& f, VecX& x, const SolverOptions& opt
   std::string error;
   try {
     nlopt::opt opt(to_nlopt(algorithm_), n);
-    Context context{tracked, &opt};
+    Context context{tracked, &opt, nlopt_scale(tracked, x, algorithm_)};
     opt.set_min_objective(&objective, &context);
     opt.set_ftol_rel(options.function_tolerance);
-    opt.set_ftol_abs(options.function_tolerance);
+    opt.set_ftol_abs(options.function_tolerance * context.scale);
     if (std::isfinite(options.time_limit)) opt.set_maxtime(options.time_limit);
     const long long max_eval = static_cast<long long>(options.max_iterations) *
                                (static_cast<long long>(options.max_line_search) + 1);
