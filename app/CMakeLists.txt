@@ -1,7 +1,7 @@
 add_library(omnitraj SHARED
   $<TARGET_OBJECTS:omnitraj_attitude> $<TARGET_OBJECTS:omnitraj_math> $<TARGET_OBJECTS:omnitraj_core>
   $<TARGET_OBJECTS:omnitraj_penalties> $<TARGET_OBJECTS:omnitraj_solvers>
-  $<TARGET_OBJECTS:omnitraj_io>)
+  $<TARGET_OBJECTS:omnitraj_io> $<TARGET_OBJECTS:omnitraj_frontend>)
 target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 # The backends' libraries are the shared library's own business: the installed package
 # (cmake/omnitrajInstall.cmake) exports only what its headers need.

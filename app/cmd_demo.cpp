@@ -1,7 +1,11 @@
-// omnitraj demo [--out DIR]: plans the built-in narrow-slot problem end to end (the corridor
-// front end from maps will replace the built-in corridor) and writes problem and trajectory.
+// omnitraj demo [--out DIR]: the whole pipeline on the paper's random map (seed fixed): map,
+// path search, corridor, planning, the obstacle check against the map, the figures and the
+// swept body. With --scenario NAME it plans one of the built-in corridor problems instead.
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+
 
 #include <fmt/format.h>
 
@@ -10,45 +14,225 @@
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "core/scenarios.hpp"
+#include "frontend/map_check.hpp"
+#include "frontend/mesh_export.hpp"
+#include "frontend/pipeline.hpp"
+#include "frontend/random_map.hpp"
+#include "io/json_file.hpp"
 #include "io/problem_writer.hpp"
 #include "io/trajectory_writer.hpp"
 
 namespace omnitraj::cli {
+namespace {
 
 namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::string quoted(const std::string& s) {  // for /bin/sh
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+bool runs_quietly(const std::string& command) {
+  return std::system((command + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+// The first Python that imports matplotlib: $OMNITRAJ_PYTHON, Debian's /usr/bin/python3 (where
+// python3-matplotlib installs), then python3 on PATH. Empty when none does.
+std::string find_python(std::vector<std::string>& tried) {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("OMNITRAJ_PYTHON")) candidates.emplace_back(env);
+  candidates.insert(candidates.end(), {"/usr/bin/python3", "python3"});
+  for (const auto& py : candidates) {
+    tried.push_back(py);
+    if (runs_quietly(quoted(py) + " -c 'import matplotlib, numpy'")) return py;
+  }
+  return "";
+}
+
+// tools/plot_trajectory.py: $OMNITRAJ_PLOT_SCRIPT, next to the build folder holding this
+// program (build*/bin/omnitraj -> tools/), or under the current directory.
+std::string find_plot_script() {
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("OMNITRAJ_PLOT_SCRIPT")) candidates.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path().parent_path() / "tools" /
+                                "plot_trajectory.py");
+  if (const char* src = std::getenv("OMNITRAJ_SOURCE_DIR"))
+    candidates.push_back(fs::path(src) / "tools" / "plot_trajectory.py");
+  candidates.push_back(fs::path("tools") / "plot_trajectory.py");
+  for (const auto& c : candidates)
+    if (fs::is_regular_file(c)) return c.string();
+  return "";
+}
+
+struct DemoArgs {
+  std::string out = "omnitraj-demo", scenario;
+  std::uint64_t seed = 1;
+  bool figures = true;
+};
+
+// Stage 6: figures (Python, when available) and the swept body (always).
+void make_figures(const DemoArgs& a, const fs::path& dir, const Trajectory& traj,
+                  const Vehicle& vehicle, bool with_map, int stage, int stages) {
+  auto t0 = Clock::now();
+  const fs::path mesh = dir / "swept_body.obj";
+  const SweptMeshInfo info = write_swept_body_obj(mesh.string(), traj, vehicle.shape, 0.1);
+  std::string figures = "skipped (--no-figures)";
+  bool ok = true;
+  if (a.figures) {
+    std::vector<std::string> tried;
+    const std::string py = find_python(tried);
+    const std::string script = find_plot_script();
+    if (py.empty()) {
+      std::string list;
+      for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
+      figures = fmt::format(
+          "skipped: no Python with matplotlib and numpy (tried {}); install it with "
+          "'sudo apt-get install python3-matplotlib' (Debian) and run this again",
+          list);
+    } else if (script.empty()) {
+      figures = "skipped: tools/plot_trajectory.py not found (set OMNITRAJ_PLOT_SCRIPT)";
+    } else {
+      std::string cmd = quoted(py) + " " + quoted(script) + " --problem " +
+                        quoted((dir / "problem.json").string()) + " --trajectory " +
+                        quoted((dir / "trajectory.json").string()) + " --out " +
+                        quoted(dir.string()) + " --quiet";
+      if (with_map) cmd += " --map " + quoted((dir / "map.json").string());
+      ok = std::system(cmd.c_str()) == 0;
+      figures = ok ? "dynamics.png, top_view.png, view_3d.png, attitude.png (" + py + ")"
+                   : "FAILED (see the Python error above): " + cmd;
+    }
+  }
+  std::cout << fmt::format("  [{}/{}] figures  {:8.1f} ms  {}\n", stage, stages, ms_since(t0),
+                           figures);
+  std::cout << fmt::format("                           swept body: {} hulls, {} faces -> {}\n",
+                           info.instances, info.faces, mesh.string());
+}
+
+int run_scenario(const DemoArgs& a) {
+  ProblemSpec spec;
+  try {
+    spec = scenario(a.scenario);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("", "--scenario", e.what());
+  }
+  const fs::path dir(a.out);
+  std::cout << fmt::format("omnitraj demo: built-in '{}' problem -> {}\n", a.scenario, a.out);
+  write_problem((dir / "problem.json").string(), spec);
+  auto t0 = Clock::now();
+  Planner planner(spec);
+  PlanResult result = planner.plan(progress_printer(true));
+  write_trajectory((dir / "trajectory.json").string(), result, planner.model(), 0.01);
+  std::cout << fmt::format("  [1/2] plan     {:8.1f} ms  {} pieces -> {}\n", ms_since(t0),
+                           result.trajectory.pieces(), (dir / "trajectory.json").string());
+  print_summary(std::cout, result, planner.model(), planner.check_dt);
+  make_figures(a, dir, result.trajectory, spec.vehicle, false, 2, 2);
+  std::cout << "  files in " << a.out << "\n";
+  return result.usable() ? 0 : 1;
+}
+
+int run_pipeline(const DemoArgs& a) {
+  const fs::path dir(a.out);
+  const int N = 6;
+  std::cout << fmt::format(
+      "omnitraj demo: the paper's random map (50 x 50 x 6 m, 300 cylinders, 30 rings, seed {}), "
+      "corner to corner -> {}\n",
+      a.seed, a.out);
+
+  auto t0 = Clock::now();
+  const ObstacleMap map = paper_map(a.seed);
+  write_map_file((dir / "map.json").string(), map);
+  std::cout << fmt::format("  [1/{}] map      {:8.1f} ms  {} obstacles -> {}\n", N, ms_since(t0),
+                           map.obstacle_count(), (dir / "map.json").string());
+
+  const FrontendOptions options;
+  FrontendResult fr;
+  try {
+    fr = run_frontend(map, *map.start, *map.goal, options, paper_vehicle());
+  } catch (const PathNotFound& e) {
+    std::cerr << "omnitraj demo: no path: " << e.what() << "\n";
+    return 1;
+  } catch (const CorridorError& e) {
+    std::cerr << "omnitraj demo: no corridor: " << e.what() << "\n";
+    return 1;
+  }
+  nlohmann::json path = {{"format", "omnitraj-path/1"}, {"clearance", options.clearance},
+                         {"resolution", options.resolution}};
+  for (const char* key : {"grid_path", "path"}) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const Vec3& p : key == std::string("path") ? fr.path : fr.grid_path.points)
+      pts.push_back({p.x(), p.y(), p.z()});
+    path[key] = pts;
+  }
+  write_file_atomically((dir / "path.json").string(), path.dump() + "\n");
+  std::cout << fmt::format(
+      "  [2/{}] path     {:8.1f} ms  A* on {} x {} x {} cells of {:g} m (clearance {:g} m): "
+      "{} cells expanded, {:.1f} m in {} segments -> {}\n",
+      N, fr.frontend_ms(), fr.grid_dims[0], fr.grid_dims[1], fr.grid_dims[2], options.resolution,
+      options.clearance, fr.grid_path.expanded, polyline_length(fr.path), fr.path.size() - 1,
+      (dir / "path.json").string());
+
+  ProblemSpec spec = fr.problem;
+  spec.source = (dir / "problem.json").string();
+  write_problem(spec.source, spec);
+  std::cout << fmt::format(
+      "  [3/{}] corridor {:8.1f} ms  {} polytopes, every overlap holds the body -> {}\n", N,
+      fr.t_corridor_ms, fr.corridor.polytopes.size(), spec.source);
+
+  t0 = Clock::now();
+  Planner planner(spec);
+  PlanResult result = planner.plan(progress_printer(true));
+  const double t_plan = ms_since(t0);
+  write_trajectory((dir / "trajectory.json").string(), result, planner.model(), 0.01);
+  std::cout << fmt::format("  [4/{}] plan     {:8.1f} ms  {} pieces, {:.3f} ms per piece -> {}\n",
+                           N, t_plan, result.trajectory.pieces(),
+                           result.summary.time_ms / std::max(1, result.trajectory.pieces()),
+                           (dir / "trajectory.json").string());
+  print_summary(std::cout, result, planner.model(), planner.check_dt);
+
+  t0 = Clock::now();
+  const MapChecker checker(map, spec.vehicle.shape, MapCheckOptions{});
+  const MapCheckReport report = checker.check(result.trajectory);
+  std::cout << fmt::format("  [5/{}] check    {:8.1f} ms  against the map's {} obstacles and "
+                           "bounds: {}\n",
+                           N, ms_since(t0), map.obstacle_count(), report.describe());
+
+  make_figures(a, dir, result.trajectory, spec.vehicle, true, 6, N);
+  const bool ok = result.usable() && report.collision_free;
+  std::cout << fmt::format("  {}; files in {}\n",
+                           ok ? "done: verified and collision-free"
+                              : "done, but NOT verified (see above)",
+                           a.out);
+  return ok ? 0 : 1;
+}
+
+}  // namespace
 
 Run add_demo_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "demo", "Plan a built-in problem (default: the narrow slot) and write its files");
-  auto out = std::make_shared<std::string>("omnitraj-demo");
-  auto name = std::make_shared<std::string>("slot");
-  cmd->add_option("--out", *out, "folder for problem.json and trajectory.json")
+      "demo", "The whole pipeline on the paper's random map: map, path, corridor, plan, "
+              "obstacle check, figures (or --scenario NAME: a built-in corridor problem)");
+  auto a = std::make_shared<DemoArgs>();
+  cmd->add_option("--out", a->out, "folder for the map, problem, trajectory and figures")
       ->capture_default_str();
-  cmd->add_option("--scenario", *name, "slot, tilted_slot, open_space or pitch_up")
-      ->capture_default_str();
-  return [out, name]() {
-    ProblemSpec spec;
-    try {
-      spec = scenario(*name);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("", "--scenario", e.what());
-    }
+  cmd->add_option("--seed", a->seed, "seed of the random map")->capture_default_str();
+  cmd->add_option("--scenario", a->scenario,
+                  "plan a built-in problem instead: slot, tilted_slot, open_space or pitch_up");
+  cmd->add_flag("--no-figures", [a](std::int64_t) { a->figures = false; },
+                "skip the matplotlib figures (the swept body mesh is still written)");
+  return [a]() {
     std::error_code ec;
-    fs::create_directories(*out, ec);
-    if (ec) throw InputError(*out, "--out", "cannot create the folder: " + ec.message());
-    const std::string problem_path = (fs::path(*out) / "problem.json").string();
-    const std::string traj_path = (fs::path(*out) / "trajectory.json").string();
-    std::cout << fmt::format("omnitraj demo: built-in '{}' problem\n", *name);
-    write_problem(problem_path, spec);
-    std::cout << "  [1/3] problem written to " << problem_path << "\n";
-    Planner planner(spec);
-    std::cout << fmt::format("  [2/3] planning ({} pieces, {} decision variables)\n",
-                             planner.model().layout.pieces, planner.model().layout.dimension);
-    PlanResult result = planner.plan(progress_printer(true));
-    write_trajectory(traj_path, result, planner.model(), 0.01);
-    print_summary(std::cout, result, planner.model(), planner.check_dt);
-    std::cout << "  [3/3] trajectory written to " << traj_path << "\n";
-    return result.usable() ? 0 : 1;
+    fs::create_directories(a->out, ec);
+    if (ec || !fs::is_directory(a->out))
+      throw InputError(a->out, "--out", "cannot create the folder: " + ec.message());
+    return a->scenario.empty() ? run_pipeline(*a) : run_scenario(*a);
   };
 }
 

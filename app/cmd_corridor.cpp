@@ -1,0 +1,118 @@
+// omnitraj corridor MAP -o PROBLEM.json: path search on the map and a safe flight corridor
+// along the path, written as a complete omnitraj-problem/1 file that `omnitraj plan` takes.
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "core/scenarios.hpp"
+#include "frontend/pipeline.hpp"
+#include "frontend/point_cloud.hpp"
+#include "frontend/vector_text.hpp"
+#include "io/problem_writer.hpp"
+
+namespace omnitraj::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+Vec3 vec3_option(const std::string& text, const char* option) {
+  const auto v = parse_vector_text(text, 3);
+  if (!v) throw InputError("", option, fmt::format("must be three numbers x,y,z (got '{}')", text));
+  return *v;
+}
+
+void check_writable(const std::string& path) {
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir))
+    throw InputError(path, "-o/--output", "the directory '" + dir.string() + "' does not exist");
+  if (fs::is_directory(p)) throw InputError(path, "-o/--output", "is a directory");
+}
+
+}  // namespace
+
+Run add_corridor_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "corridor", "Search a path on a map and write the corridor along it as a problem file");
+  struct Args {
+    std::string map, output, start, goal;
+    FrontendOptions front;
+    double voxel = 0.1;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("map", a->map, "omnitraj-map/1 file, or a point cloud (.ply, x y z text)")
+      ->required();
+  cmd->add_option("-o,--output", a->output, "problem file to write (omnitraj-problem/1)")
+      ->required();
+  cmd->add_option("--start", a->start, "x,y,z (default: the map's suggested start)");
+  cmd->add_option("--goal", a->goal, "x,y,z (default: the map's suggested goal)");
+  cmd->add_option("--resolution", a->front.resolution, "grid cell edge, m")->capture_default_str();
+  cmd->add_option("--clearance", a->front.clearance,
+                  "m the path keeps from obstacles and bounds")
+      ->capture_default_str();
+  cmd->add_option("--corridor-clearance", a->front.corridor.clearance,
+                  "m the polytopes keep from obstacles")
+      ->capture_default_str();
+  cmd->add_option("--box-margin", a->front.corridor.box_margin,
+                  "m a polytope may reach beyond its path segment")
+      ->capture_default_str();
+  cmd->add_option("--function-tolerance", a->front.settings.function_tolerance,
+                  "settings.function_tolerance written into the problem")
+      ->capture_default_str();
+  cmd->add_option("--voxel", a->voxel, "voxel edge for point clouds, m")->capture_default_str();
+  cmd->add_flag("-q,--quiet", a->quiet, "print nothing but errors");
+  return [a]() {
+    check_writable(a->output);
+    if (!(a->front.resolution >= 0.01 && a->front.resolution <= 5.0))
+      throw InputError("", "--resolution", "must be in [0.01, 5] m");
+    if (!(a->front.clearance >= 0.0)) throw InputError("", "--clearance", "must be >= 0");
+    if (!(a->front.corridor.clearance > 0.0))
+      throw InputError("", "--corridor-clearance", "must be > 0");
+    if (!(a->front.corridor.box_margin > 0.0))
+      throw InputError("", "--box-margin", "must be > 0");
+    if (!(a->front.settings.function_tolerance >= 0.0))
+      throw InputError("", "--function-tolerance", "must be >= 0");
+    CloudMapOptions cloud;
+    cloud.voxel = a->voxel;
+    const ObstacleMap map = load_map_or_cloud(a->map, cloud);
+    if (a->start.empty() && !map.start)
+      throw InputError(a->map, "--start", "is required (the map suggests no start)");
+    if (a->goal.empty() && !map.goal)
+      throw InputError(a->map, "--goal", "is required (the map suggests no goal)");
+    const Vec3 start = a->start.empty() ? *map.start : vec3_option(a->start, "--start");
+    const Vec3 goal = a->goal.empty() ? *map.goal : vec3_option(a->goal, "--goal");
+    FrontendResult r;
+    try {
+      r = run_frontend(map, start, goal, a->front, paper_vehicle());
+    } catch (const PathNotFound& e) {
+      std::cerr << "omnitraj corridor: no path: " << e.what() << "\n";
+      return 1;
+    } catch (const CorridorError& e) {
+      std::cerr << "omnitraj corridor: no corridor: " << e.what() << "\n";
+      return 1;
+    }
+    r.problem.source = a->output;
+    write_problem(a->output, r.problem);
+    if (!a->quiet) {
+      std::cout << fmt::format(
+          "omnitraj corridor: {} ({} obstacles)\n"
+          "  path      {:8.1f} ms  A* on {} x {} x {} cells of {:g} m, clearance {:g} m: {} "
+          "cells expanded, {:.1f} m, {} segments\n"
+          "  corridor  {:8.1f} ms  {} polytopes, every overlap holds the body\n"
+          "  wrote {}\n",
+          a->map, map.obstacle_count(), r.frontend_ms(), r.grid_dims[0], r.grid_dims[1],
+          r.grid_dims[2], a->front.resolution, a->front.clearance, r.grid_path.expanded,
+          polyline_length(r.path), r.path.size() - 1, r.t_corridor_ms,
+          r.corridor.polytopes.size(), a->output);
+    }
+    return 0;
+  };
+}
+
+OMNITRAJ_COMMAND(30, add_corridor_command);
+
+}  // namespace omnitraj::cli

@@ -1,0 +1,157 @@
+#include "frontend/convex_obstacles.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace omnitraj {
+namespace {
+
+Vec3 closest_on_segment(const Vec3& a, const Vec3& b, const Vec3& p) {
+  const Vec3 d = b - a;
+  const double dd = d.squaredNorm();
+  const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+  return a + t * d;
+}
+
+void set_bounds(ConvexObstacle& o) {
+  switch (o.kind) {
+    case ConvexObstacle::Kind::box:
+      o.lo = o.a, o.hi = o.b;
+      break;
+    case ConvexObstacle::Kind::cylinder:
+      o.lo = Vec3(o.a.x() - o.radius, o.a.y() - o.radius, std::min(o.a.z(), o.b.z()));
+      o.hi = Vec3(o.a.x() + o.radius, o.a.y() + o.radius, std::max(o.a.z(), o.b.z()));
+      break;
+    case ConvexObstacle::Kind::capsule:
+      o.lo = o.a.cwiseMin(o.b) - Vec3::Constant(o.radius);
+      o.hi = o.a.cwiseMax(o.b) + Vec3::Constant(o.radius);
+      break;
+  }
+}
+
+}  // namespace
+
+Vec3 ConvexObstacle::project(const Vec3& p) const {
+  switch (kind) {
+    case Kind::box:
+      return p.cwiseMax(a).cwiseMin(b);
+    case Kind::cylinder: {
+      Vec3 out(p.x(), p.y(), std::clamp(p.z(), std::min(a.z(), b.z()), std::max(a.z(), b.z())));
+      const Eigen::Vector2d r = p.head<2>() - a.head<2>();
+      const double len = r.norm();
+      if (len > radius) out.head<2>() = a.head<2>() + r * (radius / len);
+      return out;
+    }
+    case Kind::capsule: {
+      const Vec3 c = closest_on_segment(a, b, p);
+      const Vec3 r = p - c;
+      const double len = r.norm();
+      return len > radius ? Vec3(c + r * (radius / len)) : p;
+    }
+  }
+  return p;
+}
+
+Vec3 ConvexObstacle::support(const Vec3& d) const {
+  switch (kind) {
+    case Kind::box:
+      return Vec3(d.x() >= 0 ? b.x() : a.x(), d.y() >= 0 ? b.y() : a.y(),
+                  d.z() >= 0 ? b.z() : a.z());
+    case Kind::cylinder: {
+      const double zt = std::max(a.z(), b.z()), zb = std::min(a.z(), b.z());
+      Vec3 s(a.x(), a.y(), d.z() >= 0 ? zt : zb);
+      const double len = d.head<2>().norm();
+      if (len > 0.0) s.head<2>() += d.head<2>() * (radius / len);
+      return s;
+    }
+    case Kind::capsule: {
+      Vec3 s = d.dot(b - a) >= 0 ? b : a;
+      const double len = d.norm();
+      if (len > 0.0) s += d * (radius / len);
+      return s;
+    }
+  }
+  return a;
+}
+
+double ring_cover_excess(double R, int segments) {
+  return R * (1.0 - std::cos(M_PI / segments));
+}
+
+std::vector<ConvexObstacle> convex_cover(const ObstacleMap& map, int ring_segments) {
+  ring_segments = std::max(8, ring_segments);
+  std::vector<ConvexObstacle> out;
+  int source = 0;
+  for (const auto& c : map.cylinders) {
+    ConvexObstacle o;
+    o.kind = ConvexObstacle::Kind::cylinder;
+    o.a = Vec3(c.center.x(), c.center.y(), c.z0);
+    o.b = Vec3(c.center.x(), c.center.y(), c.z1);
+    o.radius = c.radius;
+    o.source = source++;
+    set_bounds(o);
+    out.push_back(o);
+  }
+  for (const auto& r : map.rings) {
+    // An orthonormal basis (u, v) of the ring's plane.
+    const Vec3 n = r.axis.normalized();
+    const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+    const Vec3 u = n.cross(helper).normalized(), v = n.cross(u);
+    auto at = [&](int i) {
+      const double th = 2.0 * M_PI * i / ring_segments;
+      return Vec3(r.center + r.radius * (std::cos(th) * u + std::sin(th) * v));
+    };
+    for (int i = 0; i < ring_segments; ++i) {
+      ConvexObstacle o;
+      o.kind = ConvexObstacle::Kind::capsule;
+      o.a = at(i), o.b = at(i + 1);
+      o.radius = r.thickness + ring_cover_excess(r.radius, ring_segments);
+      o.source = source;
+      set_bounds(o);
+      out.push_back(o);
+    }
+    ++source;
+  }
+  for (const auto& b : map.boxes) {
+    ConvexObstacle o;
+    o.kind = ConvexObstacle::Kind::box;
+    o.a = b.min, o.b = b.max;
+    o.source = source++;
+    set_bounds(o);
+    out.push_back(o);
+  }
+  return out;
+}
+
+double closest_points(const ConvexObstacle& o, const Vec3& p, const Vec3& q, Vec3& on_segment,
+                      Vec3& on_solid) {
+  // The squared distance to a convex set is convex along the segment: golden-section search
+  // narrows [0, 1] to about 1e-12 in 60 steps.
+  auto f = [&](double t) {
+    const Vec3 x = p + t * (q - p);
+    return (o.project(x) - x).squaredNorm();
+  };
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double lo = 0.0, hi = 1.0;
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  for (int it = 0; it < 60; ++it) {
+    if (f1 <= f2) {
+      hi = x2, x2 = x1, f2 = f1;
+      x1 = hi - g * (hi - lo), f1 = f(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2;
+      x2 = lo + g * (hi - lo), f2 = f(x2);
+    }
+  }
+  double t = 0.5 * (lo + hi);
+  // The ends are candidates too (the search cannot land exactly on them).
+  double best = f(t);
+  for (double e : {0.0, 1.0})
+    if (f(e) < best) best = f(e), t = e;
+  on_segment = p + t * (q - p);
+  on_solid = o.project(on_segment);
+  return std::sqrt(best);
+}
+
+}  // namespace omnitraj

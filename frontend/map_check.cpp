@@ -1,0 +1,120 @@
+#include "frontend/map_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "frontend/gjk.hpp"
+
+namespace omnitraj {
+
+MapChecker::MapChecker(const ObstacleMap& map, std::vector<Vec3> shape,
+                       const MapCheckOptions& options)
+    : map_(map), shape_(std::move(shape)), options_(options) {
+  for (const Vec3& v : shape_) body_radius_ = std::max(body_radius_, v.norm());
+  world_.resize(shape_.size());
+  solids_ = convex_cover(map, options.ring_segments);
+  const Vec3 size = map.hi - map.lo;
+  nx_ = std::max(1, static_cast<int>(std::ceil(size.x() / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(size.y() / cell_)));
+  buckets_.assign(static_cast<std::size_t>(nx_) * ny_, {});
+  const double reach = body_radius_ + options.exact_within;
+  for (int s = 0; s < static_cast<int>(solids_.size()); ++s) {
+    const ConvexObstacle& o = solids_[s];
+    auto cell = [&](double x, double lo, int n) {
+      return std::clamp(static_cast<int>(std::floor((x - lo) / cell_)), 0, n - 1);
+    };
+    const int i0 = cell(o.lo.x() - reach, map.lo.x(), nx_), i1 = cell(o.hi.x() + reach, map.lo.x(), nx_);
+    const int j0 = cell(o.lo.y() - reach, map.lo.y(), ny_), j1 = cell(o.hi.y() + reach, map.lo.y(), ny_);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) buckets_[static_cast<std::size_t>(j) * nx_ + i].push_back(s);
+  }
+}
+
+const std::vector<int>& MapChecker::bucket(const Vec3& p) const {
+  const int i = std::clamp(static_cast<int>(std::floor((p.x() - map_.lo.x()) / cell_)), 0, nx_ - 1);
+  const int j = std::clamp(static_cast<int>(std::floor((p.y() - map_.lo.y()) / cell_)), 0, ny_ - 1);
+  return buckets_[static_cast<std::size_t>(j) * nx_ + i];
+}
+
+double MapChecker::clearance(const Vec3& p, const Mat3& R, int* nearest) const {
+  double best = options_.exact_within;
+  int who = -2;  // nothing within exact_within
+  for (std::size_t l = 0; l < shape_.size(); ++l) {
+    world_[l] = p + R * shape_[l];
+    const double inner = std::min((world_[l] - map_.lo).minCoeff(), (map_.hi - world_[l]).minCoeff());
+    if (inner < best) best = inner, who = -1;
+  }
+  auto body_support = [this](const Vec3& d) {
+    std::size_t arg = 0;
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t l = 0; l < world_.size(); ++l) {
+      const double s = d.dot(world_[l]);
+      if (s > top) top = s, arg = l;
+    }
+    return world_[arg];
+  };
+  for (int s : bucket(p)) {
+    const ConvexObstacle& o = solids_[s];
+    // Cheap bound first: centre's distance less the body's radius.
+    const double rough = (o.project(p) - p).norm() - body_radius_;
+    if (rough >= best) continue;
+    const GjkResult g = gjk_distance(body_support, [&o](const Vec3& d) { return o.support(d); },
+                                     1e-7, 200);
+    if (g.lower < best) best = g.lower, who = o.source;
+  }
+  if (nearest) *nearest = who;
+  return best;
+}
+
+MapCheckReport MapChecker::check(const std::vector<double>& t, const std::vector<Vec3>& p,
+                                 const std::vector<Vec4>& q) const {
+  MapCheckReport r;
+  r.min_clearance = std::numeric_limits<double>::infinity();
+  int who = -2;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Mat3 R = Eigen::Quaterniond(q[k][0], q[k][1], q[k][2], q[k][3]).normalized().toRotationMatrix();
+    int near = -2;
+    const double c = clearance(p[k], R, &near);
+    ++r.samples;
+    if (c <= 0.0) {
+      ++r.colliding_samples;
+      if (r.first_collision < 0.0) r.first_collision = t[k];
+    }
+    if (c < r.min_clearance) r.min_clearance = c, r.at_time = t[k], who = near;
+  }
+  r.collision_free = r.colliding_samples == 0;
+  r.nearest = who == -1 ? "bounds" : who >= 0 ? map_.obstacle_name(who) : "";
+  return r;
+}
+
+MapCheckReport MapChecker::check(const Trajectory& trajectory) const {
+  const double T = trajectory.duration();
+  const int n = static_cast<int>(std::floor(T / options_.dt + 1e-9));
+  std::vector<double> t;
+  std::vector<Vec3> p;
+  std::vector<Vec4> q;
+  for (int k = 0; k <= n + 1; ++k) {
+    const double tk = k <= n ? std::min(T, k * options_.dt) : T;
+    if (k == n + 1 && (t.empty() || t.back() >= T - 1e-12)) break;
+    const FlatState s = trajectory.state(tk);
+    t.push_back(tk), p.push_back(s.position), q.push_back(s.attitude);
+  }
+  return check(t, p, q);
+}
+
+std::string MapCheckReport::describe() const {
+  if (!collision_free)
+    return fmt::format("COLLISION at {} of {} samples (first at t = {:.2f} s); nearest {} at "
+                       "t = {:.2f} s",
+                       colliding_samples, samples, first_collision, nearest, at_time);
+  if (nearest.empty())
+    return fmt::format("collision-free on {} samples; clearance >= {:.3f} m everywhere", samples,
+                       min_clearance);
+  return fmt::format("collision-free on {} samples; min clearance {:.3f} m to {} at t = {:.2f} s",
+                     samples, min_clearance, nearest, at_time);
+}
+
+}  // namespace omnitraj

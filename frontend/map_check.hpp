@@ -1,0 +1,58 @@
+// The obstacle check of a trajectory against the map itself (not the corridor): on dense
+// samples, the distance between the whole body (the convex hull of its vertices, so edges and
+// faces count, not only vertices) and every nearby obstacle, by GJK against cylinders and
+// boxes as they are and tori as a fine capsule cover (which contains the torus and sticks out
+// of it by less than 1e-4 R), and the body's vertices against the bounds. Distances are lower
+// bounds, so "collision-free" never passes a body that touches an obstacle at a sample.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/trajectory.hpp"
+#include "frontend/convex_obstacles.hpp"
+
+namespace omnitraj {
+
+struct MapCheckOptions {
+  double dt = 0.01;          // s between samples (and both end points)
+  int ring_segments = 256;   // capsules per torus
+  double exact_within = 0.5; // m: clearances above this are reported as "at least this"
+};
+
+struct MapCheckReport {
+  bool collision_free = true;  // no sample touches an obstacle or leaves the bounds
+  double min_clearance = 0.0;  // m, over samples, obstacles and bounds (a lower bound)
+  double at_time = 0.0;
+  std::string nearest;         // "cylinders[3]", "rings[0]", "boxes[1]" or "bounds"
+  int samples = 0;
+  int colliding_samples = 0;
+  double first_collision = -1.0;  // s, -1 when none
+  std::string describe() const;
+};
+
+class MapChecker {
+ public:
+  MapChecker(const ObstacleMap& map, std::vector<Vec3> shape, const MapCheckOptions& options);
+  // Clearance of the body at (p, R); sets `nearest` to the obstacle index (-1 for the bounds).
+  double clearance(const Vec3& p, const Mat3& R, int* nearest = nullptr) const;
+  MapCheckReport check(const Trajectory& trajectory) const;
+  // Poses given by the caller (times ascending, unit quaternions [w, x, y, z]).
+  MapCheckReport check(const std::vector<double>& t, const std::vector<Vec3>& p,
+                       const std::vector<Vec4>& q) const;
+  const ObstacleMap& map() const { return map_; }
+
+ private:
+  const std::vector<int>& bucket(const Vec3& p) const;
+  const ObstacleMap& map_;
+  std::vector<Vec3> shape_;
+  MapCheckOptions options_;
+  double body_radius_ = 0.0;
+  std::vector<ConvexObstacle> solids_;
+  double cell_ = 2.0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> buckets_;
+  mutable std::vector<Vec3> world_;  // scratch: the body's vertices in the world
+};
+
+}  // namespace omnitraj

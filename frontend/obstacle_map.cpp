@@ -1,0 +1,251 @@
+#include "frontend/obstacle_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/json_file.hpp"
+
+namespace omnitraj {
+namespace {
+
+using nlohmann::json;
+
+std::string type_of(const json& v) {
+  if (v.is_null()) return "null";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_array()) return "an array";
+  return "an object";
+}
+
+// Typed access with one InputError per problem, naming the file and the field.
+class MapReader {
+ public:
+  explicit MapReader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
+    throw InputError(file_, field, problem);
+  }
+  void only_keys(const json& o, const std::string& path,
+                 std::initializer_list<const char*> keys) const {
+    for (auto it = o.begin(); it != o.end(); ++it) {
+      bool known = false;
+      std::string list;
+      for (const char* k : keys) {
+        known = known || it.key() == k;
+        list += (list.empty() ? "" : ", ") + std::string(k);
+      }
+      if (!known)
+        fail(path.empty() ? it.key() : path + "." + it.key(),
+             fmt::format("is not a known key here (known: {})", list));
+    }
+  }
+  const json& object(const json& v, const std::string& field) const {
+    if (!v.is_object()) fail(field, "must be an object (got " + type_of(v) + ")");
+    return v;
+  }
+  const json& array(const json& v, const std::string& field) const {
+    if (!v.is_array()) fail(field, "must be an array (got " + type_of(v) + ")");
+    return v;
+  }
+  double number(const json& v, const std::string& field) const {
+    if (!v.is_number()) fail(field, "must be a number (got " + type_of(v) + ")");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(field, "must be finite");
+    return x;
+  }
+  double positive(const json& v, const std::string& field) const {
+    const double x = number(v, field);
+    if (!(x > 0.0)) fail(field, fmt::format("must be > 0 (got {})", x));
+    return x;
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> vec(const json& v, const std::string& field) const {
+    array(v, field);
+    if (v.size() != N) fail(field, fmt::format("must have {} numbers (got {})", N, v.size()));
+    Eigen::Matrix<double, N, 1> out;
+    for (int i = 0; i < N; ++i) out[i] = number(v[i], fmt::format("{}[{}]", field, i));
+    return out;
+  }
+  const json& required(const json& o, const std::string& path, const char* key) const {
+    auto it = o.find(key);
+    if (it == o.end()) fail(path.empty() ? key : path + "." + key, "is required");
+    return *it;
+  }
+
+ private:
+  std::string file_;
+};
+
+json vec_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+}  // namespace
+
+std::string ObstacleMap::obstacle_name(int i) const {
+  const int nc = static_cast<int>(cylinders.size()), nr = static_cast<int>(rings.size());
+  if (i < nc) return fmt::format("cylinders[{}]", i);
+  if (i < nc + nr) return fmt::format("rings[{}]", i - nc);
+  return fmt::format("boxes[{}]", i - nc - nr);
+}
+
+double distance(const Cylinder& c, const Vec3& p) {
+  const double radial = std::max(0.0, (p.head<2>() - c.center).norm() - c.radius);
+  const double axial = std::max({0.0, c.z0 - p.z(), p.z() - c.z1});
+  return std::hypot(radial, axial);
+}
+
+double distance(const Ring& r, const Vec3& p) {
+  const Vec3 u = p - r.center;
+  const double h = u.dot(r.axis);
+  const double radial = (u - h * r.axis).norm();
+  return std::max(0.0, std::hypot(radial - r.radius, h) - r.thickness);
+}
+
+double distance(const Box& b, const Vec3& p) {
+  const Vec3 out = (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
+  return out.norm();
+}
+
+double distance_to_obstacles(const ObstacleMap& map, const Vec3& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& c : map.cylinders) d = std::min(d, distance(c, p));
+  for (const auto& r : map.rings) d = std::min(d, distance(r, p));
+  for (const auto& b : map.boxes) d = std::min(d, distance(b, p));
+  return d;
+}
+
+json map_to_json(const ObstacleMap& map) {
+  json j;
+  j["format"] = kMapFormat;
+  j["bounds"] = {{"min", vec_json(map.lo)}, {"max", vec_json(map.hi)}};
+  if (map.start) j["start"] = vec_json(*map.start);
+  if (map.goal) j["goal"] = vec_json(*map.goal);
+  if (!map.generator.is_null()) j["generator"] = map.generator;
+  json cyl = json::array();
+  for (const auto& c : map.cylinders)
+    cyl.push_back({{"center", vec_json(c.center)}, {"radius", c.radius}, {"z", {c.z0, c.z1}}});
+  json rings = json::array();
+  for (const auto& r : map.rings)
+    rings.push_back({{"center", vec_json(r.center)},
+                     {"axis", vec_json(r.axis)},
+                     {"radius", r.radius},
+                     {"thickness", r.thickness}});
+  json boxes = json::array();
+  for (const auto& b : map.boxes)
+    boxes.push_back({{"min", vec_json(b.min)}, {"max", vec_json(b.max)}});
+  j["cylinders"] = cyl;
+  j["rings"] = rings;
+  j["boxes"] = boxes;
+  return j;
+}
+
+ObstacleMap map_from_json(const json& doc, const std::string& source) {
+  MapReader r(source);
+  r.object(doc, "");
+  r.only_keys(doc, "",
+              {"format", "bounds", "cylinders", "rings", "boxes", "start", "goal", "generator"});
+  const json& format = r.required(doc, "", "format");
+  if (!format.is_string() || format.get<std::string>() != kMapFormat)
+    r.fail("format", fmt::format("must be \"{}\" (got {})", kMapFormat, format.dump()));
+
+  ObstacleMap map;
+  const json& bounds = r.object(r.required(doc, "", "bounds"), "bounds");
+  r.only_keys(bounds, "bounds", {"min", "max"});
+  map.lo = r.vec<3>(r.required(bounds, "bounds", "min"), "bounds.min");
+  map.hi = r.vec<3>(r.required(bounds, "bounds", "max"), "bounds.max");
+  for (int k = 0; k < 3; ++k)
+    if (!(map.lo[k] < map.hi[k]))
+      r.fail("bounds", fmt::format("min[{0}] must be < max[{0}] (got {1} and {2})", k,
+                                   map.lo[k], map.hi[k]));
+  if (doc.contains("start")) map.start = r.vec<3>(doc["start"], "start");
+  if (doc.contains("goal")) map.goal = r.vec<3>(doc["goal"], "goal");
+  if (doc.contains("generator")) map.generator = r.object(doc["generator"], "generator");
+
+  if (doc.contains("cylinders")) {
+    const json& a = r.array(doc["cylinders"], "cylinders");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string f = fmt::format("cylinders[{}]", i);
+      r.object(a[i], f);
+      r.only_keys(a[i], f, {"center", "radius", "z"});
+      Cylinder c;
+      c.center = r.vec<2>(r.required(a[i], f, "center"), f + ".center");
+      c.radius = r.positive(r.required(a[i], f, "radius"), f + ".radius");
+      c.z0 = map.lo.z(), c.z1 = map.hi.z();
+      if (a[i].contains("z")) {
+        const Eigen::Vector2d z = r.vec<2>(a[i]["z"], f + ".z");
+        if (!(z[0] < z[1])) r.fail(f + ".z", fmt::format("must be [z0, z1] with z0 < z1"));
+        c.z0 = z[0], c.z1 = z[1];
+      }
+      map.cylinders.push_back(c);
+    }
+  }
+  if (doc.contains("rings")) {
+    const json& a = r.array(doc["rings"], "rings");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string f = fmt::format("rings[{}]", i);
+      r.object(a[i], f);
+      r.only_keys(a[i], f, {"center", "axis", "radius", "thickness"});
+      Ring g;
+      g.center = r.vec<3>(r.required(a[i], f, "center"), f + ".center");
+      g.axis = r.vec<3>(r.required(a[i], f, "axis"), f + ".axis");
+      if (!(g.axis.norm() > 1e-12)) r.fail(f + ".axis", "must not be zero");
+      g.axis.normalize();
+      g.radius = r.positive(r.required(a[i], f, "radius"), f + ".radius");
+      g.thickness = r.positive(r.required(a[i], f, "thickness"), f + ".thickness");
+      map.rings.push_back(g);
+    }
+  }
+  if (doc.contains("boxes")) {
+    const json& a = r.array(doc["boxes"], "boxes");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string f = fmt::format("boxes[{}]", i);
+      r.object(a[i], f);
+      r.only_keys(a[i], f, {"min", "max"});
+      Box b;
+      b.min = r.vec<3>(r.required(a[i], f, "min"), f + ".min");
+      b.max = r.vec<3>(r.required(a[i], f, "max"), f + ".max");
+      for (int k = 0; k < 3; ++k)
+        if (!(b.min[k] < b.max[k]))
+          r.fail(f, fmt::format("min[{0}] must be < max[{0}] (got {1} and {2})", k, b.min[k],
+                                b.max[k]));
+      map.boxes.push_back(b);
+    }
+  }
+  return map;
+}
+
+ObstacleMap read_map_file(const std::string& path) {
+  return map_from_json(read_json_file(path), path);
+}
+
+// One key per line and one obstacle per line: readable and diff-friendly.
+void write_map_file(const std::string& path, const ObstacleMap& map) {
+  const json j = map_to_json(map);
+  std::string text = "{\n";
+  bool first = true;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    text += first ? "" : ",\n";
+    first = false;
+    text += " " + json(it.key()).dump() + ": ";
+    if (it->is_array() && !it->empty()) {
+      text += "[\n";
+      for (std::size_t i = 0; i < it->size(); ++i)
+        text += "  " + (*it)[i].dump() + (i + 1 < it->size() ? ",\n" : "\n");
+      text += " ]";
+    } else {
+      text += it->dump();
+    }
+  }
+  text += "\n}\n";
+  write_file_atomically(path, text);
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,37 @@
+// Maps from point clouds, so that a real scan can be planned in: points from a text file
+// ("x y z" per line; '#' comments, commas allowed, further columns ignored) or a PLY file
+// (ascii, binary_little_endian or binary_big_endian; the vertex element's x, y, z), turned into
+// occupied voxels, merged greedily into few boxes. Each point lies in some box, so a corridor
+// free of the boxes is free of the points.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frontend/obstacle_map.hpp"
+
+namespace omnitraj {
+
+// By extension: ".ply" (any case) is PLY, anything else text. InputError(path, where, problem)
+// on unreadable or malformed input (and on an empty cloud).
+std::vector<Vec3> read_point_cloud(const std::string& path);
+
+struct CloudMapOptions {
+  double voxel = 0.1;         // m
+  std::optional<Vec3> lo, hi; // bounds; default: the points' bounding box grown by `padding`
+  double padding = 1.0;       // m
+};
+
+// Points outside explicit bounds are dropped.
+ObstacleMap map_from_points(const std::vector<Vec3>& points, const CloudMapOptions& options);
+
+}  // namespace omnitraj
+
+namespace omnitraj {
+
+// A map file (".json": omnitraj-map/1) or a point cloud (anything else, voxelised by
+// `options`).
+ObstacleMap load_map_or_cloud(const std::string& path, const CloudMapOptions& options);
+
+}  // namespace omnitraj
