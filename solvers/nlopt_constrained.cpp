@@ -30,7 +30,7 @@ struct Context {
 
 void after_evaluation(Context& ctx, const double* x) {
   ConstrainedTracker& t = ctx.tracked;
-  if (t.last_improved()) t.end_iteration(x, t.best_cost(), t.best_violation());
+  if (t.last_judged()) t.end_iteration(x, t.last_cost(), t.last_violation());
   if (!t.should_stop() && t.time_up()) t.request_stop(StopReason::time_limit);
   if (t.should_stop()) ctx.opt->force_stop();
 }

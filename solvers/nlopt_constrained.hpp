@@ -6,13 +6,17 @@
 // Why SLSQP and not MMA or CCSAQ, NLopt's other methods with inequality constraints: their
 // dual subproblem has one variable per constraint, and with the ~9000 constraints of the slot
 // problem at 16 samples per piece neither finished its first iteration in 10 s, while SLSQP
-// (whose subproblem is in the n variables) makes steady progress.
+// (whose subproblem has the n variables) makes steady progress. Its QP is dense in m x n,
+// though: an iteration costs O(m n^2), some 0.1-1 s on the scenario problems.
 //
-// As for the penalty-form NLopt backends, an "iteration" is an evaluation that gives a new
-// best point (here: feasibility first, then cost), where the callback, max_iterations and the
-// time limit are checked; the function test is NLopt's ftol (relative and absolute, both
-// function_tolerance). A point where the cost or a constraint is not finite is shown to NLopt
-// as a very high cost with a zero gradient and violated constraints.
+// NLopt has no per-iteration hook and SLSQP asks for gradients at every point, so an
+// "iteration" here is one evaluation of f and c at a new point (SLSQP's line search seldom
+// needs more than one per iteration): the callback (IterationInfo::gradient_norm is that
+// point's largest constraint violation), max_iterations and the time limit are checked there.
+// The function test is NLopt's ftol (relative and absolute, both function_tolerance). A point
+// where the cost or a constraint is not finite is shown to NLopt as a very high cost with a
+// zero gradient and violated constraints. The returned x is the best point by feasibility
+// first, then cost.
 //
 // Handed a plain Objective it solves that without constraints (SLSQP is then a BFGS method).
 #pragma once

@@ -60,7 +60,7 @@ bool ConstrainedTracker::start(const VecX& x0) {
 }
 
 double ConstrainedTracker::cost(const double* x, double* g) {
-  last_improved_ = false;
+  last_improved_ = last_judged_ = false;
   if (f_cache_valid_ && same(x, f_cache_x_)) {
     if (g) std::copy(f_cache_g_.data(), f_cache_g_.data() + n_, g);
     return f_cache_f_;
@@ -95,7 +95,7 @@ double ConstrainedTracker::cost(const double* x, double* g) {
 }
 
 bool ConstrainedTracker::constraints(const double* x, double* c, double* jacobian) {
-  last_improved_ = false;
+  last_improved_ = last_judged_ = false;
   if (c_cache_valid_ && same(x, c_cache_x_) && (!jacobian || c_cache_has_jac_)) {
     std::copy(c_cache_c_.data(), c_cache_c_.data() + m_, c);
     if (jacobian) std::copy(c_cache_jac_.begin(), c_cache_jac_.end(), jacobian);
@@ -133,6 +133,8 @@ void ConstrainedTracker::consider(const VecX& x) {
   const double f = f_cache_f_;
   if (!std::isfinite(f) || !c_cache_ok_) return;
   const double v = violation_of(c_cache_c_.data());
+  last_judged_ = true;
+  last_violation_ = v;
   const bool feasible = v <= tolerance_, best_feasible = best_violation_ <= tolerance_;
   bool better;
   if (feasible)

@@ -39,8 +39,11 @@ class ConstrainedTracker {
   // Once per backend iteration at iterate x: the callback, then max_iterations and
   // time_limit. False when the run must stop.
   bool end_iteration(const double* x, double f, double optimality);
-  // Whether the last cost/constraints call completed a new best point.
+  // Whether the last cost/constraints call completed a point (both f and c known at a new
+  // x), and whether that point is the new best.
+  bool last_judged() const { return last_judged_; }
   bool last_improved() const { return last_improved_; }
+  double last_violation() const { return last_violation_; }  // of the last judged point
 
   void request_stop(StopReason reason) {
     if (reason_ == StopReason::none) reason_ = reason;
@@ -89,7 +92,8 @@ class ConstrainedTracker {
   VecX best_x_;
   double best_f_, best_violation_;
   double initial_cost_;
-  bool last_improved_ = false;
+  bool last_improved_ = false, last_judged_ = false;
+  double last_violation_ = 0.0;
   int improvements_ = 0;            // new best points, the start included
   bool start_stationary_ = false;   // without constraints: x0 passes the gradient test
   int evaluations_ = 0;

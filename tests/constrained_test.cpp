@@ -1,14 +1,15 @@
 // The hard-constrained formulation: the terms' residuals (values tied to their penalties,
 // state gradients against differences), ConstraintProblem's pattern, its Jacobian and cost
 // gradient against central differences for every attitude map and orders 3 and 4, the
-// sample rule, a term without residuals being absent, and the constrained backends planning
-// a verified trajectory through the slot.
+// sample rule, a term without residuals being absent, and the constrained backends' contract on small problems (minimum, infeasibility, limits,
+// callback, exceptions) and through the planner on the slot.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "core/builtins.hpp"
 #include "core/constraint_problem.hpp"
@@ -293,6 +294,146 @@ TEST(ConstrainedForm, TermWithoutResidualsIsAbsent) {
   EXPECT_EQ(problem.constraint_count(), rows_without);
   ASSERT_EQ(problem.absent_terms().size(), 1u);
   EXPECT_EQ(problem.absent_terms()[0], "test_no_residuals");
+}
+
+// ---------------------------------------------------------------- the constrained backends
+
+// min (x - 2)^2 + (y - 2)^2 s.t. x^2 + y^2 <= 1 (active at (1, 1) / sqrt 2) and x <= 5
+// (inactive); `shift` moves the second constraint to x >= shift (infeasible for shift > 1).
+class Disc final : public ConstrainedObjective {
+ public:
+  explicit Disc(double shift = -10.0) : shift_(shift), start_{0, 2, 3}, columns_{0, 1, 0} {}
+  int dimension() const override { return 2; }
+  double evaluate(const VecX& x, VecX& g) override {
+    ++cost_calls;
+    g << 2 * (x[0] - 2), 2 * (x[1] - 2);
+    return (x[0] - 2) * (x[0] - 2) + (x[1] - 2) * (x[1] - 2);
+  }
+  int constraint_count() const override { return 2; }
+  const std::vector<int>& jacobian_row_start() const override { return start_; }
+  const std::vector<int>& jacobian_columns() const override { return columns_; }
+  bool constraints(const VecX& x, VecX& c, double* J) override {
+    if (throw_after >= 0 && ++constraint_calls > throw_after) throw std::domain_error("c failed");
+    c[0] = x.squaredNorm() - 1.0;
+    c[1] = shift_ > -10.0 ? shift_ - x[0] : x[0] - 5.0;
+    if (J) {
+      J[0] = 2 * x[0];
+      J[1] = 2 * x[1];
+      J[2] = shift_ > -10.0 ? -1.0 : 1.0;
+    }
+    return std::isfinite(c[0]);
+  }
+  double constraint_tolerance() const override { return 1e-7; }
+  int cost_calls = 0, constraint_calls = 0, throw_after = -1;
+
+ private:
+  double shift_;
+  std::vector<int> start_, columns_;
+};
+
+const char* const kConstrainedSolvers[] = {"ipopt_constrained", "nlopt_slsqp_constrained"};
+
+std::unique_ptr<Solver> constrained_solver(const std::string& name) {
+  register_builtins();
+  std::unique_ptr<Solver> s = solvers().create(name);
+  EXPECT_TRUE(s->takes_constraints()) << name;
+  return s;
+}
+
+TEST(ConstrainedBackends, ReachTheConstrainedMinimum) {
+  for (const char* name : kConstrainedSolvers) {
+    Disc f;
+    VecX x(2);
+    x << -0.5, 0.3;
+    const SolverSummary s = constrained_solver(name)->solve_constrained(f, x, SolverOptions());
+    EXPECT_EQ(s.status, SolverStatus::converged) << name << ": " << s.BriefReport();
+    EXPECT_LT((x - VecX::Constant(2, std::sqrt(0.5))).lpNorm<Eigen::Infinity>(), 1e-4)
+        << name << ": " << x.transpose();
+    VecX g(2), c(2);
+    EXPECT_EQ(s.final_cost, f.evaluate(x, g)) << name;  // the returned point's cost
+    f.constraints(x, c, nullptr);
+    EXPECT_LE(c.maxCoeff(), f.constraint_tolerance()) << name;
+    EXPECT_EQ(s.evaluations, f.cost_calls - 1) << name;  // minus the call just made
+    EXPECT_GT(s.iterations, 0) << name;
+  }
+}
+
+TEST(ConstrainedBackends, ReportAnInfeasibleProblem) {
+  for (const char* name : kConstrainedSolvers) {
+    Disc f(/*shift=*/2.0);  // x >= 2 and x^2 + y^2 <= 1
+    VecX x = VecX::Zero(2);
+    SolverOptions options;
+    options.max_iterations = 200;
+    const SolverSummary s = constrained_solver(name)->solve_constrained(f, x, options);
+    EXPECT_NE(s.status, SolverStatus::converged) << name << ": " << s.BriefReport();
+    EXPECT_NE(s.message.find("no feasible point"), std::string::npos) << name << ": " << s.message;
+  }
+}
+
+TEST(ConstrainedBackends, HonourIterationLimitAndCallback) {
+  for (const char* name : kConstrainedSolvers) {
+    Disc f;
+    VecX x(2);
+    x << -0.5, 0.3;
+    SolverOptions options;
+    options.max_iterations = 2;
+    SolverSummary s = constrained_solver(name)->solve_constrained(f, x, options);
+    EXPECT_EQ(s.status, SolverStatus::max_iterations) << name << ": " << s.BriefReport();
+    EXPECT_LE(s.iterations, 2) << name;
+
+    Disc f2;
+    x << -0.5, 0.3;
+    SolverOptions stop;
+    int seen = 0;
+    stop.callback = [&seen](const IterationInfo& info) {
+      ++seen;
+      EXPECT_TRUE(std::isfinite(info.cost));
+      return info.iteration < 2;
+    };
+    s = constrained_solver(name)->solve_constrained(f2, x, stop);
+    EXPECT_EQ(s.status, SolverStatus::stopped) << name << ": " << s.BriefReport();
+    EXPECT_EQ(seen, 2) << name;
+  }
+}
+
+TEST(ConstrainedBackends, ExceptionsPropagateAndNanStartIsReported) {
+  for (const char* name : kConstrainedSolvers) {
+    Disc f;
+    f.throw_after = 3;
+    VecX x(2);
+    x << -0.5, 0.3;
+    EXPECT_THROW(constrained_solver(name)->solve_constrained(f, x, SolverOptions()),
+                 std::domain_error)
+        << name;
+    EXPECT_TRUE(x.allFinite()) << name;
+
+    Disc g;
+    VecX nan_start(2);
+    nan_start << std::numeric_limits<double>::quiet_NaN(), 0.0;
+    const SolverSummary s =
+        constrained_solver(name)->solve_constrained(g, nan_start, SolverOptions());
+    EXPECT_EQ(s.status, SolverStatus::non_finite) << name << ": " << s.BriefReport();
+  }
+}
+
+// Every registered solver through plan_with_any_solver on the slot at a coarse sampling and a
+// short time limit: whatever the outcome, the result is complete (a trajectory, a check, the
+// penalty cost parts) and says which form was solved.
+TEST(ConstrainedBackends, PlanWithAnySolverOnTheSlot) {
+  register_builtins();
+  for (const char* name : kConstrainedSolvers) {
+    ProblemSpec spec = slot_problem();
+    spec.settings.solver = name;
+    spec.settings.samples_per_piece = 2;
+    spec.settings.max_iterations = 3;
+    Planner planner(spec);
+    const PlanResult r = plan_with_any_solver(planner);
+    EXPECT_TRUE(r.summary.usable()) << name << ": " << r.summary.BriefReport();
+    EXPECT_NE(r.summary.message.find("constraints"), std::string::npos) << r.summary.message;
+    EXPECT_GT(r.trajectory.pieces(), 0);
+    EXPECT_EQ(r.check.terms.size(), planner.model().terms.size());
+    EXPECT_TRUE(std::isfinite(r.cost.total));
+  }
 }
 
 }  // namespace
