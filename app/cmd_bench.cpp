@@ -206,7 +206,8 @@ int run_bench(const Args& a) {
       try {
         spec = parse_problem(doc, file, dir);
       } catch (const InputError& e) {
-        throw InputError(file, "--set " + bench::settings_label(combo), e.what());
+        throw InputError(file, e.field() + " (from --set " + bench::settings_label(combo) + ")",
+                         e.problem());
       }
       spec.plugins = base.plugins;
       const std::vector<std::string> ss = solver_names.empty() ? std::vector<std::string>{spec.settings.solver} : solver_names;
