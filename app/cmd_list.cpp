@@ -23,7 +23,7 @@ nlohmann::json entries_json(const Registry& r) {
 template <class Registry>
 void print_entries(const char* title, const Registry& r) {
   std::cout << title << ":\n";
-  for (const auto& e : r.entries()) std::cout << fmt::format("  {:<18} {}\n", e.name, e.description);
+  for (const auto& e : r.entries()) std::cout << fmt::format("  {:<22} {}\n", e.name, e.description);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "core/builtins.hpp"
 #include "core/error.hpp"
 #include "core/initial_guess.hpp"
+#include "core/plugin_loader.hpp"
 
 namespace omnitraj {
 namespace {
@@ -35,6 +36,7 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
   ProblemModel& m = *model_;
   m.spec = std::move(spec);
   const std::string& file = m.spec.source;
+  load_plugins(m.spec.plugins, file, "plugins");  // no-op for files already loaded
   if (m.spec.penalties.empty()) m.spec.penalties = default_penalties();
 
   try {

@@ -351,8 +351,17 @@ TEST(ProblemReader, PluginsAreResolvedAgainstTheFilesDirectory) {
 
   TempDir dir;
   put(dir.file("p.json"), j.dump());
-  EXPECT_EQ(read_problem_file(dir.file("p.json")).plugins[0],
+  EXPECT_EQ(parse_problem(read_json_file(dir.file("p.json")), dir.file("p.json"),
+                          dir.path().string())
+                .plugins[0],
             (dir.path() / "libs/liba.so").string());
+  // Reading the file also loads its plugins: a missing one is an error naming plugins[0].
+  try {
+    read_problem_file(dir.file("p.json"));
+    FAIL() << "no error for a missing plugin";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "plugins[0]");
+  }
 }
 
 // ----------------------------------------------------------------------------------------
