@@ -116,13 +116,16 @@ void make_figures(const DemoArgs& a, const fs::path& dir, const Trajectory& traj
                            info.instances, info.faces, mesh.string());
 }
 
-int run_scenario(const DemoArgs& a) {
-  ProblemSpec spec;
+// The built-in problem named by --scenario; an unknown name is bad input.
+ProblemSpec scenario_named(const std::string& name) {
   try {
-    spec = scenario(a.scenario);
+    return scenario(name);
   } catch (const std::invalid_argument& e) {
     throw InputError("", "--scenario", e.what());
   }
+}
+
+int run_scenario(const DemoArgs& a, ProblemSpec spec) {
   const fs::path dir(a.out);
   std::cout << fmt::format("omnitraj demo: built-in '{}' problem -> {}\n", a.scenario, a.out);
   write_problem((dir / "problem.json").string(), spec);
@@ -228,11 +231,14 @@ Run add_demo_command(CLI::App& app) {
   cmd->add_flag("--no-figures", [a](std::int64_t) { a->figures = false; },
                 "skip the matplotlib figures (the swept body mesh is still written)");
   return [a]() {
+    // Bad input is refused before anything is written.
+    ProblemSpec spec;
+    if (!a->scenario.empty()) spec = scenario_named(a->scenario);
     std::error_code ec;
     fs::create_directories(a->out, ec);
     if (ec || !fs::is_directory(a->out))
       throw InputError(a->out, "--out", "cannot create the folder: " + ec.message());
-    return a->scenario.empty() ? run_pipeline(*a) : run_scenario(*a);
+    return a->scenario.empty() ? run_pipeline(*a) : run_scenario(*a, std::move(spec));
   };
 }
 
