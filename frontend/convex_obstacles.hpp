@@ -30,8 +30,9 @@ struct ConvexObstacle {
 // `ring_segments` chords per torus (>= 8).
 std::vector<ConvexObstacle> convex_cover(const ObstacleMap& map, int ring_segments);
 
-// The largest distance by which the capsules of convex_cover stick out of a torus of major
-// radius R: the sagitta R (1 - cos(pi / segments)).
+// The sagitta R (1 - cos(pi / segments)) by which convex_cover widens the capsules of a torus
+// of major radius R; the capsules stick out of the torus by at most twice that (inside a
+// chord's middle).
 double ring_cover_excess(double R, int segments);
 
 // Closest points of the segment p-q and the solid: returns the distance, sets the points.

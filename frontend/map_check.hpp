@@ -1,9 +1,9 @@
 // The obstacle check of a trajectory against the map itself (not the corridor): on dense
 // samples, the distance between the whole body (the convex hull of its vertices, so edges and
 // faces count, not only vertices) and every nearby obstacle, by GJK against cylinders and
-// boxes as they are and tori as a fine capsule cover (which contains the torus and sticks out
-// of it by less than 1e-4 R), and the body's vertices against the bounds. Distances are lower
+// boxes as they are and tori as a fine capsule cover (which contains the torus), and the body's vertices against the bounds. Distances are lower
 // bounds, so "collision-free" never passes a body that touches an obstacle at a sample.
+// (The capsules stick out of a torus by at most 2 R (1 - cos(pi / segments)), 1.5e-4 R at 256.)
 #pragma once
 
 #include <string>

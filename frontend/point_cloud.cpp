@@ -225,6 +225,10 @@ ObstacleMap map_from_points(const std::vector<Vec3>& points, const CloudMapOptio
       Box box;
       box.min = map.lo + o.voxel * Vec3(double(i0), double(j0), double(ks[a]));
       box.max = map.lo + o.voxel * Vec3(double(i1 + 1), double(j1 + 1), double(ks[b] + 1));
+      // Grown by a rounding's worth so that a point on a voxel face is inside for sure.
+      const double eps = 1e-9 * (1.0 + map.lo.cwiseAbs().maxCoeff() + map.hi.cwiseAbs().maxCoeff());
+      box.min.array() -= eps;
+      box.max.array() += eps;
       map.boxes.push_back(box);
       a = b + 1;
     }
