@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "app/summary.hpp"
 #include "core/error.hpp"
 #include "core/planner.hpp"
@@ -51,6 +52,8 @@ Run add_plan_command(CLI::App& app) {
   return [args]() {
     check_sample_dt(args->sample_dt);
     check_output_path(args->output);
+    // Read first: the problem's own plugins may register the names given on the command line.
+    ProblemSpec spec = read_problem_file(args->problem);
     if (!args->solver.empty() && !solvers().contains(args->solver))
       throw InputError("", "--solver", fmt::format("unknown solver '{}' (known: {})",
                                                    args->solver, solvers().known()));
@@ -58,17 +61,21 @@ Run add_plan_command(CLI::App& app) {
       throw InputError("", "--attitude-map",
                        fmt::format("unknown attitude map '{}' (known: {})", args->attitude_map,
                                    attitude_maps().known()));
-    ProblemSpec spec = read_problem_file(args->problem);
     if (!args->solver.empty()) spec.settings.solver = args->solver;
     if (!args->attitude_map.empty()) spec.settings.attitude_map = args->attitude_map;
     Planner planner(std::move(spec));
     if (!args->quiet) std::cout << "omnitraj plan: " << args->problem << "\n";
-    PlanResult result = planner.plan(progress_printer(!args->quiet));
+    // Ctrl-C stops after the current iteration; the best trajectory so far is still written.
+    install_interrupt_handler();
+    PlanResult result = planner.plan(stop_on_interrupt(progress_printer(!args->quiet)));
     write_trajectory(args->output, result, planner.model(), args->sample_dt);
     if (!args->quiet) {
       print_summary(std::cout, result, planner.model(), planner.check_dt);
       std::cout << "  wrote " << args->output << "\n";
     }
+    if (interrupted())
+      std::cerr << "omnitraj plan: interrupted; wrote the best trajectory so far to "
+                << args->output << "\n";
     return result.usable() ? 0 : 1;
   };
 }

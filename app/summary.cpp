@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "core/diagnosis.hpp"
+
 namespace omnitraj::cli {
 
 void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& model,
@@ -37,6 +39,11 @@ void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& m
     out << "  NOT usable: the solver did not return a trajectory\n";
   else
     out << "  NOT verified: at least one term exceeds its tolerance (see above)\n";
+  const Diagnosis why = diagnose(r, model);
+  if (!why.summary.empty()) {
+    out << "  why: " << why.summary << "\n";
+    for (const std::string& fact : why.details) out << "       " << fact << "\n";
+  }
 }
 
 std::function<bool(const IterationInfo&)> progress_printer(bool enabled) {
