@@ -16,6 +16,22 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(OMNITRAJ_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMNITRAJ_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+# Reliability builds (see docs/reliability.md, tools/ci-sanitizers.sh, tools/ci-fuzz.sh):
+# every module, test and program with ASan + UBSan (any finding aborts), and with clang also
+# the coverage hooks libFuzzer needs, so that the fuzz/ targets can link the same objects.
+option(OMNITRAJ_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OMNITRAJ_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies OMNITRAJ_SANITIZE)" OFF)
+if(OMNITRAJ_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "OMNITRAJ_FUZZ needs clang (libFuzzer); configure with CXX=clang++")
+endif()
+if(OMNITRAJ_SANITIZE OR OMNITRAJ_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(OMNITRAJ_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)

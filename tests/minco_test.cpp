@@ -116,7 +116,8 @@ TEST_P(MincoTest, GradientsMatchCentralDifferences) {
 
 TEST_P(MincoTest, ExplicitEnergyGradientMatchesDifferencesInCoefficients) {
   // dJ/dc at fixed T: J is a quadratic form in c, so perturb c directly through W = 0.
-  const auto [s, M] = GetParam();
+  // Plain locals, not structured bindings: lambdas may not capture those before C++20 (clang).
+  const int s = GetParam().s, M = GetParam().M;
   minco.generate(points, T);
   RowMat gc = RowMat::Zero(2 * s * M, 6);
   VecX gT = VecX::Zero(M);
