@@ -5,8 +5,8 @@
 // "corridor[2].A[1]" or "settings.order".
 //
 // Left to the planner: the corridor's geometry (empty or unbounded polytopes, overlap of
-// consecutive ones, start and goal inside), a penalty's own parameters beyond type, weight,
-// enabled (and "max" of the built-in limits), and whether the plugin files exist.
+// consecutive ones, start and goal inside) and a penalty's own parameters beyond type, weight,
+// enabled (and "max" of the built-in limits).
 #pragma once
 
 #include <string>
@@ -20,7 +20,8 @@ namespace omnitraj {
 inline constexpr const char* kProblemFormat = "omnitraj-problem/1";
 
 // Reads and parses the file; `path` names it in messages and plugins are resolved relative
-// to its directory.
+// to its directory. Then loads the problem's "plugins" (a missing or refused one is an
+// InputError on "plugins[i]") and checks every name against the registries.
 ProblemSpec read_problem_file(const std::string& path);
 
 // Validates an already parsed document. `source_name` names it in messages (and becomes
