@@ -4,6 +4,7 @@
 // fail), RK4 converges at fourth order, disturbances stay bounded under the PD law, and the
 // command reads, writes and rejects files as documented.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -240,6 +241,28 @@ TEST_F(SimulateCommand, FeedForwardOnlyFileAndExitStatus) {
                           "reference_attitude", "position_error_m", "attitude_error_deg",
                           "force", "torque", "penetration_m"})
     EXPECT_TRUE(s.contains(key)) << key;
+}
+
+TEST_F(SimulateCommand, TrackingFigure) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib (Debian: python3-matplotlib)";
+  const testing::CliRun r = run_omnitraj(
+      dir, "simulate " + q("problem.json") + " " + q("traj.json") +
+               " --wind 0.5 0 0 --offset-position 0.05 0 0 -q -o " + q("sim.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::string script = testing::source_dir() + "/tools/plot_simulation.py";
+  const std::string cmd = "/usr/bin/python3 " + shell_quote(script) + " " + q("sim.json") +
+                          " -o " + q("tracking.png") + " --quiet";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream png(dir.file("tracking.png"), std::ios::binary);
+  char magic[4] = {};
+  png.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  // A file that is not a simulation is refused with a message, not a traceback.
+  const std::string bad = "/usr/bin/python3 " + shell_quote(script) + " " + q("traj.json") +
+                          " -o " + q("bad.png") + " 2>/dev/null";
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad.png")));
 }
 
 TEST_F(SimulateCommand, LeavingTheCorridorExitsOne) {
