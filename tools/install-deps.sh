@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian packages omnitraj builds with, when any is missing. Needs root (or sudo).
+# Usage: bash tools/install-deps.sh [--figures] [--sanitizers]
+#   --figures     also python3-matplotlib (the demo's and the benches' PNG charts)
+#   --sanitizers  also clang and its runtimes (the ASan/UBSan build and the libFuzzer targets)
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
           libcli11-dev libgtest-dev libbenchmark-dev libnlopt-cxx-dev coinor-libipopt-dev
           libceres-dev)
+for arg in "$@"; do
+  case "$arg" in
+    --figures) packages+=(python3-matplotlib) ;;
+    --sanitizers) packages+=(clang libclang-rt-dev) ;;
+    *) echo "install-deps: unknown option '$arg' (known: --figures, --sanitizers)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
