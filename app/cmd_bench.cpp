@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/output_path.hpp"
 #include "attitude/attitude_map.hpp"
 #include "core/bench_runner.hpp"
 #include "core/error.hpp"
@@ -141,15 +142,6 @@ std::vector<std::string> problem_files(const std::vector<std::string>& args) {
   return files;
 }
 
-void check_output(const std::string& path, const char* flag) {
-  if (path.empty()) return;
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir))
-    throw InputError(path, flag, "the directory '" + dir.string() + "' does not exist");
-  if (fs::is_directory(p)) throw InputError(path, flag, "is a directory");
-}
-
 // The tests' independent check, on the trajectory file the plan would write.
 bench::Verification independent_verification(const PlanResult& result, const ProblemModel& model) {
   bench::Verification v;
@@ -172,8 +164,8 @@ int run_bench(const Args& a) {
     throw InputError("", "problems", "name at least one problem file or folder");
   if (a.repeat < 1 || a.repeat > 1000)
     throw InputError("", "--repeat", fmt::format("must be in [1, 1000] (got {})", a.repeat));
-  check_output(a.jsonl, "--jsonl");
-  check_output(a.csv, "--csv");
+  if (!a.jsonl.empty()) check_output_path(a.jsonl, "--jsonl");
+  if (!a.csv.empty()) check_output_path(a.csv, "--csv");
   const std::vector<std::string> solver_names = names_from(a.solvers, solvers(), "--solvers", "solver");
   const std::vector<std::string> map_names =
       names_from(a.maps, attitude_maps(), "--attitude-maps", "attitude map");

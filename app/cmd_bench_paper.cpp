@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <numeric>
 
@@ -15,19 +13,21 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/output_path.hpp"
 #include "attitude/attitude_map.hpp"
+#include "core/constraint_problem.hpp"
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "core/scenarios.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/pipeline.hpp"
 #include "frontend/random_map.hpp"
+#include "io/json_file.hpp"
 #include "solvers/solver.hpp"
 
 namespace omnitraj::cli {
 namespace {
 
-namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 // CPU time of this thread: what the run costs, whatever else the machine is doing.
@@ -103,7 +103,7 @@ nlohmann::json run_one(const BenchArgs& a, std::uint64_t seed) {
   const auto t2 = Clock::now();
   Planner planner(spec);
   const auto t3 = Clock::now();
-  PlanResult result = planner.plan();
+  PlanResult result = plan_with_any_solver(planner);
   const auto t4 = Clock::now();
   const double c4 = thread_cpu_ms();
   const int M = result.trajectory.pieces();
@@ -181,28 +181,21 @@ Run add_bench_paper_command(CLI::App& bench) {
     if (!a->attitude_map.empty() && !attitude_maps().contains(a->attitude_map))
       throw InputError("", "--attitude-map", fmt::format("unknown attitude map '{}' (known: {})",
                                                          a->attitude_map, attitude_maps().known()));
-    std::ofstream jsonl;
-    if (!a->jsonl.empty()) {
-      const fs::path p(a->jsonl);
-      const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-      if (!fs::is_directory(dir))
-        throw InputError(a->jsonl, "--jsonl", "the directory '" + dir.string() + "' does not exist");
-      jsonl.open(a->jsonl, std::ios::trunc);
-      if (!jsonl) throw InputError(a->jsonl, "--jsonl", "cannot write the file");
-    }
+    if (!(a->front.settings.function_tolerance >= 0.0))
+      throw InputError("", "--function-tolerance", "must be >= 0");
+    if (!a->jsonl.empty()) check_output_path(a->jsonl, "--jsonl");
+    std::string rows;  // written at the end, atomically (never a half file)
     std::cout << fmt::format(
         "omnitraj bench paper: {} maps of {:g} x {:g} x {:g} m, {} cylinders, {} rings, seeds "
         "{}..{}; one thread\n",
         a->maps, a->random.size.x(), a->random.size.y(), a->random.size.z(), a->random.cylinders,
         a->random.rings, a->seed, a->seed + a->maps - 1);
-    if (!(a->front.settings.function_tolerance >= 0.0))
-      throw InputError("", "--function-tolerance", "must be >= 0");
     std::vector<double> per_piece, cpu_per_piece, total, opt, pieces;
     int verified = 0, planned = 0;
     for (int i = 0; i < a->maps; ++i) {
       const std::uint64_t seed = a->seed + static_cast<std::uint64_t>(i);
       const nlohmann::json row = run_one(*a, seed);
-      if (jsonl) jsonl << row.dump() << "\n" << std::flush;
+      rows += row.dump() + "\n";
       const bool ok = row["verified"].get<bool>();
       verified += ok;
       if (row.contains("t_opt_ms")) {
@@ -243,7 +236,10 @@ Run add_bench_paper_command(CLI::App& bench) {
     std::cout << fmt::format(
         "  target (mean t_opt/M at most 1.07 ms, 10x the paper's; >= 95 % verified): {}\n",
         fast && rate >= 95.0 ? "met" : "missed");
-    if (!a->jsonl.empty()) std::cout << "  rows written to " << a->jsonl << "\n";
+    if (!a->jsonl.empty()) {
+      write_file_atomically(a->jsonl, rows);
+      std::cout << "  rows written to " << a->jsonl << "\n";
+    }
     return rate >= 95.0 ? 0 : 1;
   };
 }

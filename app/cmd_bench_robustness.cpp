@@ -13,10 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/output_path.hpp"
 #include "app/isolated_run.hpp"
 #include "app/robustness_cases.hpp"
 #include "attitude/attitude_map.hpp"
 #include "core/diagnosis.hpp"
+#include "core/constraint_problem.hpp"
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "frontend/map_check.hpp"
@@ -56,7 +58,7 @@ std::string plan_one(const RobustnessCase& c, const std::string& attitude_map) {
     row["error"] = e.what();
     return row.dump();
   }
-  const PlanResult r = planner->plan();
+  const PlanResult r = plan_with_any_solver(*planner);
   const ProblemModel& model = planner->model();
   const json traj = trajectory_to_json(r, model, 0.01);
   const testing::IndependentReport ind = testing::independent_check(traj, spec, 0.01);
@@ -142,6 +144,7 @@ Run add_bench_robustness_command(CLI::App& bench) {
       throw InputError("", "--grace", "must be in [0, 3600] s");
     if (a->jobs < 1 || a->jobs > 256) throw InputError("", "--jobs", "must be in [1, 256]");
     if (a->max_iterations < 1) throw InputError("", "--max-iterations", "must be >= 1");
+    if (!a->jsonl.empty()) check_output_path(a->jsonl, "--jsonl");
 
     Settings settings;
     settings.solver = a->solver;

@@ -1,11 +1,11 @@
 // omnitraj corridor MAP -o PROBLEM.json: path search on the map and a safe flight corridor
 // along the path, written as a complete omnitraj-problem/1 file that `omnitraj plan` takes.
-#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/output_path.hpp"
 #include "core/error.hpp"
 #include "core/scenarios.hpp"
 #include "frontend/pipeline.hpp"
@@ -16,20 +16,11 @@
 namespace omnitraj::cli {
 namespace {
 
-namespace fs = std::filesystem;
 
 Vec3 vec3_option(const std::string& text, const char* option) {
   const auto v = parse_vector_text(text, 3);
   if (!v) throw InputError("", option, fmt::format("must be three numbers x,y,z (got '{}')", text));
   return *v;
-}
-
-void check_writable(const std::string& path) {
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir))
-    throw InputError(path, "-o/--output", "the directory '" + dir.string() + "' does not exist");
-  if (fs::is_directory(p)) throw InputError(path, "-o/--output", "is a directory");
 }
 
 }  // namespace
@@ -66,7 +57,7 @@ Run add_corridor_command(CLI::App& app) {
   cmd->add_option("--voxel", a->voxel, "voxel edge for point clouds, m")->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "print nothing but errors");
   return [a]() {
-    check_writable(a->output);
+    check_output_path(a->output);
     if (!(a->front.resolution >= 0.01 && a->front.resolution <= 5.0))
       throw InputError("", "--resolution", "must be in [0.01, 5] m");
     if (!(a->front.clearance >= 0.0)) throw InputError("", "--clearance", "must be >= 0");

@@ -1,10 +1,10 @@
 // omnitraj map -o MAP.json: a seeded random map like the paper's (or a map from a point cloud).
-#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/output_path.hpp"
 #include "core/error.hpp"
 #include "frontend/point_cloud.hpp"
 #include "frontend/random_map.hpp"
@@ -13,20 +13,11 @@
 namespace omnitraj::cli {
 namespace {
 
-namespace fs = std::filesystem;
 
 Vec3 vec3_option(const std::string& text, const char* option) {
   const auto v = parse_vector_text(text, 3);
   if (!v) throw InputError("", option, fmt::format("must be three numbers x,y,z (got '{}')", text));
   return *v;
-}
-
-void check_writable(const std::string& path) {
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir))
-    throw InputError(path, "-o/--output", "the directory '" + dir.string() + "' does not exist");
-  if (fs::is_directory(p)) throw InputError(path, "-o/--output", "is a directory");
 }
 
 }  // namespace
@@ -60,7 +51,7 @@ Run add_map_command(CLI::App& app) {
                   "x0,y0,z0,x1,y1,z1 for --from-cloud (default: the points' box + 1 m)");
   cmd->add_flag("-q,--quiet", a->quiet, "print nothing but errors");
   return [a]() {
-    check_writable(a->output);
+    check_output_path(a->output);
     ObstacleMap map;
     if (!a->cloud.empty()) {
       CloudMapOptions o;

@@ -1,13 +1,14 @@
 // omnitraj plan PROBLEM.json -o TRAJ.json
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/output_path.hpp"
 #include "app/interrupt.hpp"
 #include "app/summary.hpp"
+#include "core/constraint_problem.hpp"
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "io/problem_reader.hpp"
@@ -15,18 +16,8 @@
 
 namespace omnitraj::cli {
 
-namespace fs = std::filesystem;
 
 // Checks made before any work, so that bad input never costs a solve.
-void check_output_path(const std::string& path) {
-  if (path.empty()) throw InputError("", "-o/--output", "must name a file");
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir))
-    throw InputError(path, "-o/--output", "the directory '" + dir.string() + "' does not exist");
-  if (fs::is_directory(p)) throw InputError(path, "-o/--output", "is a directory");
-}
-
 void check_sample_dt(double dt) {
   if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 10.0))
     throw InputError("", "--sample-dt", fmt::format("must be in [1e-4, 10] s (got {})", dt));
@@ -67,7 +58,9 @@ Run add_plan_command(CLI::App& app) {
     if (!args->quiet) std::cout << "omnitraj plan: " << args->problem << "\n";
     // Ctrl-C stops after the current iteration; the best trajectory so far is still written.
     install_interrupt_handler();
-    PlanResult result = planner.plan(stop_on_interrupt(progress_printer(!args->quiet)));
+    // A solver that takes constraints gets the hard-constrained form (docs/solvers.md).
+    PlanResult result =
+        plan_with_any_solver(planner, stop_on_interrupt(progress_printer(!args->quiet)));
     write_trajectory(args->output, result, planner.model(), args->sample_dt);
     if (!args->quiet) {
       print_summary(std::cout, result, planner.model(), planner.check_dt);

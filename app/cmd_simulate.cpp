@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/output_path.hpp"
 #include "core/error.hpp"
 #include "core/simulator.hpp"
 #include "io/json_file.hpp"
@@ -18,7 +19,6 @@
 
 namespace omnitraj::cli {
 
-void check_output_path(const std::string& path);  // app/cmd_plan.cpp
 
 namespace {
 

@@ -302,31 +302,14 @@ std::vector<std::string> ConstraintProblem::absent_terms() const {
 PlanResult plan_with_any_solver(Planner& planner,
                                 std::function<bool(const IterationInfo&)> on_iteration) {
   const ProblemModel& model = planner.model();
-  const Settings& S = model.spec.settings;
-  PlanResult result;
-  result.solver = S.solver;
-  result.attitude_map = model.attitude->name();
-  std::unique_ptr<Solver> solver = solvers().create(S.solver);
-  SolverOptions options;
-  options.max_iterations = S.max_iterations;
-  options.time_limit = S.time_limit;
-  options.gradient_tolerance = S.gradient_tolerance;
-  options.function_tolerance = S.function_tolerance;
-  options.memory = S.memory;
+  std::unique_ptr<Solver> solver = solvers().create(model.spec.settings.solver);
+  if (!solver->takes_constraints()) return planner.plan(std::move(on_iteration));
+  SolverOptions options = planner.solver_options();
   options.callback = std::move(on_iteration);
   VecX x = planner.initial_guess();
-  if (solver->takes_constraints()) {
-    ConstraintProblem problem(model);
-    result.summary = solver->solve_constrained(problem, x, options);
-  } else {
-    result.summary = solver->solve(planner.objective(), x, options);
-  }
-  VecX g(x.size());
-  planner.objective().evaluate(x, g);
-  result.cost = planner.objective().parts();
-  result.trajectory = planner.trajectory_of(x);
-  result.check = check_trajectory(model, result.trajectory, planner.check_dt);
-  return result;
+  ConstraintProblem problem(model);
+  SolverSummary summary = solver->solve_constrained(problem, x, options);
+  return planner.result_at(x, std::move(summary));
 }
 
 }  // namespace omnitraj

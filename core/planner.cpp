@@ -80,22 +80,28 @@ Trajectory Planner::trajectory_of(const VecX& x) {
                     model_->spec.gravity);
 }
 
-PlanResult Planner::plan(std::function<bool(const IterationInfo&)> on_iteration) {
-  const Settings& S = model_->spec.settings;
+SolverOptions Planner::solver_options() const { return options_from(model_->spec.settings); }
+
+PlanResult Planner::result_at(const VecX& x, SolverSummary summary) {
   PlanResult result;
-  result.solver = S.solver;
+  result.summary = std::move(summary);
+  result.solver = model_->spec.settings.solver;
   result.attitude_map = model_->attitude->name();
-  std::unique_ptr<Solver> solver = solvers().create(S.solver);
-  SolverOptions options = options_from(S);
-  options.callback = std::move(on_iteration);
-  VecX x = x0_;
-  result.summary = solver->solve(*objective_, x, options);
   VecX g(x.size());
   objective_->evaluate(x, g);
   result.cost = objective_->parts();
   result.trajectory = trajectory_of(x);
   result.check = check_trajectory(*model_, result.trajectory, check_dt);
   return result;
+}
+
+PlanResult Planner::plan(std::function<bool(const IterationInfo&)> on_iteration) {
+  std::unique_ptr<Solver> solver = solvers().create(model_->spec.settings.solver);
+  SolverOptions options = solver_options();
+  options.callback = std::move(on_iteration);
+  VecX x = x0_;
+  SolverSummary summary = solver->solve(*objective_, x, options);
+  return result_at(x, std::move(summary));
 }
 
 }  // namespace omnitraj

@@ -41,6 +41,12 @@ class Planner {
   // The trajectory a decision vector stands for.
   Trajectory trajectory_of(const VecX& x);
 
+  // The settings' iteration and time limits, tolerances and memory as solver options.
+  SolverOptions solver_options() const;
+  // The result of a run that ended at x: the penalty cost parts there, the trajectory and its
+  // dense check (so that every solver and form is judged alike).
+  PlanResult result_at(const VecX& x, SolverSummary summary);
+
   // Sample spacing of the dense check.
   double check_dt = 0.01;
 

@@ -218,6 +218,29 @@ TEST_F(CliTest, FileSettingsAndOverrides) {
   EXPECT_EQ(t["attitude_map"], "euler_zyx");
 }
 
+// A solver that takes constraints gets the hard-constrained form through `plan` too, not the
+// penalty objective (its message says how many constraints it saw).
+TEST_F(CliTest, PlanGivesConstrainedSolversTheConstraints) {
+  TempDir dir;
+  json p = problem_to_json(open_space_problem());
+  p["settings"]["samples_per_piece"] = 2;
+  p["settings"]["max_iterations"] = 3;
+  put(dir.file("p.json"), p.dump());
+  // (nlopt_slsqp_constrained takes the same path; after 3 iterations its point can stand for a
+  // flight of hours, whose 0.01 s samples fill a large file, so it is left to
+  // constrained_test.)
+  for (const char* solver : {"ipopt_constrained"}) {
+    const CliRun r = run_omnitraj("plan " + quote(dir.file("p.json")) + " -q --solver " + solver +
+                                  " -o " + quote(dir.file("t.json")));
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << solver << ": " << r.err;
+    const json t = json::parse(slurp(dir.file("t.json")));
+    EXPECT_EQ(t["solver"], solver);
+    const std::string message = t["message"].get<std::string>();
+    EXPECT_NE(message.find("constraints"), std::string::npos) << solver << ": " << message;
+    EXPECT_EQ(message.find("no constraints"), std::string::npos) << solver << ": " << message;
+  }
+}
+
 // ---------------------------------------------------------------- bad input
 
 struct BadInput {
