@@ -1,4 +1,5 @@
 // omnitraj list [--json]: every registered penalty, attitude map and solver.
+#include <algorithm>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -23,7 +24,10 @@ nlohmann::json entries_json(const Registry& r) {
 template <class Registry>
 void print_entries(const char* title, const Registry& r) {
   std::cout << title << ":\n";
-  for (const auto& e : r.entries()) std::cout << fmt::format("  {:<22} {}\n", e.name, e.description);
+  std::size_t width = 18;  // the longest name (plugins may add long ones) and a space
+  for (const auto& e : r.entries()) width = std::max(width, e.name.size() + 1);
+  for (const auto& e : r.entries())
+    std::cout << fmt::format("  {:<{}} {}\n", e.name, width, e.description);
 }
 
 }  // namespace

@@ -70,7 +70,12 @@ Run add_map_command(CLI::App& app) {
       try {
         map = random_map(a->random);
       } catch (const std::invalid_argument& e) {
-        throw InputError("", "--size", e.what());
+        // Name the options the generator's complaint is about.
+        const std::string why = e.what();
+        const char* field = why.find("could place") != std::string::npos ? "--cylinders/--rings"
+                            : why.find("corners") != std::string::npos   ? "--size/--free-radius"
+                                                                         : "--size";
+        throw InputError("", field, why);
       }
     }
     write_map_file(a->output, map);

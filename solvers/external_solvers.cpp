@@ -39,7 +39,7 @@ void register_external_solvers(SolverRegistry& registry) {
   registry.add(
       "ipopt_constrained",
       [] { return std::unique_ptr<Solver>(new IpoptConstrainedSolver()); },
-      "Ipopt with the sampled limits and corridor as inequality constraints (sparse Jacobian)");
+      "Ipopt with the sampled limits and corridor as inequality constraints (Jacobian in compressed rows)");
   registry.add(
       "nlopt_slsqp_constrained", [] { return std::unique_ptr<Solver>(new NloptSlsqpSolver()); },
       "NLopt's SLSQP with the sampled limits and corridor as inequality constraints");

@@ -23,19 +23,8 @@ import sys
 
 
 def import_matplotlib():
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        return plt
-    except ImportError:
-        system = "/usr/bin/python3"
-        if os.path.exists(system) and os.path.realpath(sys.executable) != os.path.realpath(system) \
-                and not os.environ.get("OMNITRAJ_PLOT_REEXEC"):
-            os.environ["OMNITRAJ_PLOT_REEXEC"] = "1"
-            os.execv(system, [system] + sys.argv)
-        sys.exit("plot_bench.py: matplotlib is not importable by %s; install Debian's "
-                 "python3-matplotlib and run the script with /usr/bin/python3" % sys.executable)
+    from plot_support import import_pyplot
+    return import_pyplot("plot_bench.py")
 
 
 def read_rows(paths):

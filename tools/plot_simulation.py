@@ -5,24 +5,17 @@
 
 One PNG with three panels over time: the position error (mm), the attitude error (degrees) and
 the body's worst penetration of the corridor (m, the tolerance dashed; below zero is inside).
-Needs matplotlib (Debian: apt-get install python3-matplotlib). When the python3 on PATH lacks
-it, run the script with /usr/bin/python3.
+Needs matplotlib (Debian: apt-get install python3-matplotlib); when the python3 that runs it
+lacks matplotlib, the script re-runs itself with /usr/bin/python3 (tools/plot_support.py).
 """
 import argparse
 import json
 import os
 import sys
 
-try:
-    import matplotlib
+from plot_support import import_pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    sys.exit(
-        f"plot_simulation.py: {sys.executable} cannot import matplotlib; install "
-        "python3-matplotlib (Debian) or run the script with /usr/bin/python3"
-    )
+plt = import_pyplot("plot_simulation.py")
 
 
 def main():

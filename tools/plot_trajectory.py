@@ -10,7 +10,8 @@ Writes into DIR:
   top_view.png  obstacles, corridor polytopes, path, trajectory and the body seen from above
   view_3d.png   the same in 3-D
 
-Needs numpy and matplotlib (Debian: sudo apt-get install python3-matplotlib). Reads the
+Needs numpy and matplotlib (Debian: sudo apt-get install python3-matplotlib); when the
+python3 that runs it lacks them, it re-runs itself with /usr/bin/python3 (plot_support.py). Reads the
 files omnitraj writes (omnitraj-problem/1, omnitraj-trajectory/1, omnitraj-map/1).
 """
 import argparse
@@ -20,11 +21,10 @@ import math
 import os
 import sys
 
-import numpy as np
-import matplotlib
+from plot_support import import_pyplot
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+plt = import_pyplot("plot_trajectory.py")
+import numpy as np  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
