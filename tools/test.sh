@@ -1,6 +1,13 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs every test (ctest).
+# Installs what is missing (matplotlib too, so that the figure scripts are tested), builds,
+# runs every test (ctest), then builds the example plugins as an outside project would,
+# against the installed package, and plans and checks their problems (tools/ci-plugins.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash tools/build.sh
+start=$(date +%s)
+bash tools/build.sh --figures
+built=$(date +%s)
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+tested=$(date +%s)
+bash tools/ci-plugins.sh build
+echo "test.sh: build $((built - start)) s, ctest $((tested - built)) s, plugins $(($(date +%s) - tested)) s"
