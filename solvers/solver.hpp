@@ -123,7 +123,8 @@ using SolverRegistry = Registry<Solver>;
 
 SolverRegistry& solvers();
 
-// Adds lbfgs (and the external backends compiled in).
+// Adds lbfgs; the external backends come from register_external_solvers
+// (solvers/external_solvers.hpp), called by register_builtins (core/builtins.hpp).
 void register_builtin_solvers(SolverRegistry& registry);
 
 }  // namespace omnitraj
