@@ -23,7 +23,19 @@ CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajec
     report.terms.push_back(r);
   }
   const double T = trajectory.duration();
-  const int n = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+  const double steps = std::ceil(T / dt - 1e-9);
+  if (!std::isfinite(T) || !(steps <= kMaxCheckSamples)) {
+    for (auto& r : report.terms) {
+      r.max_violation = std::numeric_limits<double>::infinity();
+      r.ok = !r.enabled;
+    }
+    report.ok = false;
+    report.warning = fmt::format(
+        "the trajectory lasts {:.4g} s: more than {:.0e} samples {:g} s apart, so it was not "
+        "checked (not verified)", T, kMaxCheckSamples, dt);
+    return report;
+  }
+  const int n = std::max(1, static_cast<int>(steps));
   report.samples = n + 1;
   report.min_singularity_margin = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= n; ++k) {

@@ -31,6 +31,11 @@ struct CheckReport {
   std::string warning;  // non-empty when the trajectory comes near the map's singular set
 };
 
+// The longest flight the dense check samples (about 28 h at 0.01 s). A longer one, or one of
+// non-finite duration (an unconverged run can stand for either), is not checked and so not
+// verified: its enabled terms report an infinite violation and `warning` says why.
+inline constexpr double kMaxCheckSamples = 1e7;
+
 CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajectory,
                              double dt);
 

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/plan_check.hpp"
 #include "frontend/gjk.hpp"
 
 namespace omnitraj {
@@ -92,7 +93,16 @@ MapCheckReport MapChecker::check(const std::vector<double>& t, const std::vector
 
 MapCheckReport MapChecker::check(const Trajectory& trajectory) const {
   const double T = trajectory.duration();
-  const int n = static_cast<int>(std::floor(T / options_.dt + 1e-9));
+  const double steps = std::floor(T / options_.dt + 1e-9);
+  if (!std::isfinite(T) || !(steps <= kMaxCheckSamples)) {
+    // Too long to sample (or not finite): never reported collision-free.
+    MapCheckReport r;
+    r.collision_free = false;
+    r.min_clearance = -std::numeric_limits<double>::infinity();
+    r.nearest = fmt::format("not checked: a flight of {:.4g} s is too long to sample", T);
+    return r;
+  }
+  const int n = static_cast<int>(steps);
   std::vector<double> t;
   std::vector<Vec3> p;
   std::vector<Vec4> q;
@@ -106,6 +116,7 @@ MapCheckReport MapChecker::check(const Trajectory& trajectory) const {
 }
 
 std::string MapCheckReport::describe() const {
+  if (samples == 0) return nearest;  // not checked, and why
   if (!collision_free)
     return fmt::format("COLLISION at {} of {} samples (first at t = {:.2f} s); nearest {} at "
                        "t = {:.2f} s",

@@ -62,7 +62,12 @@ SweptMeshInfo write_swept_body_obj(const std::string& path, const Trajectory& tr
   std::string text = fmt::format(
       "# omnitraj: the body swept along the trajectory, one hull every {} s\n", dt);
   const double T = trajectory.duration();
-  const int steps = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+  const double count = std::ceil(T / dt - 1e-9);
+  // One hull per sample; a mesh of more than a million hulls is no use to a viewer.
+  if (!std::isfinite(T) || !(count <= 1e6))
+    throw std::invalid_argument(fmt::format(
+        "write_swept_body_obj: a flight of {:.4g} s needs more than 1e6 hulls {} s apart", T, dt));
+  const int steps = std::max(1, static_cast<int>(count));
   for (int k = 0; k <= steps; ++k) {
     const FlatState s = trajectory.state(std::min(T, k * dt));
     text += fmt::format("o body_{}\n", k);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "io/json_file.hpp"
 #include "io/json_vector.hpp"
 
@@ -49,6 +51,26 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   nlohmann::json warnings = nlohmann::json::array();
   for (const std::string& w : model.warnings) warnings.push_back(w);
   if (!r.check.warning.empty()) warnings.push_back(r.check.warning);
+
+  // Samples every sample_dt, both ends included; at most kMaxWrittenSamples + 1 of them. A
+  // longer flight (an unconverged run can stand for hours) is sampled more coarsely and the
+  // file says so, rather than growing without bound; a non-finite one gets none.
+  const double T = traj.duration();
+  double dt = sample_dt;
+  int n = 0;  // intervals
+  if (!std::isfinite(T)) {
+    warnings.push_back("the trajectory's duration is not finite: no samples written");
+    n = -1;
+  } else if (const double steps = std::ceil(T / dt - 1e-9); steps > kMaxWrittenSamples) {
+    n = kMaxWrittenSamples;
+    dt = T / n;
+    warnings.push_back(fmt::format(
+        "the trajectory lasts {:.4g} s: samples {:.4g} s apart instead of {:g} s (at most {} "
+        "samples are written)", T, dt, sample_dt, kMaxWrittenSamples + 1));
+  } else {
+    n = std::max(1, static_cast<int>(steps));
+  }
+  j["sample_dt"] = n >= 0 ? nlohmann::json(dt) : nlohmann::json(nullptr);
   if (!warnings.empty()) j["warnings"] = warnings;
 
   const int s = traj.order();
@@ -63,13 +85,11 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   j["pieces"] = pieces;
 
   nlohmann::json samples = nlohmann::json::array();
-  const double T = traj.duration();
-  const int n = std::max(1, static_cast<int>(std::ceil(T / sample_dt - 1e-9)));
   // q and -q are the same attitude: keep the samples' sign continuous and starting in the
   // start attitude's hemisphere, so files compare element by element with the problem.
   Vec4 previous = model.spec.start.attitude;
   for (int k = 0; k <= n; ++k) {
-    const double t = k == n ? T : k * sample_dt;
+    const double t = k == n ? T : k * dt;
     FlatState f = traj.state(t);
     if (f.attitude.dot(previous) < 0.0) f.attitude = -f.attitude;
     previous = f.attitude;

@@ -12,6 +12,11 @@ namespace omnitraj {
 
 inline constexpr const char* kTrajectoryFormat = "omnitraj-trajectory/1";
 
+// The most sample intervals a file holds: 2000 s at 0.01 s (a sample is about 1 KB of JSON,
+// several while the document is built). A longer flight (an unconverged run can stand for
+// hours) is sampled more coarsely; "sample_dt" and a warning in the file say so.
+inline constexpr int kMaxWrittenSamples = 200'000;
+
 // samples every sample_dt seconds, both end points included.
 nlohmann::json trajectory_to_json(const PlanResult& result, const ProblemModel& model,
                                   double sample_dt);

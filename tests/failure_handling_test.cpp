@@ -24,6 +24,7 @@
 #include "core/error.hpp"
 #include "core/planner.hpp"
 #include "core/scenarios.hpp"
+#include "frontend/map_check.hpp"
 #include "io/json_file.hpp"
 #include "io/problem_reader.hpp"
 #include "io/problem_writer.hpp"
@@ -322,6 +323,42 @@ TEST(Stopping, CtrlCWritesTheBestTrajectorySoFar) {
 }
 
 // ---------------------------------------------------------------- output files
+
+// An unconverged run can stand for a flight of years (a few bad steps in the durations'
+// variables). It is never "verified" for want of samples, and its file stays bounded.
+TEST(Output, AnAbsurdlyLongFlightIsNotCheckedAndItsFileIsBounded) {
+  register_builtins();
+  Planner planner(scenario("open_space"));
+  VecX x = planner.initial_guess();
+  const int M = planner.trajectory_of(x).pieces();
+  ASSERT_GT(M, 0);
+  x.tail(M).setConstant(1e5);  // T(tau) ~ tau^2 / 2: 5e9 s per piece
+  SolverSummary summary;
+  summary.status = SolverStatus::max_iterations;
+  const PlanResult r = planner.result_at(x, summary);
+  ASSERT_GT(r.trajectory.duration(), 1e9);
+  EXPECT_FALSE(r.check.ok);
+  EXPECT_EQ(r.check.samples, 0);
+  EXPECT_NE(r.check.warning.find("not checked"), std::string::npos) << r.check.warning;
+  for (const TermReport& t : r.check.terms)
+    if (t.enabled) EXPECT_FALSE(t.ok) << t.type;
+
+  const json j = trajectory_to_json(r, planner.model(), 0.01);
+  EXPECT_EQ(j["verified"], false);
+  EXPECT_EQ(j["samples"].size(), static_cast<std::size_t>(kMaxWrittenSamples) + 1);
+  EXPECT_GT(j["sample_dt"].get<double>(), 1e3);
+  EXPECT_NEAR(j["samples"].back()["t"].get<double>(), r.trajectory.duration(), 1e-6 * r.trajectory.duration());
+  bool said = false;
+  for (const auto& w : j["warnings"]) said = said || w.get<std::string>().find("samples") != std::string::npos;
+  EXPECT_TRUE(said) << j["warnings"].dump();
+
+  // Nor does the obstacle check call it collision-free.
+  ObstacleMap map;
+  map.lo = Vec3(-100, -100, -100), map.hi = Vec3(100, 100, 100);
+  const MapCheckReport m = MapChecker(map, planner.model().spec.vehicle.shape, {}).check(r.trajectory);
+  EXPECT_FALSE(m.collision_free);
+  EXPECT_NE(m.describe().find("not checked"), std::string::npos) << m.describe();
+}
 
 TEST(Output, ATrajectoryFileIsReplacedWholeOrNotAtAll) {
   register_builtins();
