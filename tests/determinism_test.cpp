@@ -60,7 +60,11 @@ TEST_P(PlanDeterminism, SameFileOnEveryRunAndThreadSetting) {
   register_builtins();
   const Case c = GetParam();
   TempDir dir;
-  write_problem(dir.file("problem.json"), scenario(c.scenario));
+  // Only the solver's own criteria may stop it: a wall-clock time limit (reached by a slow
+  // build, e.g. under the sanitizers) would end the runs at different iterations.
+  ProblemSpec spec = scenario(c.scenario);
+  spec.settings.time_limit = 3600;
+  write_problem(dir.file("problem.json"), spec);
   const std::string base = "plan " + shell_quote(dir.file("problem.json")) + " --solver " +
                            c.solver + " --attitude-map " + c.map + " -q -o ";
   const std::vector<std::string> envs = {

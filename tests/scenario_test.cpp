@@ -146,7 +146,11 @@ TEST_P(ScenarioTest, PlansAndPassesTheIndependentCheck) {
   const ProblemSpec spec = scenario(name);
   const CliRun r = plan(dir, spec, "--attitude-map " + map);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_TRUE(r.err.empty()) << r.err;
+  // Nothing on stderr but the progress line printed after each second of solving (slow
+  // builds such as the sanitizers' get there).
+  std::istringstream err(r.err);
+  for (std::string line; std::getline(err, line);)
+    EXPECT_EQ(line.rfind("  ... iteration ", 0), 0u) << r.err;
   EXPECT_NE(r.out.find("verified"), std::string::npos) << r.out;
 
   const json traj = read_json(dir.file("trajectory.json"));

@@ -2,9 +2,11 @@
 // shares (the ABI version first, then, for this ABI, the omnitraj version). Compiled twice by
 // plugins/CMakeLists.txt: with another ABI version, and with this ABI but another version.
 // Deliberately does not include core/plugin_api.hpp: an old plugin would not have this one.
+// Its own struct has the same name as ours (as another omnitraj's would), so the entry point's
+// type is the one the loader calls through; only the layout behind the first member differs.
 #include <cstdint>
 
-struct ForeignInfo {
+struct omnitraj_plugin_info {
   std::uint32_t abi_version;
   const char* omnitraj_version;
   const char* layout;
@@ -12,7 +14,8 @@ struct ForeignInfo {
   void* register_plugin;
 };
 
-extern "C" __attribute__((visibility("default"))) const ForeignInfo* omnitraj_plugin_entry() {
-  static const ForeignInfo info{FOREIGN_ABI, FOREIGN_VERSION, "", "foreign", nullptr};
+extern "C" __attribute__((visibility("default"))) const omnitraj_plugin_info*
+omnitraj_plugin_entry() {
+  static const omnitraj_plugin_info info{FOREIGN_ABI, FOREIGN_VERSION, "", "foreign", nullptr};
   return &info;
 }
