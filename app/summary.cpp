@@ -31,14 +31,23 @@ void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& m
     out << fmt::format("    {:<18} {:>+10.4f} {:<7} at t = {:6.2f} s  (allowed {:.4g})  {}\n",
                        t.type, t.max_violation, t.unit, t.at_time, t.allowed, verdict);
   }
+  bool corridor_term = false;
+  for (const TermReport& t : r.check.terms) corridor_term = corridor_term || (t.enabled && t.type == "corridor");
+  if (!corridor_term)  // judged anyway: no term asked for it, but "verified" promises it
+    out << fmt::format("    {:<18} {:>+10.4f} {:<7} at t = {:6.2f} s  (allowed {:.4g})  {}\n",
+                       "body in corridor", r.check.body_outside, "m", r.check.body_outside_time,
+                       S.check_corridor_tolerance, r.check.body_inside ? "ok" : "OUTSIDE");
   for (const std::string& w : model.warnings) out << "  warning: " << w << "\n";
   if (!r.check.warning.empty()) out << "  warning: " << r.check.warning << "\n";
   if (r.usable())
-    out << "  verified: every enabled term is within its tolerance on the dense samples\n";
+    out << "  verified: the body is inside the corridor and every enabled term within its "
+           "tolerance on the dense samples\n";
   else if (!r.summary.usable())
     out << "  NOT usable: the solver did not return a trajectory\n";
   else
-    out << "  NOT verified: at least one term exceeds its tolerance (see above)\n";
+    out << (r.check.body_inside
+                ? "  NOT verified: at least one term exceeds its tolerance (see above)\n"
+                : "  NOT verified: the body leaves the corridor (see above)\n");
   const Diagnosis why = diagnose(r, model);
   if (!why.summary.empty()) {
     out << "  why: " << why.summary << "\n";

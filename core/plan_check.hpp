@@ -22,7 +22,14 @@ struct TermReport {
 };
 
 struct CheckReport {
-  std::vector<TermReport> terms;
+  std::vector<TermReport> terms;  // one per ProblemModel::terms entry, in order
+  // The body inside the given corridor is judged always, whether or not a corridor term is
+  // listed and enabled: "verified" never passes a body outside the corridor. Metres by which
+  // the worst vertex is outside its piece's polytope (<= 0 inside), against
+  // settings.check_corridor_tolerance.
+  double body_outside = 0.0;
+  double body_outside_time = 0.0;
+  bool body_inside = true;
   bool ok = true;
   int samples = 0;
   // The attitude map's singularity margin at its smallest along the trajectory.

@@ -158,8 +158,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                              "angular_speed_rad_s", "polynomial_position_m"}) {
       const testing::CheckItem* it = ind.item(item);
       if (!it || !it->ok) {
-        std::fprintf(stderr, "verified trajectory fails the independent check:\n%s",
-                     ind.describe().c_str());
+        // The problem too, so that a finding replays with `omnitraj plan` as a file.
+        std::fprintf(stderr, "verified trajectory fails the independent check:\n%s\nproblem:\n%s\n",
+                     ind.describe().c_str(), problem_to_json(spec).dump().c_str());
         std::abort();
       }
     }

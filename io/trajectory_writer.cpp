@@ -48,6 +48,9 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   }
   j["cost"] = cost;
   j["max_violation"] = viol;
+  // Judged whatever the terms: m by which the body is outside the corridor at worst.
+  j["body_outside_m"] = std::isfinite(r.check.body_outside) ? nlohmann::json(r.check.body_outside)
+                                                            : nlohmann::json(nullptr);
   nlohmann::json warnings = nlohmann::json::array();
   for (const std::string& w : model.warnings) warnings.push_back(w);
   if (!r.check.warning.empty()) warnings.push_back(r.check.warning);

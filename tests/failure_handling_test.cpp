@@ -324,6 +324,57 @@ TEST(Stopping, CtrlCWritesTheBestTrajectorySoFar) {
 
 // ---------------------------------------------------------------- output files
 
+// An L-shaped corridor 1 m wide, flown fast: without a corridor term the flight cuts the
+// inner corner.
+ProblemSpec corner_problem() {
+  ProblemSpec spec = scenario("open_space");
+  spec.corridor = {box(Vec3(0, 0, 0), Vec3(6, 1, 2)), box(Vec3(5, 0, 0), Vec3(6, 6, 2))};
+  spec.start = BoundaryState{};
+  spec.goal = BoundaryState{};
+  spec.start.position = Vec3(0.5, 0.5, 1.0);
+  spec.goal.position = Vec3(5.5, 5.5, 1.0);
+  spec.vehicle.shape.clear();
+  for (int i = 0; i < 8; ++i)
+    spec.vehicle.shape.emplace_back(i & 1 ? 0.1 : -0.1, i & 2 ? 0.1 : -0.1, i & 4 ? 0.05 : -0.05);
+  return spec;
+}
+
+// "Verified" promises the body inside the corridor even when no corridor term asks for it:
+// with the term switched off, or not listed at all, the flight is judged all the same.
+TEST(Verification, TheBodyIsJudgedInsideTheCorridorWhateverTheTerms) {
+  register_builtins();
+  for (const bool remove : {false, true}) {
+    ProblemSpec spec = corner_problem();
+    spec.penalties = default_penalties();
+    for (auto it = spec.penalties.begin(); it != spec.penalties.end(); ++it)
+      if (it->type == "corridor") {
+        if (remove) {
+          spec.penalties.erase(it);
+        } else {
+          it->enabled = false;
+          it->params["enabled"] = false;
+        }
+        break;
+      }
+    Planner planner(spec);
+    const PlanResult r = planner.plan();
+    EXPECT_TRUE(r.summary.usable()) << r.summary.message;
+    EXPECT_FALSE(r.check.body_inside) << "remove " << remove;
+    EXPECT_GT(r.check.body_outside, 0.05) << "remove " << remove;
+    EXPECT_FALSE(r.check.ok) << "remove " << remove;
+    EXPECT_FALSE(r.usable());
+    const json j = trajectory_to_json(r, planner.model(), 0.01);
+    EXPECT_EQ(j["verified"], false);
+    EXPECT_NEAR(j["body_outside_m"].get<double>(), r.check.body_outside, 1e-12);
+  }
+  // With the term on, the same number is the corridor term's violation.
+  Planner planner(corner_problem());
+  const PlanResult r = planner.plan();
+  EXPECT_TRUE(r.check.body_inside);
+  for (const TermReport& t : r.check.terms)
+    if (t.type == "corridor") EXPECT_DOUBLE_EQ(t.max_violation, r.check.body_outside);
+}
+
 // An unconverged run can stand for a flight of years (a few bad steps in the durations'
 // variables). It is never "verified" for want of samples, and its file stays bounded.
 TEST(Output, AnAbsurdlyLongFlightIsNotCheckedAndItsFileIsBounded) {
