@@ -60,7 +60,6 @@ class LbfgsRun {
   LbfgsRun(Objective& f, const SolverOptions& options, int n)
       : f_(f),
         o_(options),
-        n_(n),
         m_(options.memory),
         start_(Clock::now()),
         x_(n), g_(n), d_(n), x_trial_(n), g_trial_(n), x_best_(n), s_(n), y_(n),
@@ -87,7 +86,6 @@ class LbfgsRun {
 
   Objective& f_;
   const SolverOptions& o_;
-  const int n_;
   const int m_;
   const Clock::time_point start_;
 

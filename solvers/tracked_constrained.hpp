@@ -84,7 +84,7 @@ class ConstrainedTracker {
   // Caches: the last point f was evaluated at (with or without gradient), and c.
   VecX f_cache_x_, f_cache_g_;
   double f_cache_f_ = 0.0;
-  bool f_cache_valid_ = false, f_cache_has_g_ = false;
+  bool f_cache_valid_ = false;
   VecX c_cache_x_, c_cache_c_;
   std::vector<double> c_cache_jac_;
   bool c_cache_valid_ = false, c_cache_has_jac_ = false, c_cache_ok_ = false;

@@ -22,85 +22,35 @@
 
 #include "core/scenarios.hpp"
 #include "io/problem_writer.hpp"
+#include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 namespace omnitraj {
 namespace {
+
+using testing::TempDir;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 // ---------------------------------------------------------------- running the binary
 
-// $OMNITRAJ_BIN_DIR/omnitraj, else next to this test executable (both land in build/bin).
-std::string omnitraj_binary() {
-  if (const char* dir = std::getenv("OMNITRAJ_BIN_DIR"); dir && *dir)
-    return (fs::path(dir) / "omnitraj").string();
-  return (fs::read_symlink("/proc/self/exe").parent_path() / "omnitraj").string();
-}
-
-fs::path source_dir() {
-  if (const char* dir = std::getenv("OMNITRAJ_SOURCE_DIR"); dir && *dir) return dir;
-  return fs::path(__FILE__).parent_path().parent_path();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::CliRun;
+using testing::omnitraj_binary;
+using testing::slurp;
+std::string quote(const std::string& s) { return testing::shell_quote(s); }
+fs::path source_dir() { return testing::source_dir(); }
 
 void put(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "omnitraj_cli_XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::set<std::string> entries() const {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.insert(e.path().filename());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
 // Runs `omnitraj <args>`; stdout and stderr go to files in their own folder, so that the
 // folder of the files under test holds only what the program writes.
 CliRun run_omnitraj(const std::string& args) {
   TempDir io;
-  const std::string out = io.file("stdout.txt"), err = io.file("stderr.txt");
-  const std::string cmd =
-      quote(omnitraj_binary()) + " " + args + " >" + quote(out) + " 2>" + quote(err);
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return testing::run_omnitraj(io, args);
 }
 
 class CliTest : public ::testing::Test {

@@ -18,29 +18,15 @@
 #include "frontend/point_cloud.hpp"
 #include "frontend/random_map.hpp"
 #include "io/json_file.hpp"
+#include "support/temp_dir.hpp"
 
 namespace omnitraj {
 namespace {
 
+using testing::TempDir;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "omnitraj_map_XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
 
 // JSON documents equal up to `tol` in every number (the reader normalises ring axes).
 bool near_json(const json& a, const json& b, double tol) {

@@ -25,9 +25,12 @@
 #include "core/planner.hpp"
 #include "core/plugin_loader.hpp"
 #include "io/problem_reader.hpp"
+#include "support/temp_dir.hpp"
 
 namespace omnitraj {
 namespace {
+
+using testing::TempDir;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -55,24 +58,6 @@ std::string slurp(const fs::path& path) {
   s << in.rdbuf();
   return s.str();
 }
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "omnitraj_plugin_XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 struct CliRun {
   int exit_code = -1;

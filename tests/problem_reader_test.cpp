@@ -25,37 +25,15 @@
 #include "io/problem_reader.hpp"
 #include "penalties/penalty.hpp"
 #include "solvers/solver.hpp"
+#include "support/temp_dir.hpp"
 
 namespace omnitraj {
 namespace {
 
+using testing::TempDir;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-// A fresh directory, removed with everything in it at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "omnitraj_reader_XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
 
 void put(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

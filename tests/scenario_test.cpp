@@ -24,9 +24,13 @@
 #include "core/scenarios.hpp"
 #include "io/problem_writer.hpp"
 #include "support/independent_check.hpp"
+#include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
 
 namespace omnitraj {
 namespace {
+
+using testing::TempDir;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -35,65 +39,12 @@ using testing::IndependentReport;
 
 // ---------------------------------------------------------------- running the binary
 
-// $OMNITRAJ_BIN_DIR/omnitraj, else next to this test executable (both land in build/bin).
-std::string omnitraj_binary() {
-  if (const char* dir = std::getenv("OMNITRAJ_BIN_DIR"); dir && *dir)
-    return (fs::path(dir) / "omnitraj").string();
-  return (fs::read_symlink("/proc/self/exe").parent_path() / "omnitraj").string();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "omnitraj_scn_XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Runs `omnitraj <args>` with stdout and stderr captured in files of `dir`.
-CliRun run_omnitraj(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd =
-      quote(omnitraj_binary()) + " " + args + " >" + quote(out) + " 2>" + quote(err);
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
+using testing::CliRun;
+using testing::omnitraj_binary;
+using testing::read_json;
+using testing::run_omnitraj;
+using testing::slurp;
+std::string quote(const std::string& s) { return testing::shell_quote(s); }
 
 class Environment : public ::testing::Environment {
  public:
