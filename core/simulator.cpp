@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "attitude/quaternion_jet.hpp"
+
 namespace omnitraj {
 namespace {
 
@@ -15,12 +17,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRunawayPosition = 1e3;  // m of tracking error
 constexpr double kRunawayRate = 1e3;      // rad/s of body rate
 
-Vec4 qmul(const Vec4& a, const Vec4& b) {
-  return Vec4(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-              a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-              a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-              a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
-}
+using jet::qmul;  // attitude/quaternion_jet.hpp
 
 Mat3 rotation(const Vec4& q) {
   const double w = q[0], x = q[1], y = q[2], z = q[3];
