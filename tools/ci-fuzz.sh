@@ -4,9 +4,12 @@
 # Reuses the build of tools/ci-sanitizers.sh when it is there. Findings are left in
 # ARTIFACTS (default fuzz-artifacts/): add each to fuzz/corpus/<target>/regression-<name>
 # once fixed, so that it is replayed by every later run and by ctest.
+# When it configures the folder itself it builds no tests: only the instrumented library and
+# the targets (about 4 minutes on 2 cores), which is what .ci/run uses.
 # Usage: FUZZ_SECONDS=60 bash tools/ci-fuzz.sh [BUILD_DIR]   (default build-sanitize)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash tools/install-deps.sh --sanitizers
 build=${1:-build-sanitize}
 seconds=${FUZZ_SECONDS:-60}
 jobs=${JOBS:-$(nproc)}
@@ -15,7 +18,8 @@ start=$(date +%s)
 
 if [ ! -f "$build/CMakeCache.txt" ] || ! grep -q "OMNITRAJ_FUZZ:BOOL=ON" "$build/CMakeCache.txt"; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DOMNITRAJ_FUZZ=ON -DOMNITRAJ_BUILD_BENCH=OFF >/dev/null
+    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DOMNITRAJ_FUZZ=ON -DOMNITRAJ_BUILD_BENCH=OFF \
+    -DOMNITRAJ_BUILD_TESTS=OFF >/dev/null
 fi
 cmake --build "$build" --target omnitraj_fuzzers -j"$jobs"
 built=$(date +%s)

@@ -6,12 +6,14 @@
 # Usage: bash tools/ci-sanitizers.sh [BUILD_DIR]   (default build-sanitize)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash tools/install-deps.sh --sanitizers
 build=${1:-build-sanitize}
 jobs=${JOBS:-$(nproc)}
 start=$(date +%s)
 
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DOMNITRAJ_FUZZ=ON -DOMNITRAJ_BUILD_BENCH=OFF >/dev/null
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DOMNITRAJ_FUZZ=ON -DOMNITRAJ_BUILD_BENCH=OFF \
+  -DOMNITRAJ_BUILD_TESTS=ON >/dev/null
 cmake --build "$build" -j"$jobs"
 built=$(date +%s)
 
