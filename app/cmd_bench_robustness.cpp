@@ -255,12 +255,13 @@ Run add_bench_robustness_command(CLI::App& bench) {
         "without a corridor {}\n",
         n.runs, n.verified, n.runs ? 100.0 * n.verified / n.runs : 0.0, n.not_verified,
         reasons.empty() ? "" : " (binding: " + reasons + ")", n.rejected, n.no_corridor);
+    // A run that finished, but after its deadline, is as bad as a hang for a caller that waits.
     std::cout << fmt::format(
-        "crashes {}, hangs past the deadline {}, false 'verified' claims {}; longest run {:.2f} "
-        "s\n",
-        n.crashes, n.hangs, n.false_safe, n.max_wall_s);
+        "crashes {}, hangs past the deadline {} (and {} finished after it), false 'verified' "
+        "claims {}; longest run {:.2f} s\n",
+        n.crashes, n.hangs, n.over_time, n.false_safe, n.max_wall_s);
     if (!a->jsonl.empty() && !a->quiet) std::cout << "  rows written to " << a->jsonl << "\n";
-    return n.crashes == 0 && n.hangs == 0 && n.false_safe == 0 ? 0 : 1;
+    return n.crashes == 0 && n.hangs == 0 && n.over_time == 0 && n.false_safe == 0 ? 0 : 1;
   };
 }
 

@@ -49,7 +49,7 @@ Run add_corridor_command(CLI::App& app) {
                   "m the polytopes keep from obstacles")
       ->capture_default_str();
   cmd->add_option("--box-margin", a->front.corridor.box_margin,
-                  "m a polytope may reach beyond its path segment")
+                  "m a polytope may reach sideways from its path segment (1 m beyond its ends)")
       ->capture_default_str();
   cmd->add_option("--function-tolerance", a->front.settings.function_tolerance,
                   "settings.function_tolerance written into the problem")

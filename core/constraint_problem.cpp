@@ -309,6 +309,14 @@ PlanResult plan_with_any_solver(Planner& planner,
   VecX x = planner.initial_guess();
   ConstraintProblem problem(model);
   SolverSummary summary = solver->solve_constrained(problem, x, options);
+  // Say which enabled terms this form left out (they have no residuals); the dense check
+  // still judges them.
+  const std::vector<std::string> absent = problem.absent_terms();
+  if (!absent.empty()) {
+    std::string names;
+    for (const std::string& a : absent) names += (names.empty() ? "" : ", ") + a;
+    summary.message += "; left out, no residuals: " + names;
+  }
   return planner.result_at(x, std::move(summary));
 }
 

@@ -294,6 +294,14 @@ TEST(ConstrainedForm, TermWithoutResidualsIsAbsent) {
   EXPECT_EQ(problem.constraint_count(), rows_without);
   ASSERT_EQ(problem.absent_terms().size(), 1u);
   EXPECT_EQ(problem.absent_terms()[0], "test_no_residuals");
+  // And a constrained solve says so in its message.
+  spec.settings.solver = "ipopt_constrained";
+  spec.settings.samples_per_piece = 2;
+  spec.settings.max_iterations = 2;
+  Planner planner(spec);
+  const PlanResult r = plan_with_any_solver(planner);
+  EXPECT_NE(r.summary.message.find("left out, no residuals: test_no_residuals"), std::string::npos)
+      << r.summary.message;
 }
 
 // ---------------------------------------------------------------- the constrained backends

@@ -2,8 +2,10 @@
 // output as numbers; an infeasible problem (a slot narrower than the body in every attitude,
 // limits too tight for the corridor) ends with a status and an explanation naming the
 // binding term and where; a time limit or Ctrl-C returns the best trajectory so far, written
-// atomically; and every input the fuzzers ever crashed on (fuzz/corpus/*/regression-*) is
-// read again here without anything but InputError.
+// atomically; and every reader input the fuzzers ever failed on
+// (fuzz/corpus/fuzz_{problem,trajectory}_reader/regression-*) is read again here without
+// anything but InputError. (The map-reader and plan regressions replay through the fuzz
+// targets themselves: in CI's fuzz run and in the sanitizer build's ctest.)
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
