@@ -5,13 +5,6 @@
 #include "core/error.hpp"
 
 namespace omnitraj {
-namespace {
-
-Mat3 rotation_of(const Vec4& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-}
-
-}  // namespace
 
 CorridorModel build_corridor(const ProblemSpec& spec) {
   CorridorModel model;
@@ -52,7 +45,7 @@ void check_body_inside(const ProblemSpec& spec, const ConvexPolytope& polytope, 
   if (out > 1e-9)
     throw InputError(spec.source, std::string(which) + ".position",
                      fmt::format("is outside corridor[{}] by {:.4g} m", index, out));
-  const Mat3 R = rotation_of(state.attitude);
+  const Mat3 R = rotation_matrix(state.attitude);
   double worst = -1e300;
   int worst_vertex = 0;
   for (size_t l = 0; l < spec.vehicle.shape.size(); ++l) {

@@ -19,15 +19,6 @@ constexpr double kRunawayRate = 1e3;      // rad/s of body rate
 
 using jet::qmul;  // attitude/quaternion_jet.hpp
 
-Mat3 rotation(const Vec4& q) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  Mat3 R;
-  R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),    //
-      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
-  return R;
-}
-
 // exp of a rotation vector as a unit quaternion.
 Vec4 quaternion_exp(const Vec3& r) {
   const double angle = r.norm();
@@ -115,7 +106,7 @@ class Flight {
     f = ref.force;
     tau = ref.torque;
     if (!o_.feedback) return;
-    const Mat3 R = rotation(x.q);
+    const Mat3 R = rotation_matrix(x.q);
     const Vec3 ep = ref.position - x.p, ev = ref.velocity - x.v;
     f += m_ * R.transpose() * (kp_ * ep + kd_ * ev);
     const Mat3 Rd = ref.R;
@@ -128,7 +119,7 @@ class Flight {
     const FlatState ref = traj_.state(t);
     Vec3 f, tau;
     control(x, ref, f, tau);
-    const Mat3 R = rotation(x.q);
+    const Mat3 R = rotation_matrix(x.q);
     BodyRate k;
     k.dp = x.v;
     k.dv = (R * f + o_.wind_force) / m_ + g_;
@@ -152,7 +143,7 @@ class Flight {
   }
 
   double penetration(const BodyState& x) const {
-    return corridor_penetration(planes_, offsets_, shape_, x.p, rotation(x.q));
+    return corridor_penetration(planes_, offsets_, shape_, x.p, rotation_matrix(x.q));
   }
 
   void set_noise(const Vec3& n) { noise_ = n; }
@@ -230,7 +221,7 @@ SimulationReport simulate(const Trajectory& trajectory, const ProblemSpec& probl
   x.p = r0.position + o.initial_position_offset;
   x.v = r0.velocity;
   x.q = qmul(r0.attitude, quaternion_exp(o.initial_attitude_offset)).normalized();
-  x.w = rotation(x.q).transpose() * r0.angular_velocity;
+  x.w = rotation_matrix(x.q).transpose() * r0.angular_velocity;
 
   Gaussian gauss(o.seed);
   long noise_interval = -1;

@@ -22,4 +22,10 @@ inline Mat3 skew(const Vec3& v) {
 
 inline Vec3 vee(const Mat3& m) { return Vec3(m(2, 1), m(0, 2), m(1, 0)); }
 
+// R (body -> world) of the quaternion [w, x, y, z], normalised first (so a quaternion that
+// drifted off the unit sphere, as an integrated one does, still gives a rotation).
+inline Mat3 rotation_matrix(const Vec4& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+}
+
 }  // namespace omnitraj

@@ -6,10 +6,6 @@
 namespace omnitraj {
 namespace {
 
-Mat3 rotation(const Vec4& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-}
-
 Vec4 quat(const Eigen::Quaterniond& q) { return Vec4(q.w(), q.x(), q.y(), q.z()); }
 
 std::vector<Vec4> candidate_attitudes() {
@@ -30,7 +26,7 @@ std::vector<Vec4> candidate_attitudes() {
 
 double body_protrusion(const ConvexPolytope& region, const std::vector<Vec3>& shape,
                        const Vec3& p, const Vec4& q) {
-  const Mat3 R = rotation(q);
+  const Mat3 R = rotation_matrix(q);
   double worst = -1e300;
   for (const Vec3& v : shape) worst = std::max(worst, region.signed_distance(p + R * v));
   return worst;
@@ -41,7 +37,7 @@ std::optional<BodyFit> fit_body(const ConvexPolytope& region, const std::vector<
   static const std::vector<Vec4> attitudes = candidate_attitudes();
   const int K = region.size();
   for (const Vec4& q : attitudes) {
-    const Mat3 R = rotation(q);
+    const Mat3 R = rotation_matrix(q);
     VecX d(K);
     for (int k = 0; k < K; ++k) {
       const Vec3 n = region.normals.row(k).transpose();

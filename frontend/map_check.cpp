@@ -76,7 +76,7 @@ MapCheckReport MapChecker::check(const std::vector<double>& t, const std::vector
   r.min_clearance = std::numeric_limits<double>::infinity();
   int who = -2;
   for (std::size_t k = 0; k < t.size(); ++k) {
-    const Mat3 R = Eigen::Quaterniond(q[k][0], q[k][1], q[k][2], q[k][3]).normalized().toRotationMatrix();
+    const Mat3 R = rotation_matrix(q[k]);
     int near = -2;
     const double c = clearance(p[k], R, &near);
     ++r.samples;
