@@ -303,7 +303,7 @@ PlanResult plan_with_any_solver(Planner& planner,
                                 std::function<bool(const IterationInfo&)> on_iteration) {
   const ProblemModel& model = planner.model();
   std::unique_ptr<Solver> solver = solvers().create(model.spec.settings.solver);
-  if (!solver->takes_constraints()) return planner.plan(std::move(on_iteration));
+  if (!solver->takes_constraints()) return planner.plan_with(*solver, std::move(on_iteration));
   SolverOptions options = planner.solver_options();
   options.callback = std::move(on_iteration);
   VecX x = planner.initial_guess();

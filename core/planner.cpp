@@ -97,10 +97,15 @@ PlanResult Planner::result_at(const VecX& x, SolverSummary summary) {
 
 PlanResult Planner::plan(std::function<bool(const IterationInfo&)> on_iteration) {
   std::unique_ptr<Solver> solver = solvers().create(model_->spec.settings.solver);
+  return plan_with(*solver, std::move(on_iteration));
+}
+
+PlanResult Planner::plan_with(Solver& solver,
+                              std::function<bool(const IterationInfo&)> on_iteration) {
   SolverOptions options = solver_options();
   options.callback = std::move(on_iteration);
   VecX x = x0_;
-  SolverSummary summary = solver->solve(*objective_, x, options);
+  SolverSummary summary = solver.solve(*objective_, x, options);
   return result_at(x, std::move(summary));
 }
 

@@ -37,6 +37,8 @@ class Planner {
   // Runs the solver from the initial guess. `on_iteration` (optional) sees every iteration
   // and may stop the run by returning false.
   PlanResult plan(std::function<bool(const IterationInfo&)> on_iteration = {});
+  // The same with a solver the caller made (plan() makes settings.solver's).
+  PlanResult plan_with(Solver& solver, std::function<bool(const IterationInfo&)> on_iteration = {});
 
   // The trajectory a decision vector stands for.
   Trajectory trajectory_of(const VecX& x);
