@@ -119,8 +119,13 @@ SolverSummary CeresLbfgsSolver::solve(Objective& f, VecX& x, const SolverOptions
   ceres_options.max_num_line_search_step_size_iterations = options.max_line_search;
   ceres_options.max_num_iterations = options.max_iterations;
   ceres_options.max_solver_time_in_seconds = std::min(options.time_limit, 1e9);
+  // Ceres' own tests (cost change between two iterations, step size) would fire before ours
+  // (decrease over the last `past` iterations) and stop it at a higher cost than the other
+  // backends; switched off, the tracker's callback applies ours. Its gradient test is the
+  // projected gradient without our max(1, |x|) scale, so ours fires first or together.
   ceres_options.gradient_tolerance = options.gradient_tolerance;
-  ceres_options.function_tolerance = options.function_tolerance;
+  ceres_options.function_tolerance = 0.0;
+  ceres_options.parameter_tolerance = 0.0;
   ceres_options.logging_type = ceres::SILENT;
   ceres_options.minimizer_progress_to_stdout = false;
   ceres_options.update_state_every_iteration = true;

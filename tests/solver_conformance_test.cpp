@@ -342,6 +342,48 @@ TEST_P(SolverConformance, NanAtStartIsReported) {
   EXPECT_EQ(x, x0);
 }
 
+// 1000 + extended Rosenbrock: a large constant makes a per-iteration relative test (such as
+// Ceres' own function_tolerance) fire long before our decrease over `past` iterations.
+class OffsetRosenbrock : public Rosenbrock {
+ public:
+  using Rosenbrock::Rosenbrock;
+
+ protected:
+  double value(const VecX& x, VecX& g) const override { return 1000.0 + Rosenbrock::value(x, g); }
+};
+
+// "Converged" means our tolerances (SolverOptions), whatever the backend's own rules: the
+// gradient test at the returned point, or the cost's decrease over the last `past` iterations.
+// NLopt's methods are the documented exception: their function test is NLopt's ftol, because
+// our past test cannot run on their improving evaluations (docs/solvers.md).
+TEST_P(SolverConformance, ConvergedMeansOurTolerances) {
+  if (GetParam().rfind("nlopt_", 0) == 0) GTEST_SKIP() << "function test is NLopt's own ftol";
+  OffsetRosenbrock f(10);
+  VecX x = Rosenbrock::start(10);
+  SolverOptions options;
+  std::vector<double> costs;
+  options.callback = [&costs](const IterationInfo& i) {
+    costs.push_back(i.cost);
+    return true;
+  };
+  const SolverSummary s = make()->solve(f, x, options);
+  ASSERT_EQ(s.status, SolverStatus::converged) << s.BriefReport();
+  VecX g(x.size());
+  f.value_at(x);
+  const double fx = f.evaluate(x, g);
+  const bool gradient_small =
+      g.lpNorm<Eigen::Infinity>() <=
+      options.gradient_tolerance * std::max(1.0, x.lpNorm<Eigen::Infinity>());
+  const size_t past = static_cast<size_t>(options.past);
+  const bool decrease_small =
+      costs.size() > past &&
+      costs[costs.size() - 1 - past] - costs.back() <=
+          options.function_tolerance * std::max(1.0, std::abs(fx));
+  EXPECT_TRUE(gradient_small || decrease_small)
+      << s.BriefReport() << "\n|g|_inf = " << g.lpNorm<Eigen::Infinity>() << ", " << costs.size()
+      << " iterations";
+}
+
 TEST_P(SolverConformance, InvalidOptionsAreRefused) {
   Rosenbrock f(2);
   VecX x = Rosenbrock::start(2);
