@@ -1,5 +1,5 @@
 // omnitraj bench PROBLEMS... [--solvers a,b] [--attitude-maps x,y] [--set key=v1,v2]...
-//                            [--repeat N] [--jsonl FILE] [--csv FILE]
+//                            [--repeat N] [--target-gap G] [--jsonl FILE] [--csv FILE]
 // Solver comparisons and ablations: every combination of solver, attitude map and swept
 // settings planned on the same problems in one process, each result checked independently on
 // dense samples (the check the tests use), a progress line per run, a table at the end, and
@@ -155,6 +155,7 @@ bench::Verification independent_verification(const PlanResult& result, const Pro
 struct Args {
   std::vector<std::string> problems, solvers, maps, sets;
   int repeat = 1;
+  double target_gap = bench::kDefaultTargetGap;
   std::string jsonl, csv, reference = "lbfgs";
   bool quiet = false;
 };
@@ -164,6 +165,10 @@ int run_bench(const Args& a) {
     throw InputError("", "problems", "name at least one problem file or folder");
   if (a.repeat < 1 || a.repeat > 1000)
     throw InputError("", "--repeat", fmt::format("must be in [1, 1000] (got {})", a.repeat));
+  if (!(a.target_gap >= 0.0 && a.target_gap <= 1.0))
+    throw InputError("", "--target-gap",
+                     fmt::format("must be in [0, 1], a fraction of the best cost (got {})",
+                                 a.target_gap));
   if (!a.jsonl.empty()) check_output_path(a.jsonl, "--jsonl");
   if (!a.csv.empty()) check_output_path(a.csv, "--csv");
   const std::vector<std::string> solver_names = names_from(a.solvers, solvers(), "--solvers", "solver");
@@ -225,9 +230,13 @@ int run_bench(const Args& a) {
                              verdict, r.solve_time_ms);
   };
   const std::vector<bench::Row> rows =
-      bench::run_cases(cases, a.repeat, independent_verification, progress);
+      bench::run_cases(cases, a.repeat, independent_verification, progress, a.target_gap);
 
   std::cout << bench::format_table(rows, a.reference);
+  std::cout << fmt::format(
+      "ms to tgt: time until the cost came within {:g} % of the best verified cost of the same "
+      "problem, map and settings (--target-gap); penalty form only\n",
+      100.0 * a.target_gap);
   if (!a.jsonl.empty()) {
     std::string text;
     for (const auto& r : rows) text += bench::to_json(r).dump() + "\n";
@@ -260,6 +269,9 @@ Run add_bench_command(CLI::App& app) {
                   "<penalty type>.<parameter>, or a field path such as vehicle.mass)")
       ->allow_extra_args(false);
   cmd->add_option("--repeat", args->repeat, "runs of every case; times are the median")
+      ->capture_default_str();
+  cmd->add_option("--target-gap", args->target_gap,
+                  "time to target: within this fraction of the best verified cost")
       ->capture_default_str();
   cmd->add_option("--jsonl", args->jsonl, "write every row as JSON lines to this file");
   cmd->add_option("--csv", args->csv, "write every row as CSV to this file");

@@ -33,7 +33,14 @@ Row run_once(const Case& c, bool verify_it, const Verifier& verify) {
       r.form = "constrained";
       r.constraints = ConstraintProblem(model).constraint_count();
     }
-    const PlanResult result = plan_with_any_solver(planner);
+    std::vector<std::pair<double, double>> trace;
+    trace.reserve(static_cast<size_t>(std::min(c.spec.settings.max_iterations, 4096)) + 1);
+    const PlanResult result = plan_with_any_solver(planner, [&trace](const IterationInfo& i) {
+      trace.emplace_back(1e3 * i.elapsed_s, i.cost);
+      return true;
+    });
+    trace.insert(trace.begin(), {0.0, result.summary.initial_cost});
+    r.traces = {std::move(trace)};
     r.status = to_string(result.summary.status);
     r.message = result.summary.message;
     r.iterations = result.summary.iterations;
@@ -102,7 +109,7 @@ std::string settings_label(const std::vector<Setting>& settings) {
 }
 
 std::vector<Row> run_cases(const std::vector<Case>& cases, int repeats, const Verifier& verify,
-                           const Progress& progress) {
+                           const Progress& progress, double target_gap) {
   repeats = std::max(1, repeats);
   std::vector<Row> rows(cases.size());
   const int total = static_cast<int>(cases.size()) * repeats;
@@ -118,12 +125,45 @@ std::vector<Row> run_cases(const std::vector<Case>& cases, int repeats, const Ve
       }
       Row& row = rows[i];
       row.solve_times_ms.push_back(run.solve_time_ms);
+      for (auto& t : run.traces) row.traces.push_back(std::move(t));
       row.repeats_agree = row.repeats_agree && run.status == row.status &&
                           run.iterations == row.iterations;
     }
   for (Row& row : rows)
     if (row.status != "error") row.solve_time_ms = median(row.solve_times_ms);
+  set_time_to_target(rows, target_gap);
   return rows;
+}
+
+void set_time_to_target(std::vector<Row>& rows, double gap) {
+  auto counts = [](const Row& r) { return r.verified && r.form == "penalty"; };
+  std::map<std::string, double> best;  // per problem, map and settings
+  auto key = [](const Row& r) {
+    return r.problem + "\n" + r.attitude_map + "\n" + settings_label(r.settings);
+  };
+  for (const Row& r : rows) {
+    if (!counts(r) || !std::isfinite(r.cost)) continue;
+    auto [it, fresh] = best.emplace(key(r), r.cost);
+    if (!fresh) it->second = std::min(it->second, r.cost);
+  }
+  for (Row& r : rows) {
+    r.target_cost = r.time_to_target_ms = kNaN;
+    const auto it = best.find(key(r));
+    if (!counts(r) || it == best.end()) continue;
+    r.target_cost = it->second + gap * std::max(1.0, std::abs(it->second));
+    std::vector<double> times;
+    for (const auto& trace : r.traces) {
+      const auto hit = std::find_if(trace.begin(), trace.end(),
+                                    [&](const auto& p) { return p.second <= r.target_cost; });
+      // A repeat that never got there makes the median undefined rather than optimistic.
+      if (hit == trace.end()) {
+        times.clear();
+        break;
+      }
+      times.push_back(hit->first);
+    }
+    if (!times.empty()) r.time_to_target_ms = median(times);
+  }
 }
 
 nlohmann::json to_json(const Row& r) {
@@ -150,6 +190,8 @@ nlohmann::json to_json(const Row& r) {
   j["pieces"] = r.pieces;
   j["time_per_piece_ms"] = finite_or_null(r.time_per_piece_ms());
   j["cost"] = finite_or_null(r.cost);
+  j["target_cost"] = finite_or_null(r.target_cost);
+  j["time_to_target_ms"] = finite_or_null(r.time_to_target_ms);
   nlohmann::json parts{{"energy", finite_or_null(r.parts.energy)},
                        {"time", finite_or_null(r.parts.time)},
                        {"regulariser", finite_or_null(r.parts.regulariser)}};
@@ -185,8 +227,8 @@ std::string to_csv(const std::vector<Row>& rows) {
   for (const auto& k : keys) header.push_back("set:" + k);
   for (const char* h : {"form", "constraints", "status", "verified", "planner_check",
                         "iterations", "evaluations", "solve_time_ms", "time_per_piece_ms",
-                        "repeats", "pieces", "cost", "cost_energy", "cost_time",
-                        "cost_regulariser"})
+                        "repeats", "pieces", "cost", "target_cost", "time_to_target_ms",
+                        "cost_energy", "cost_time", "cost_regulariser"})
     header.push_back(h);
   for (const auto& t : terms) header.push_back("cost_" + t);
   header.push_back("duration");
@@ -213,6 +255,8 @@ std::string to_csv(const std::vector<Row>& rows) {
     f.push_back(std::to_string(j["repeats"].get<size_t>()));
     f.push_back(std::to_string(j["pieces"].get<int>()));
     f.push_back(num(j["cost"]));
+    f.push_back(num(j["target_cost"]));
+    f.push_back(num(j["time_to_target_ms"]));
     for (const char* p : {"energy", "time", "regulariser"}) f.push_back(num(j["cost_parts"][p]));
     for (const auto& t : terms)
       f.push_back(j["cost_parts"].contains(t) ? num(j["cost_parts"][t]) : "");
@@ -248,8 +292,12 @@ std::string format_table(const std::vector<Row>& rows, const std::string& refere
   auto case_key = [](const Row& r) {
     return r.problem + "\n" + r.attitude_map + "\n" + settings_label(r.settings);
   };
-  for (const Row& r : rows)
-    if (r.solver == reference && r.verified) ref_time[case_key(r)] = r.solve_time_ms;
+  std::map<std::string, double> ref_target;
+  for (const Row& r : rows) {
+    if (r.solver != reference) continue;
+    if (r.verified) ref_time[case_key(r)] = r.solve_time_ms;
+    if (std::isfinite(r.time_to_target_ms)) ref_target[case_key(r)] = r.time_to_target_ms;
+  }
 
   size_t wsolver = 6, wmap = 12, wset = 8;
   for (const Group& g : groups) {
@@ -259,13 +307,23 @@ std::string format_table(const std::vector<Row>& rows, const std::string& refere
   }
   std::ostringstream out;
   const std::string ratio_head = "x " + reference;
-  out << fmt::format("{:<{}}  {:<{}}  {:<{}}  {:>4}  {:>12}  {:>10}  {:>10}  {:>12}  {:>10}\n",
-                     "solver", wsolver, "attitude map", wmap, "settings", wset, "runs",
-                     "verified", "median ms", "ms/piece", "median cost", ratio_head);
+  const size_t wratio = std::max<size_t>(10, ratio_head.size());
+  constexpr const char* kLine =
+      "{:<{}}  {:<{}}  {:<{}}  {:>4}  {:>12}  {:>10}  {:>10}  {:>12}  {:>{}}  {:>7}  {:>9}  {:>{}}\n";
+  out << fmt::format(kLine, "solver", wsolver, "attitude map", wmap, "settings", wset, "runs",
+                     "verified", "median ms", "ms/piece", "median cost", ratio_head, wratio,
+                     "reached", "ms to tgt", "tgt " + ratio_head, wratio + 4);
   for (const Group& g : groups) {
-    int verified = 0;
-    std::vector<double> times, per_piece, costs, ratios;
+    int verified = 0, reached = 0;
+    std::vector<double> times, per_piece, costs, ratios, to_target, target_ratios;
     for (const Row* r : g.rows) {
+      if (std::isfinite(r->time_to_target_ms)) {
+        ++reached;
+        to_target.push_back(r->time_to_target_ms);
+        auto ref = ref_target.find(case_key(*r));
+        if (ref != ref_target.end() && ref->second > 0.0)
+          target_ratios.push_back(r->time_to_target_ms / ref->second);
+      }
       if (r->status != "error") {
         times.push_back(r->solve_time_ms);
         per_piece.push_back(r->time_per_piece_ms());
@@ -282,10 +340,11 @@ std::string format_table(const std::vector<Row>& rows, const std::string& refere
     auto cell = [](double v, const char* fmtstr) {
       return std::isfinite(v) ? fmt::format(fmt::runtime(fmtstr), v) : std::string("-");
     };
-    out << fmt::format("{:<{}}  {:<{}}  {:<{}}  {:>4}  {:>12}  {:>10}  {:>10}  {:>12}  {:>10}\n",
-                       g.solver, wsolver, g.map, wmap, g.settings, wset, n, share,
+    out << fmt::format(kLine, g.solver, wsolver, g.map, wmap, g.settings, wset, n, share,
                        cell(median(times), "{:.2f}"), cell(median(per_piece), "{:.4f}"),
-                       cell(median(costs), "{:.6g}"), cell(median(ratios), "{:.2f}"));
+                       cell(median(costs), "{:.6g}"), cell(median(ratios), "{:.2f}"), wratio,
+                       fmt::format("{}/{}", reached, n), cell(median(to_target), "{:.2f}"),
+                       cell(median(target_ratios), "{:.2f}"), wratio + 4);
   }
   return out.str();
 }

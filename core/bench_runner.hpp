@@ -5,11 +5,19 @@
 // independent check of a result are the caller's (app/cmd_bench.cpp), so this file knows
 // nothing of file formats.
 //
+// Time to target: stopping rules differ between backends (and a looser rule looks faster while
+// stopping at a higher cost), so the runner also records every run's cost after each iteration
+// and reports, per case, how long the solver took to come within `target_gap` of the best cost
+// any verified run of the same problem, attitude map and settings reached. That is the ratio to
+// compare solvers by; it is defined for the penalty form only (the constrained backends'
+// iterations see a different objective).
+//
 // A case never throws out of the runner: an exception from the planner or a backend becomes a
 // row with status "error" and its message.
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,6 +49,8 @@ struct Verification {
 };
 using Verifier = std::function<Verification(const PlanResult&, const ProblemModel&)>;
 
+inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+
 struct Row {
   std::string problem, solver, attitude_map;
   std::vector<Setting> settings;
@@ -62,6 +72,10 @@ struct Row {
   std::vector<double> max_violation;    // per term, physical units, <= 0 satisfied
   std::vector<std::string> violation_units;
   double duration = 0.0;
+  // Per repeat: (ms since the solver started, cost) at the start and after every iteration.
+  std::vector<std::vector<std::pair<double, double>>> traces;
+  double target_cost = kNoValue;        // best verified cost of the case's group, plus the gap
+  double time_to_target_ms = kNoValue;  // median over the repeats; NaN when not reached
   double time_per_piece_ms() const { return pieces > 0 ? solve_time_ms / pieces : 0.0; }
 };
 
@@ -69,17 +83,29 @@ struct Row {
 // own row: status, time, and for repeat 0 the verification).
 using Progress = std::function<void(int, int, const Case&, int, const Row&)>;
 
-// Runs every case `repeats` times (round robin) and returns one row per case, in order.
+// Default of `omnitraj bench --target-gap`: within 1 % of the best cost found.
+inline constexpr double kDefaultTargetGap = 1e-2;
+
+// Runs every case `repeats` times (round robin) and returns one row per case, in order, with
+// the times to target for `target_gap` (set_time_to_target).
 std::vector<Row> run_cases(const std::vector<Case>& cases, int repeats, const Verifier& verify,
-                           const Progress& progress = {});
+                           const Progress& progress = {},
+                           double target_gap = kDefaultTargetGap);
+
+// For every verified penalty-form row: target_cost = f* + gap * max(1, |f*|), f* the lowest
+// cost of the verified penalty-form rows of the same problem, attitude map and settings; and
+// time_to_target_ms, the median over the repeats of the first traced time with cost <= target
+// (NaN when a repeat never got there). Other rows get NaN for both.
+void set_time_to_target(std::vector<Row>& rows, double gap);
 
 nlohmann::json to_json(const Row& row);
 // Every row as CSV with a header; columns for every swept key and term seen in any row.
 std::string to_csv(const std::vector<Row>& rows);
 
 // The summary table, grouped by solver / attitude map / settings: runs, verified share,
-// median solve time, median time per piece, median cost (of verified runs), and the median
-// ratio of solve time to `reference` (default lbfgs) on the cases both verified.
+// median solve time, median time per piece, median cost (of verified runs), the median ratio
+// of solve time to `reference` (default lbfgs) on the cases both verified, the cases that
+// reached the target, their median time to target and its median ratio to the reference's.
 std::string format_table(const std::vector<Row>& rows, const std::string& reference = "lbfgs");
 
 std::string settings_label(const std::vector<Setting>& settings);  // "k=v k2=v2", or "-"

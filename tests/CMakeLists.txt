@@ -26,6 +26,7 @@ omnitraj_test(objective_test LIBS omnitraj)
 omnitraj_test(scenario_test LIBS omnitraj)
 omnitraj_test(cli_test LIBS omnitraj)
 omnitraj_test(initial_guess_test LIBS omnitraj)
+omnitraj_test(bench_runner_test LIBS omnitraj)
 # Later parts (built once their files exist).
 foreach(t map_test path_search_test corridor_generation_test pipeline_test
           bench_command_test constrained_test plugin_test check_test omav_limits_test

@@ -113,9 +113,11 @@ TEST_F(BenchCommand, TwoProblemsGiveTheCompleteTableRowsAndCsv) {
 
   // Table: a header and one line per solver / map / setting combination, each over 2 problems.
   const auto table = lines_of(r.out);
-  ASSERT_EQ(table.size(), 1u + 2 * 2 * 2) << r.out;
+  ASSERT_EQ(table.size(), 1u + 2 * 2 * 2 + 1) << r.out;  // header, rows, the target's note
+  EXPECT_NE(table.back().find("within 1 %"), std::string::npos) << table.back();
   for (const char* h : {"solver", "attitude map", "settings", "runs", "verified", "median ms",
-                        "ms/piece", "median cost", "x lbfgs"})
+                        "ms/piece", "median cost", "x lbfgs", "reached", "ms to tgt",
+                        "tgt x lbfgs"})
     EXPECT_NE(table[0].find(h), std::string::npos) << h;
   for (const char* solver : {"lbfgs", "nlopt_slsqp_constrained"})
     for (const char* map : {"stereographic", "lie_algebra"})
@@ -145,7 +147,8 @@ TEST_F(BenchCommand, TwoProblemsGiveTheCompleteTableRowsAndCsv) {
   for (const json& j : js) {
     for (const char* key : {"problem", "solver", "attitude_map", "settings", "status", "verified",
                             "iterations", "evaluations", "solve_time_ms", "pieces", "cost",
-                            "cost_parts", "duration", "max_violation", "form", "message"})
+                            "cost_parts", "duration", "max_violation", "form", "message",
+                            "target_cost", "time_to_target_ms"})
       ASSERT_TRUE(j.contains(key)) << key << " missing in " << j.dump();
     problems_seen.insert(j["problem"].get<std::string>());
     EXPECT_TRUE(kStatuses.count(j["status"].get<std::string>())) << j["status"];
@@ -163,7 +166,14 @@ TEST_F(BenchCommand, TwoProblemsGiveTheCompleteTableRowsAndCsv) {
     EXPECT_EQ(j["form"], constrained ? "constrained" : "penalty");
     EXPECT_EQ(j["constraints"].get<int>() > 0, constrained);
     // lbfgs plans both problems at any of these settings; a verified row is within the limits.
-    if (j["solver"] == "lbfgs") EXPECT_TRUE(j["verified"].get<bool>()) << j.dump();
+    if (j["solver"] == "lbfgs") {
+      EXPECT_TRUE(j["verified"].get<bool>()) << j.dump();
+      // The only penalty-form row of its group sets the target and reaches it by its end.
+      EXPECT_NEAR(j["target_cost"].get<double>(), 1.01 * j["cost"].get<double>(), 1e-9);
+      EXPECT_LE(j["time_to_target_ms"].get<double>(), j["solve_time_ms"].get<double>());
+    } else {
+      EXPECT_TRUE(j["time_to_target_ms"].is_null()) << "constrained form: " << j.dump();
+    }
     if (j["verified"].get<bool>()) {
       EXPECT_LE(j["max_violation"]["corridor"].get<double>(), 0.01);
       EXPECT_TRUE(j["check_failures"].empty());
@@ -176,7 +186,8 @@ TEST_F(BenchCommand, TwoProblemsGiveTheCompleteTableRowsAndCsv) {
   ASSERT_EQ(csv.size(), 17u);
   for (const char* col : {"problem", "solver", "attitude_map", "set:samples_per_piece",
                           "set:time_limit", "status", "verified", "solve_time_ms", "pieces",
-                          "cost", "duration", "max_violation_corridor"})
+                          "cost", "target_cost", "time_to_target_ms", "duration",
+                          "max_violation_corridor"})
     EXPECT_NE(csv[0].find(col), std::string::npos) << col;
 }
 
@@ -240,6 +251,8 @@ TEST_F(BenchCommand, BadInputIsRefusedBeforeAnyWork) {
       {"--set samples_per_piece=0", "samples_per_piece"},
       {"--set samples_per_piece", "--set"},
       {"--repeat 0", "--repeat"},
+      {"--target-gap -0.1", "--target-gap"},
+      {"--target-gap 2", "--target-gap"},
   };
   for (const Bad& b : cases) {
     const Result r = run("bench " + problems() + " " + b.args + out);
@@ -267,7 +280,8 @@ TEST_F(BenchCommand, PlotsFromTheJsonLines) {
                           " " + quote(file("rows.jsonl")) + " -o " + quote(file("plots")) +
                           " >/dev/null 2>" + quote(file("plot.err"));
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(file("plot.err"));
-  for (const char* png : {"time_per_piece.png", "success_rate.png", "cost_vs_time.png", "by_setting.png"}) {
+  for (const char* png : {"time_per_piece.png", "success_rate.png", "cost_vs_time.png",
+                          "time_to_target.png", "by_setting.png"}) {
     const fs::path p = dir_ / "plots" / png;
     ASSERT_TRUE(fs::exists(p)) << png;
     EXPECT_EQ(slurp(p).substr(1, 3), "PNG") << png;

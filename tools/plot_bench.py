@@ -8,6 +8,9 @@ writes into the output folder:
                        (verified runs; whiskers from the 25th to the 75th percentile), log scale
   success_rate.png     share of verified runs for every solver, one bar per attitude map
   cost_vs_time.png     final cost against solve time, one point per run (filled: verified)
+  time_to_target.png   median time until the cost came within the bench's --target-gap of
+                       the best verified cost, one bar per attitude map (penalty form; runs
+                       that never got there are left out: the table's "reached" counts them)
   by_setting.png       (only when settings were swept) median time per piece against each
                        combination of swept settings, one line per solver
 
@@ -134,6 +137,19 @@ def main():
                  lambda g: 100.0 * sum(1 for r in g if r.get("verified")) / len(g) if g else None,
                  "verified runs, %", "Success rate by solver and attitude map", path)
     written.append(path)
+
+    def reached(group):
+        return [r["time_to_target_ms"] for r in group if r.get("time_to_target_ms") is not None]
+
+    if any("time_to_target_ms" in r for r in rows):
+        path = os.path.join(args.out, "time_to_target.png")
+        grouped_bars(plt, rows, solvers, maps,
+                     lambda g: percentile(reached(g), 0.5) if reached(g) else None,
+                     "ms to target cost (median)",
+                     "Time to target by solver and attitude map", path, log=True,
+                     whiskers=lambda g: (percentile(reached(g), 0.25),
+                                         percentile(reached(g), 0.75)))
+        written.append(path)
 
     path = os.path.join(args.out, "cost_vs_time.png")
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
