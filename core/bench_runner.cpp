@@ -87,6 +87,11 @@ std::string number(double v) {
   return fmt::format("{:.9g}", v);
 }
 
+// The cases whose rows compare directly: one problem, attitude map and setting combination.
+std::string case_key(const Row& r) {
+  return r.problem + "\n" + r.attitude_map + "\n" + settings_label(r.settings);
+}
+
 nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
@@ -137,18 +142,15 @@ std::vector<Row> run_cases(const std::vector<Case>& cases, int repeats, const Ve
 
 void set_time_to_target(std::vector<Row>& rows, double gap) {
   auto counts = [](const Row& r) { return r.verified && r.form == "penalty"; };
-  std::map<std::string, double> best;  // per problem, map and settings
-  auto key = [](const Row& r) {
-    return r.problem + "\n" + r.attitude_map + "\n" + settings_label(r.settings);
-  };
+  std::map<std::string, double> best;  // per case_key
   for (const Row& r : rows) {
     if (!counts(r) || !std::isfinite(r.cost)) continue;
-    auto [it, fresh] = best.emplace(key(r), r.cost);
+    auto [it, fresh] = best.emplace(case_key(r), r.cost);
     if (!fresh) it->second = std::min(it->second, r.cost);
   }
   for (Row& r : rows) {
     r.target_cost = r.time_to_target_ms = kNaN;
-    const auto it = best.find(key(r));
+    const auto it = best.find(case_key(r));
     if (!counts(r) || it == best.end()) continue;
     r.target_cost = it->second + gap * std::max(1.0, std::abs(it->second));
     std::vector<double> times;
@@ -289,9 +291,6 @@ std::string format_table(const std::vector<Row>& rows, const std::string& refere
   }
   // The reference's verified time per (problem, map, settings).
   std::map<std::string, double> ref_time;
-  auto case_key = [](const Row& r) {
-    return r.problem + "\n" + r.attitude_map + "\n" + settings_label(r.settings);
-  };
   std::map<std::string, double> ref_target;
   for (const Row& r : rows) {
     if (r.solver != reference) continue;
