@@ -19,7 +19,8 @@ bool reads_attitude(unsigned needs) {
 
 }  // namespace
 
-ConstraintProblem::ConstraintProblem(const ProblemModel& model) : model_(model) {
+ConstraintProblem::ConstraintProblem(const ProblemModel& model)
+    : model_(model), tolerance_(model.spec.settings.constraint_tolerance) {
   const DecisionLayout& L = model.layout;
   n_ = L.dimension;
   order_ = model.spec.settings.order;

@@ -71,7 +71,7 @@ class ConstraintProblem final : public ConstrainedObjective {
   std::vector<std::pair<int, int>> samples_;
   std::vector<Row> rows_;
   std::vector<int> row_start_, columns_;
-  double tolerance_ = 1e-4;
+  double tolerance_;  // settings.constraint_tolerance unless set_constraint_tolerance
 
   // Scratch, sized once.
   Minco minco_;

@@ -58,6 +58,9 @@ struct Settings {
   double function_tolerance = 1e-5;      // relative decrease over 3 iterations (see docs)
   int memory = 16;                       // L-BFGS history
   double waypoint_norm_weight = 1.0;     // keeps |xi| near 1, see core/waypoint_map.hpp
+  // Hard-constrained form only: the largest residual max_k c_k that counts as feasible, in
+  // the residuals' own units (m, m/s, ...; see docs/solvers.md).
+  double constraint_tolerance = 1e-4;
   // Tolerances of the dense-sample check behind exit status 0.
   double check_corridor_tolerance = 0.01;  // m
   double check_limit_tolerance = 0.05;     // fraction of each limit

@@ -384,6 +384,7 @@ const SettingRule kSettingRules[] = {
     int_rule("memory", &Settings::memory, 1, 1024),
     // 0 switches the |xi| conditioning term off; the objective is invariant to |xi| anyway.
     real_rule("waypoint_norm_weight", Kind::non_negative, &Settings::waypoint_norm_weight),
+    real_rule("constraint_tolerance", Kind::positive, &Settings::constraint_tolerance),
     real_rule("check_corridor_tolerance", Kind::positive, &Settings::check_corridor_tolerance),
     real_rule("check_limit_tolerance", Kind::positive, &Settings::check_limit_tolerance),
 };

@@ -59,6 +59,7 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
                    {"function_tolerance", S.function_tolerance},
                    {"memory", S.memory},
                    {"waypoint_norm_weight", S.waypoint_norm_weight},
+                   {"constraint_tolerance", S.constraint_tolerance},
                    {"check_corridor_tolerance", S.check_corridor_tolerance},
                    {"check_limit_tolerance", S.check_limit_tolerance}};
   return j;

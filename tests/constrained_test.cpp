@@ -275,6 +275,16 @@ TEST(ConstrainedForm, SamplesSkipFixedEndsAndRowsCountEveryTerm) {
   EXPECT_TRUE(problem.absent_terms().empty());
 }
 
+// The feasibility tolerance the backends are handed comes from the problem's settings.
+TEST(ConstrainedForm, ToleranceComesFromTheSettings) {
+  ProblemSpec spec = slot_problem();
+  spec.settings.samples_per_piece = 3;
+  EXPECT_EQ(ConstraintProblem(Planner(spec).model()).constraint_tolerance(), 1e-4);
+  spec.settings.constraint_tolerance = 3e-3;
+  Planner planner(spec);
+  EXPECT_EQ(ConstraintProblem(planner.model()).constraint_tolerance(), 3e-3);
+}
+
 TEST(ConstrainedForm, TermWithoutResidualsIsAbsent) {
   register_builtins();
   if (!penalties().contains("test_no_residuals"))

@@ -107,6 +107,7 @@ json full_problem() {
                    {"function_tolerance", 1e-8},
                    {"memory", 8},
                    {"waypoint_norm_weight", 0.0},
+                   {"constraint_tolerance", 1e-3},
                    {"check_corridor_tolerance", 0.02},
                    {"check_limit_tolerance", 0.1}};
   return j;
@@ -133,6 +134,7 @@ void expect_same_settings(const Settings& a, const Settings& b) {
   EXPECT_EQ(a.function_tolerance, b.function_tolerance);
   EXPECT_EQ(a.memory, b.memory);
   EXPECT_EQ(a.waypoint_norm_weight, b.waypoint_norm_weight);
+  EXPECT_EQ(a.constraint_tolerance, b.constraint_tolerance);
   EXPECT_EQ(a.check_corridor_tolerance, b.check_corridor_tolerance);
   EXPECT_EQ(a.check_limit_tolerance, b.check_limit_tolerance);
 }
@@ -217,6 +219,7 @@ TEST(ProblemReader, FullFileBecomesExactlyTheExpectedSpec) {
   want.function_tolerance = 1e-8;
   want.memory = 8;
   want.waypoint_norm_weight = 0.0;
+  want.constraint_tolerance = 1e-3;
   want.check_corridor_tolerance = 0.02;
   want.check_limit_tolerance = 0.1;
   expect_same_settings(s.settings, want);
@@ -357,10 +360,10 @@ std::string known_top = "corridor, description, format, goal, gravity, name, pen
                         "plugins, settings, start, vehicle";
 std::string known_boundary = "acceleration, angular_velocity, attitude, jerk, position, velocity";
 std::string known_settings =
-    "attitude_map, check_corridor_tolerance, check_limit_tolerance, function_tolerance, "
-    "gradient_tolerance, max_iterations, memory, min_pieces_per_polytope, order, "
-    "piece_length, safety_margin, samples_per_piece, solver, time_limit, time_weight, "
-    "waypoint_norm_weight";
+    "attitude_map, check_corridor_tolerance, check_limit_tolerance, constraint_tolerance, "
+    "function_tolerance, gradient_tolerance, max_iterations, memory, "
+    "min_pieces_per_polytope, order, piece_length, safety_margin, samples_per_piece, solver, "
+    "time_limit, time_weight, waypoint_norm_weight";
 const double kInf = std::numeric_limits<double>::infinity();
 
 std::vector<BadInput> bad_inputs() {
@@ -538,6 +541,8 @@ std::vector<BadInput> bad_inputs() {
        "settings.time_limit", "must be > 0 (got 0.0)"},
       {"gradient_tolerance zero", [](json& j) { j["settings"]["gradient_tolerance"] = 0; },
        "settings.gradient_tolerance", "must be > 0 (got 0)"},
+      {"constraint_tolerance zero", [](json& j) { j["settings"]["constraint_tolerance"] = 0; },
+       "settings.constraint_tolerance", "must be > 0 (got 0)"},
       {"safety_margin negative", [](json& j) { j["settings"]["safety_margin"] = -0.01; },
        "settings.safety_margin", "must be >= 0 (got -0.01)"},
       {"check_limit_tolerance a boolean",
