@@ -146,6 +146,18 @@ std::vector<std::string> geometric_infeasibility(const ProblemModel& model) {
   return out;
 }
 
+namespace {
+
+// The built-in terms that take "normalised" (penalties/norm_limit.hpp).
+bool is_norm_limit(const std::string& type) {
+  for (const char* t : {"velocity", "acceleration", "angular_velocity", "jerk",
+                        "angular_acceleration"})
+    if (type == t) return true;
+  return false;
+}
+
+}  // namespace
+
 Diagnosis diagnose(const PlanResult& r, const ProblemModel& model) {
   Diagnosis d;
   if (r.usable()) return d;
@@ -173,8 +185,12 @@ Diagnosis diagnose(const PlanResult& r, const ProblemModel& model) {
                                 worst->type, where);
       } else {
         double limit = 0.0;
-        for (const Term& t : model.terms)
-          if (t.type == worst->type && t.enabled) limit = t.penalty->limit();
+        const TermSpec* spec = nullptr;
+        for (size_t k = 0; k < model.terms.size(); ++k)
+          if (model.terms[k].type == worst->type && model.terms[k].enabled) {
+            limit = model.terms[k].penalty->limit();
+            if (k < model.spec.penalties.size()) spec = &model.spec.penalties[k];
+          }
         if (limit > 0.0)
           d.summary = fmt::format(
               "{} is the binding term: it reaches {:.4g} {} {}, {:.0f} % over its limit {:.4g} "
@@ -185,6 +201,13 @@ Diagnosis diagnose(const PlanResult& r, const ProblemModel& model) {
           d.summary = fmt::format("{} is the binding term: violated by {:.4g} {} {} (allowed {:.4g})",
                                   worst->type, worst->max_violation, worst->unit, where,
                                   worst->allowed);
+        if (spec && limit > 0.0 && limit < 1.0 && is_norm_limit(worst->type) &&
+            !spec->params.value("normalised", false))
+          d.details.push_back(fmt::format(
+              "the paper's penalty pulls weakly at a limit below 1 (for a given relative "
+              "overshoot its pull falls as max^6); \"normalised\": true on {} holds such "
+              "limits (docs/method.md)",
+              spec->field.empty() ? worst->type : spec->field));
         if (worst->type == "corridor") {
           const std::string contact = corridor_contact(model, r.trajectory, worst->at_time);
           if (!contact.empty()) d.details.push_back(contact);

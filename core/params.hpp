@@ -45,6 +45,12 @@ class Params {
     if (!(v >= 0.0)) fail(key, "must be >= 0 (got " + to_string(v) + ")");
     return v;
   }
+  bool boolean(const std::string& key, bool fallback) const {
+    if (!has(key)) return fallback;
+    const auto& v = j_.at(key);
+    if (!v.is_boolean()) fail(key, "must be true or false");
+    return v.get<bool>();
+  }
   Vec3 vec3(const std::string& key, const Vec3& fallback) const {
     if (!has(key)) return fallback;
     const auto& a = j_.at(key);

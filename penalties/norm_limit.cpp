@@ -2,7 +2,8 @@
 
 namespace omnitraj {
 
-NormLimit::NormLimit(StateVector which, double max) : which_(which), max_(max), max_sq_(max * max) {}
+NormLimit::NormLimit(StateVector which, double max, bool normalised)
+    : which_(which), max_(max), max_sq_(max * max), g_scale_(normalised ? 1.0 / max_sq_ : 1.0) {}
 
 unsigned NormLimit::needs() const {
   switch (which_) {
@@ -36,10 +37,10 @@ Vec3& NormLimit::pick(StateGradient& g) const {
 
 double NormLimit::evaluate(const SampleState& s, double scale, StateGradient& grad) const {
   const Vec3& x = pick(s);
-  const double g = x.squaredNorm() - max_sq_;
+  const double g = g_scale_ * (x.squaredNorm() - max_sq_);
   if (g <= 0.0) return 0.0;
-  // f = g^3, df/dx = 3 g^2 * 2 x.
-  pick(grad) += (scale * 6.0 * g * g) * x;
+  // f = g^3, df/dx = 3 g^2 * 2 g_scale x.
+  pick(grad) += (scale * 6.0 * g * g * g_scale_) * x;
   return g * g * g;
 }
 

@@ -1,5 +1,8 @@
 // |x| <= max for one vector of the state (velocity, acceleration, angular velocity, ...), with
-// the paper's penalty f = max(|x|^2 - max^2, 0)^3: smooth (C2) and zero where the limit holds.
+// the paper's penalty f = max(g, 0)^3, g = |x|^2 - max^2: smooth (C2) and zero where the limit
+// holds. `normalised` uses g = (|x|^2 - max^2) / max^2 instead, so that a weight pulls alike at
+// any limit: with the paper's g the pull for a given relative overshoot falls as max^6, and a
+// limit well below 1 (in its unit) is held only loosely at the usual weights.
 #pragma once
 
 #include "penalties/penalty.hpp"
@@ -10,7 +13,7 @@ enum class StateVector { velocity, acceleration, jerk, angular_velocity, angular
 
 class NormLimit final : public Penalty {
  public:
-  NormLimit(StateVector which, double max);
+  NormLimit(StateVector which, double max, bool normalised = false);
 
   unsigned needs() const override;
   double evaluate(const SampleState& s, double scale, StateGradient& grad) const override;
@@ -28,6 +31,7 @@ class NormLimit final : public Penalty {
 
   StateVector which_;
   double max_, max_sq_;
+  double g_scale_;  // 1, or 1 / max^2 when normalised
 };
 
 }  // namespace omnitraj

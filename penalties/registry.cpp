@@ -71,18 +71,22 @@ void register_omav_limits(PenaltyFactory& registry) {
   registry.add(
       "jerk",
       [](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
-        p.allow_only({"max"});
-        return std::make_unique<NormLimit>(StateVector::jerk, required_positive(p, "max"));
+        p.allow_only({"max", "normalised"});
+        return std::make_unique<NormLimit>(StateVector::jerk, required_positive(p, "max"),
+                                           p.boolean("normalised", false));
       },
-      "jerk |j| <= max (m/s^3, required), cubic penalty on |j|^2 - max^2");
+      "jerk |j| <= max (m/s^3, required), cubic penalty on |j|^2 - max^2 (divided by "
+      "max^2 with \"normalised\": true)");
   registry.add(
       "angular_acceleration",
       [](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
-        p.allow_only({"max"});
+        p.allow_only({"max", "normalised"});
         return std::make_unique<NormLimit>(StateVector::angular_acceleration,
-                                           required_positive(p, "max"));
+                                           required_positive(p, "max"),
+                                           p.boolean("normalised", false));
       },
-      "angular acceleration |omega_dot| <= max (rad/s^2, required), cubic penalty");
+      "angular acceleration |omega_dot| <= max (rad/s^2, required), cubic penalty "
+      "(normalised by max^2 with \"normalised\": true)");
   registry.add(
       "body_force",
       [](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {
@@ -137,17 +141,21 @@ void register_builtin_penalties(PenaltyFactory& registry) {
     registry.add(
         name,
         [which, fallback](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
-          p.allow_only({"max"});
-          return std::make_unique<NormLimit>(which, p.positive("max", fallback));
+          p.allow_only({"max", "normalised"});
+          return std::make_unique<NormLimit>(which, p.positive("max", fallback),
+                                             p.boolean("normalised", false));
         },
         what);
   };
   norm_limit("velocity", StateVector::velocity, 0.8,
-             "speed |v| <= max (m/s, default 0.8), cubic penalty on |v|^2 - max^2");
+             "speed |v| <= max (m/s, default 0.8), cubic penalty on |v|^2 - max^2 "
+             "(divided by max^2 with \"normalised\": true)");
   norm_limit("acceleration", StateVector::acceleration, 5.0,
-             "acceleration |a| <= max (m/s^2, default 5.0), cubic penalty on |a|^2 - max^2");
+             "acceleration |a| <= max (m/s^2, default 5.0), cubic penalty on |a|^2 - max^2 "
+             "(divided by max^2 with \"normalised\": true)");
   norm_limit("angular_velocity", StateVector::angular_velocity, 0.8,
-             "angular speed |omega| <= max (rad/s, default 0.8), cubic penalty");
+             "angular speed |omega| <= max (rad/s, default 0.8), cubic penalty on "
+             "|omega|^2 - max^2 (divided by max^2 with \"normalised\": true)");
   registry.add(
       "corridor",
       [](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {

@@ -1,8 +1,11 @@
-// Every built-in penalty: its state gradient against central differences (each field of the
-// state, R as a free 3x3 matrix), and zero value and gradient where its constraint holds.
+// Every built-in penalty (and the norm limits' normalised form): its state gradient against
+// central differences (each field of the state, R as a free 3x3 matrix), and zero value and
+// gradient where its constraint holds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <string>
 
 #include "core/builtins.hpp"
 #include "core/scenarios.hpp"
@@ -64,11 +67,16 @@ double gradient_field(const StateGradient& g, int k) {
   return g.omega_dot[k - 24];
 }
 
-class PenaltyGradient : public ::testing::TestWithParam<const char*> {};
+struct TermCase {
+  const char* type;
+  const char* params;  // JSON
+};
+
+class PenaltyGradient : public ::testing::TestWithParam<TermCase> {};
 
 TEST_P(PenaltyGradient, MatchesCentralDifferences) {
   Fixture fx;
-  auto term = fx.make(GetParam(), nlohmann::json::object());
+  auto term = fx.make(GetParam().type, nlohmann::json::parse(GetParam().params));
   std::mt19937 rng(3);
   int active = 0;
   for (int trial = 0; trial < 40; ++trial) {
@@ -88,7 +96,7 @@ TEST_P(PenaltyGradient, MatchesCentralDifferences) {
       };
       const double fd = testing::five_point(along, field(s, k), 1e-4);
       EXPECT_LT(testing::relative_error(gradient_field(g, k), fd), 1e-6)
-          << GetParam() << " trial " << trial << " field " << k;
+          << GetParam().type << " trial " << trial << " field " << k;
     }
   }
   EXPECT_GT(active, 5) << "the test states should often violate the limit";
@@ -96,7 +104,7 @@ TEST_P(PenaltyGradient, MatchesCentralDifferences) {
 
 TEST_P(PenaltyGradient, ZeroWhereSatisfied) {
   Fixture fx;
-  auto term = fx.make(GetParam(), nlohmann::json::object());
+  auto term = fx.make(GetParam().type, nlohmann::json::parse(GetParam().params));
   SampleState s;
   s.p = Vec3(0, 0, 1);
   s.v = Vec3(0.1, 0.2, 0.0);
@@ -113,9 +121,53 @@ TEST_P(PenaltyGradient, ZeroWhereSatisfied) {
   EXPECT_LE(term->violation(s), 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(BuiltIns, PenaltyGradient,
-                         ::testing::Values("velocity", "acceleration", "angular_velocity",
-                                           "corridor"));
+// The normalised limits are below 1 (and one above) so that dividing by max^2 matters; the
+// state of ZeroWhereSatisfied (|v| = |omega| = 0.224, |a| = 1) is within them.
+INSTANTIATE_TEST_SUITE_P(
+    BuiltIns, PenaltyGradient,
+    ::testing::Values(TermCase{"velocity", "{}"}, TermCase{"acceleration", "{}"},
+                      TermCase{"angular_velocity", "{}"}, TermCase{"corridor", "{}"},
+                      TermCase{"velocity", R"({"max": 0.3, "normalised": true})"},
+                      TermCase{"acceleration", R"({"max": 2.0, "normalised": true})"},
+                      TermCase{"angular_velocity", R"({"max": 0.25, "normalised": true})"}),
+    [](const ::testing::TestParamInfo<TermCase>& info) {
+      return std::string(info.param.type) +
+             (std::string(info.param.params) == "{}" ? "" : "_normalised");
+    });
+
+// Normalised is the paper's penalty divided by max^6 (g divided by max^2, cubed), and the
+// gradient alike; the residuals of the constrained form do not change.
+TEST(Penalties, NormalisedIsThePapersDividedByMaxToTheSixth) {
+  Fixture fx;
+  std::mt19937 rng(5);
+  for (const char* type : {"velocity", "acceleration", "angular_velocity", "jerk",
+                           "angular_acceleration"}) {
+    const double max = 0.4;
+    auto paper = fx.make(type, {{"max", max}});
+    auto normalised = fx.make(type, {{"max", max}, {"normalised", true}});
+    int active = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      const SampleState s = random_state(rng, 0.9);
+      StateGradient gp, gn;
+      gp.setZero();
+      gn.setZero();
+      const double fp = paper->evaluate(s, 1.0, gp), fn = normalised->evaluate(s, 1.0, gn);
+      active += fp > 0.0;
+      const double k = std::pow(max, 6);
+      EXPECT_NEAR(fn * k, fp, 1e-12 * std::max(1.0, fp)) << type;
+      EXPECT_NEAR((gn.v * k - gp.v).norm() + (gn.a * k - gp.a).norm() + (gn.j * k - gp.j).norm() +
+                      (gn.omega * k - gp.omega).norm() + (gn.omega_dot * k - gp.omega_dot).norm(),
+                  0.0, 1e-10 * std::max(1.0, fp))
+          << type;
+      EXPECT_EQ(paper->violation(s), normalised->violation(s)) << type;
+      double rp = 0.0, rn = 0.0;
+      paper->residuals(s, &rp, nullptr);
+      normalised->residuals(s, &rn, nullptr);
+      EXPECT_EQ(rp, rn) << type;
+    }
+    EXPECT_GT(active, 3) << type;
+  }
+}
 
 TEST(Penalties, ViolationIsInPhysicalUnits) {
   Fixture fx;
@@ -135,6 +187,7 @@ TEST(Penalties, UnknownParameterIsAnInputError) {
   EXPECT_THROW(fx.make("velocity", {{"maxx", 1.0}}), InputError);
   EXPECT_THROW(fx.make("velocity", {{"max", -1.0}}), InputError);
   EXPECT_THROW(fx.make("corridor", {{"margin", 0.1}}), InputError);
+  EXPECT_THROW(fx.make("velocity", {{"normalised", 1}}), InputError);  // not a boolean
 }
 
 }  // namespace

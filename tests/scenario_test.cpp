@@ -166,6 +166,41 @@ TEST(Scenario, TooNarrowSlotIsReportedAsFailure) {
             rep.worst("corridor_penetration_m") - 1e-6);
 }
 
+// A tight angular-speed limit (0.15 rad/s) on the slot: the paper's penalty, whose pull falls
+// as max^6, leaves it far exceeded at the usual weight, and says so; the normalised penalty
+// holds it, and the independent check agrees.
+TEST(Scenario, TightLimitIsHeldByTheNormalisedPenalty) {
+  expect_binary_present();
+  for (const bool normalised : {false, true}) {
+    ProblemSpec spec = slot_problem();
+    bool found = false;
+    for (TermSpec& t : spec.penalties)
+      if (t.type == "angular_velocity") {
+        t.params["max"] = 0.15;
+        if (normalised) t.params["normalised"] = true;
+        found = true;
+      }
+    ASSERT_TRUE(found);
+    TempDir dir;
+    const CliRun r = plan(dir, spec, "");
+    const json traj = read_json(dir.file("trajectory.json"));
+    const IndependentReport rep = independent_check(traj, spec);
+    print_worsts(normalised ? "slot/0.15 rad/s/normalised" : "slot/0.15 rad/s", rep);
+    if (normalised) {
+      EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+      EXPECT_EQ(traj["verified"], true);
+      EXPECT_TRUE(rep.ok()) << rep.describe();
+      EXPECT_LE(rep.worst("angular_speed_rad_s"), 0.15 * 1.05) << rep.describe();
+    } else {
+      EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+      EXPECT_EQ(traj["verified"], false);
+      EXPECT_GT(rep.worst("angular_speed_rad_s"), 0.15 * 1.05) << rep.describe();
+      // The diagnosis names the remedy and the term it is for.
+      EXPECT_NE(r.out.find("\"normalised\": true on penalties["), std::string::npos) << r.out;
+    }
+  }
+}
+
 // |cos(pitch)| of the Z-Y-X angles of q, from R(q) written out here: hypot(R00, R10).
 double cos_pitch(const json& q) {
   const Vec4 v(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>());
