@@ -66,27 +66,29 @@ double required_positive(const Params& p, const std::string& key) {
   return v;
 }
 
+// A norm limit from its parameters: "max" (required when `fallback` is 0) and "normalised".
+std::unique_ptr<Penalty> norm_limit_from(const Params& p, StateVector which, double fallback) {
+  p.allow_only({"max", "normalised"});
+  const double max = fallback > 0.0 ? p.positive("max", fallback) : required_positive(p, "max");
+  return std::make_unique<NormLimit>(which, max, p.boolean("normalised", false));
+}
+
 // The OMAV's own limits, on the flatness maps Psi_x and Psi_u.
 void register_omav_limits(PenaltyFactory& registry) {
   registry.add(
       "jerk",
       [](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
-        p.allow_only({"max", "normalised"});
-        return std::make_unique<NormLimit>(StateVector::jerk, required_positive(p, "max"),
-                                           p.boolean("normalised", false));
+        return norm_limit_from(p, StateVector::jerk, 0.0);
       },
       "jerk |j| <= max (m/s^3, required), cubic penalty on |j|^2 - max^2 (divided by "
       "max^2 with \"normalised\": true)");
   registry.add(
       "angular_acceleration",
       [](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
-        p.allow_only({"max", "normalised"});
-        return std::make_unique<NormLimit>(StateVector::angular_acceleration,
-                                           required_positive(p, "max"),
-                                           p.boolean("normalised", false));
+        return norm_limit_from(p, StateVector::angular_acceleration, 0.0);
       },
       "angular acceleration |omega_dot| <= max (rad/s^2, required), cubic penalty "
-      "(normalised by max^2 with \"normalised\": true)");
+      "on |omega_dot|^2 - max^2 (divided by max^2 with \"normalised\": true)");
   registry.add(
       "body_force",
       [](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {
@@ -141,9 +143,7 @@ void register_builtin_penalties(PenaltyFactory& registry) {
     registry.add(
         name,
         [which, fallback](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
-          p.allow_only({"max", "normalised"});
-          return std::make_unique<NormLimit>(which, p.positive("max", fallback),
-                                             p.boolean("normalised", false));
+          return norm_limit_from(p, which, fallback);
         },
         what);
   };

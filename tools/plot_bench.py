@@ -120,17 +120,21 @@ def main():
     maps = ordered(r["attitude_map"] for r in rows)
     written = []
 
+    def median_bars(values_of, ylabel, title, name):
+        # Median per solver and map of values_of(group), whiskers at the quartiles, log scale.
+        path = os.path.join(args.out, name)
+        grouped_bars(plt, rows, solvers, maps,
+                     lambda g: percentile(values_of(g), 0.5) if values_of(g) else None,
+                     ylabel, title, path, log=True,
+                     whiskers=lambda g: (percentile(values_of(g), 0.25),
+                                         percentile(values_of(g), 0.75)))
+        written.append(path)
+
     def verified_per_piece(group):
         return [per_piece(r) for r in group if r.get("verified") and per_piece(r) is not None]
 
-    path = os.path.join(args.out, "time_per_piece.png")
-    grouped_bars(plt, rows, solvers, maps,
-                 lambda g: percentile(verified_per_piece(g), 0.5) if verified_per_piece(g) else None,
-                 "solve time per piece, ms (median of verified runs)",
-                 "Time per piece by solver and attitude map", path, log=True,
-                 whiskers=lambda g: (percentile(verified_per_piece(g), 0.25),
-                                     percentile(verified_per_piece(g), 0.75)))
-    written.append(path)
+    median_bars(verified_per_piece, "solve time per piece, ms (median of verified runs)",
+                "Time per piece by solver and attitude map", "time_per_piece.png")
 
     path = os.path.join(args.out, "success_rate.png")
     grouped_bars(plt, rows, solvers, maps,
@@ -142,14 +146,8 @@ def main():
         return [r["time_to_target_ms"] for r in group if r.get("time_to_target_ms") is not None]
 
     if any("time_to_target_ms" in r for r in rows):
-        path = os.path.join(args.out, "time_to_target.png")
-        grouped_bars(plt, rows, solvers, maps,
-                     lambda g: percentile(reached(g), 0.5) if reached(g) else None,
-                     "ms to target cost (median)",
-                     "Time to target by solver and attitude map", path, log=True,
-                     whiskers=lambda g: (percentile(reached(g), 0.25),
-                                         percentile(reached(g), 0.75)))
-        written.append(path)
+        median_bars(reached, "ms to target cost (median)",
+                    "Time to target by solver and attitude map", "time_to_target.png")
 
     path = os.path.join(args.out, "cost_vs_time.png")
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
