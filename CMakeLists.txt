@@ -38,35 +38,60 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# Every module is an OBJECT library so that tests link just the module they exercise
-# and the shared library libomnitraj is the union of all of them.
-function(omnitraj_module name)
-  add_library(${name} OBJECT ${ARGN})
-  target_include_directories(${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-  target_link_libraries(${name} PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
-  target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+# The layers (docs/architecture.md): every top-level folder is one library, omnitraj_<folder>,
+# that links the folders below it and nothing else. tools/check_layers reads these calls and
+# the includes, and fails on an include of a folder that is not listed or on a cycle.
+#   omnitraj_layer(<folder> [DEPENDS <folder>...])
+# A folder with .cpp files is an OBJECT library (tests link just the layers they exercise, and
+# the shared library libomnitraj is their union); a folder of headers only is INTERFACE.
+function(omnitraj_layer folder)
+  cmake_parse_arguments(L "" "" "DEPENDS" ${ARGN})
+  set(name omnitraj_${folder})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  if(sources)
+    add_library(${name} OBJECT ${sources})
+    set(scope PUBLIC)
+    target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+    set_property(GLOBAL APPEND PROPERTY OMNITRAJ_OBJECT_LAYERS ${name})
+  else()
+    add_library(${name} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(${name} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_link_libraries(${name} ${scope} Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
+  foreach(dep ${L_DEPENDS})
+    target_link_libraries(${name} ${scope} omnitraj_${dep})
+  endforeach()
 endfunction()
 
-add_subdirectory(attitude)
-add_subdirectory(core)
-add_subdirectory(penalties)
-add_subdirectory(solvers)
-add_subdirectory(io)
-add_subdirectory(app)
-# Optional parts, each built when its folder exists.
-foreach(part frontend plugins fuzz)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+# Bottom to top; a folder may use only those above it in this list.
+foreach(layer core math state attitude penalties solvers plugins problem planner io frontend
+              verify sim bench)
+  add_subdirectory(${layer})
 endforeach()
+
+# libomnitraj.so: the union of every layer's objects.
+get_property(object_layers GLOBAL PROPERTY OMNITRAJ_OBJECT_LAYERS)
+set(layer_objects "")
+foreach(l ${object_layers})
+  list(APPEND layer_objects $<TARGET_OBJECTS:${l}>)
+endforeach()
+add_library(omnitraj SHARED ${layer_objects})
+target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+# The backends' libraries are the shared library's own business: the installed package
+# (cmake/omnitrajInstall.cmake) exports only what its headers need.
+target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+  $<BUILD_INTERFACE:omnitraj_solver_deps> ${CMAKE_DL_LIBS})
+
+add_subdirectory(app)
+include(${PROJECT_SOURCE_DIR}/plugins/in_tree.cmake)
+if(EXISTS ${PROJECT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
 
 if(OMNITRAJ_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(OMNITRAJ_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()
 
 # Installation and the CMake package for plugins and outside projects.

@@ -16,14 +16,14 @@
 #include "app/commands.hpp"
 #include "app/output_path.hpp"
 #include "attitude/attitude_map.hpp"
-#include "core/bench_runner.hpp"
+#include "bench/bench_runner.hpp"
 #include "core/error.hpp"
 #include "io/json_file.hpp"
 #include "io/problem_reader.hpp"
 #include "io/problem_writer.hpp"
 #include "io/trajectory_writer.hpp"
 #include "solvers/solver.hpp"
-#include "tests/support/independent_check.hpp"
+#include "verify/independent_check.hpp"
 
 namespace omnitraj::cli {
 

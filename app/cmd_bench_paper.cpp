@@ -15,10 +15,10 @@
 #include "app/commands.hpp"
 #include "app/output_path.hpp"
 #include "attitude/attitude_map.hpp"
-#include "core/constraint_problem.hpp"
+#include "problem/constraint_problem.hpp"
 #include "core/error.hpp"
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/pipeline.hpp"
 #include "frontend/random_map.hpp"
@@ -103,7 +103,7 @@ nlohmann::json run_one(const BenchArgs& a, std::uint64_t seed) {
   const auto t2 = Clock::now();
   Planner planner(spec);
   const auto t3 = Clock::now();
-  PlanResult result = plan_with_any_solver(planner);
+  PlanResult result = planner.plan();
   const auto t4 = Clock::now();
   const double c4 = thread_cpu_ms();
   const int M = result.trajectory.pieces();

@@ -1,7 +1,7 @@
-// omnitraj bench robustness: many random problems (app/robustness_cases.hpp) planned with
+// omnitraj bench robustness: many random problems (bench/robustness_cases.hpp) planned with
 // every attitude map, each run in its own child process with a deadline, counting what must
 // never happen: crashes, hangs past the time limit, and trajectories reported usable that fail
-// the independent check (tests/support/independent_check.hpp, which shares no evaluation code
+// the independent check (verify/independent_check.hpp, which shares no evaluation code
 // with the planner) or, on maps, touch an obstacle. Exit 0 when all three counts are 0.
 #include <algorithm>
 #include <fstream>
@@ -15,17 +15,17 @@
 #include "app/commands.hpp"
 #include "app/output_path.hpp"
 #include "app/isolated_run.hpp"
-#include "app/robustness_cases.hpp"
+#include "bench/robustness_cases.hpp"
 #include "attitude/attitude_map.hpp"
-#include "core/diagnosis.hpp"
-#include "core/constraint_problem.hpp"
+#include "planner/diagnosis.hpp"
+#include "problem/constraint_problem.hpp"
 #include "core/error.hpp"
-#include "core/planner.hpp"
+#include "planner/planner.hpp"
 #include "frontend/map_check.hpp"
 #include "io/json_file.hpp"
 #include "io/trajectory_writer.hpp"
 #include "solvers/solver.hpp"
-#include "tests/support/independent_check.hpp"
+#include "verify/independent_check.hpp"
 
 namespace omnitraj::cli {
 namespace {
@@ -58,7 +58,7 @@ std::string plan_one(const RobustnessCase& c, const std::string& attitude_map) {
     row["error"] = e.what();
     return row.dump();
   }
-  const PlanResult r = plan_with_any_solver(*planner);
+  const PlanResult r = planner->plan();
   const ProblemModel& model = planner->model();
   const json traj = trajectory_to_json(r, model, 0.01);
   const testing::IndependentReport ind = testing::independent_check(traj, spec, 0.01);

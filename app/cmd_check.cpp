@@ -1,6 +1,6 @@
 // omnitraj check PROBLEM.json: finite-difference checks of every term of a problem (built in
 // and from plugins) with its attitude map, on states along the initial guess and on random
-// states near them (tests/support/gradient_checker.hpp does the work). Exit status 1 when a
+// states near them (verify/gradient_checker.hpp does the work). Exit status 1 when a
 // term's gradient (or the rest of its contract) is wrong.
 #include <iostream>
 
@@ -9,9 +9,9 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
-#include "core/planner.hpp"
+#include "planner/planner.hpp"
 #include "io/problem_reader.hpp"
-#include "tests/support/gradient_checker.hpp"
+#include "verify/gradient_checker.hpp"
 
 namespace omnitraj::cli {
 

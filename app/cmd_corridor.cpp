@@ -7,7 +7,7 @@
 #include "app/commands.hpp"
 #include "app/output_path.hpp"
 #include "core/error.hpp"
-#include "core/scenarios.hpp"
+#include "problem/scenarios.hpp"
 #include "frontend/pipeline.hpp"
 #include "frontend/point_cloud.hpp"
 #include "frontend/vector_text.hpp"

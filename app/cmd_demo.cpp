@@ -11,10 +11,10 @@
 
 #include "app/commands.hpp"
 #include "app/summary.hpp"
-#include "core/constraint_problem.hpp"
+#include "problem/constraint_problem.hpp"
 #include "core/error.hpp"
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/mesh_export.hpp"
 #include "frontend/pipeline.hpp"
@@ -132,7 +132,7 @@ int run_scenario(const DemoArgs& a, ProblemSpec spec) {
   write_problem((dir / "problem.json").string(), spec);
   auto t0 = Clock::now();
   Planner planner(spec);
-  PlanResult result = plan_with_any_solver(planner, progress_printer(true));
+  PlanResult result = planner.plan(progress_printer(true));
   write_trajectory((dir / "trajectory.json").string(), result, planner.model(), 0.01);
   std::cout << fmt::format("  [1/2] plan     {:8.1f} ms  {} pieces -> {}\n", ms_since(t0),
                            result.trajectory.pieces(), (dir / "trajectory.json").string());
@@ -192,7 +192,7 @@ int run_pipeline(const DemoArgs& a) {
 
   t0 = Clock::now();
   Planner planner(spec);
-  PlanResult result = plan_with_any_solver(planner, progress_printer(true));
+  PlanResult result = planner.plan(progress_printer(true));
   const double t_plan = ms_since(t0);
   write_trajectory((dir / "trajectory.json").string(), result, planner.model(), 0.01);
   std::cout << fmt::format("  [4/{}] plan     {:8.1f} ms  {} pieces, {:.3f} ms per piece -> {}\n",

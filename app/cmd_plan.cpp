@@ -8,9 +8,9 @@
 #include "app/output_path.hpp"
 #include "app/interrupt.hpp"
 #include "app/summary.hpp"
-#include "core/constraint_problem.hpp"
+#include "problem/constraint_problem.hpp"
 #include "core/error.hpp"
-#include "core/planner.hpp"
+#include "planner/planner.hpp"
 #include "io/problem_reader.hpp"
 #include "io/trajectory_writer.hpp"
 
@@ -60,7 +60,7 @@ Run add_plan_command(CLI::App& app) {
     install_interrupt_handler();
     // A solver that takes constraints gets the hard-constrained form (docs/solvers.md).
     PlanResult result =
-        plan_with_any_solver(planner, stop_on_interrupt(progress_printer(!args->quiet)));
+        planner.plan(stop_on_interrupt(progress_printer(!args->quiet)));
     write_trajectory(args->output, result, planner.model(), args->sample_dt);
     if (!args->quiet) {
       print_summary(std::cout, result, planner.model(), planner.check_dt);

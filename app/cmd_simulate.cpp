@@ -1,6 +1,6 @@
 // omnitraj simulate PROBLEM.json TRAJ.json [-o SIM.json]: flies the planned trajectory with the
 // problem's vehicle as a rigid body under a feed-forward + PD tracking controller (see
-// core/simulator.hpp), optionally disturbed, and reports the tracking error and whether the
+// sim/simulator.hpp), optionally disturbed, and reports the tracking error and whether the
 // body stayed inside the corridor. Exit 0: it stayed inside; 1: it left the corridor or the
 // flight ran away; 2: bad input.
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "app/commands.hpp"
 #include "app/output_path.hpp"
 #include "core/error.hpp"
-#include "core/simulator.hpp"
+#include "sim/simulator.hpp"
 #include "io/json_file.hpp"
 #include "io/json_vector.hpp"
 #include "io/problem_reader.hpp"

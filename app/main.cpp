@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "core/builtins.hpp"
+#include "plugins/builtins.hpp"
 #include "core/error.hpp"
-#include "core/plugin_loader.hpp"
+#include "plugins/plugin_loader.hpp"
 
 namespace omnitraj::cli {
 std::vector<std::pair<int, AddCommand>>& command_table() {

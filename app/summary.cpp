@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "core/diagnosis.hpp"
+#include "planner/diagnosis.hpp"
 
 namespace omnitraj::cli {
 

@@ -3,7 +3,7 @@
 
 #include <ostream>
 
-#include "core/planner.hpp"
+#include "planner/planner.hpp"
 
 namespace omnitraj::cli {
 

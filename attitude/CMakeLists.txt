@@ -1,2 +1,2 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-omnitraj_module(omnitraj_attitude ${sources})
+# Attitude maps: every derivative of R(sigma).
+omnitraj_layer(attitude DEPENDS core)

@@ -53,7 +53,7 @@ class AttitudeMap {
 
 using AttitudeMapRegistry = Registry<AttitudeMap>;
 
-// The process-wide registry (built-ins are added by register_builtins(), see core/builtins.hpp).
+// The process-wide registry (built-ins are added by register_builtins(), see plugins/builtins.hpp).
 AttitudeMapRegistry& attitude_maps();
 
 // Adds stereographic, euler_zyx and lie_algebra.

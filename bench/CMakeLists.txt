@@ -1,6 +1,6 @@
-find_package(benchmark REQUIRED)
-file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(bench_sources)
-  add_executable(omnitraj-microbench ${bench_sources})
-  target_link_libraries(omnitraj-microbench PRIVATE omnitraj benchmark::benchmark)
+# Solver comparisons and robustness: the bench runner, the robustness cases; the
+# microbenchmarks (micro/) link the whole library.
+omnitraj_layer(bench DEPENDS math problem planner frontend)
+if(OMNITRAJ_BUILD_BENCH)
+  add_subdirectory(micro)
 endif()

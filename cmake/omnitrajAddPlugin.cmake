@@ -1,7 +1,7 @@
 # omnitraj_add_plugin(<name> <source>...)
 #
 # Builds the omnitraj plugin lib<name>.so from the given sources (which define the entry
-# point with OMNITRAJ_PLUGIN from "core/plugin_api.hpp"), linked against omnitraj::omnitraj:
+# point with OMNITRAJ_PLUGIN from "plugins/plugin_api.hpp"), linked against omnitraj::omnitraj:
 #
 #   find_package(omnitraj 0.1 REQUIRED)
 #   omnitraj_add_plugin(my_terms my_terms.cpp)

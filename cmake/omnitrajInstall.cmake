@@ -1,20 +1,20 @@
 # `cmake --install` puts the library, the program, the headers (under include/omnitraj/<folder>,
-# so that #include "core/planner.hpp" works with include dir <prefix>/include/omnitraj) and
+# so that #include "planner/planner.hpp" works with include dir <prefix>/include/omnitraj) and
 # the CMake package lib/cmake/omnitraj, for plugins and other outside projects:
 #   find_package(omnitraj 0.1 REQUIRED)
 #   omnitraj_add_plugin(my_terms my_terms.cpp)      # or: target_link_libraries(x omnitraj::omnitraj)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# The version in core/plugin_api.hpp (what plugins are checked against) must be this one.
-file(STRINGS ${PROJECT_SOURCE_DIR}/core/plugin_api.hpp version_line
+# The version in plugins/plugin_api.hpp (what plugins are checked against) must be this one.
+file(STRINGS ${PROJECT_SOURCE_DIR}/plugins/plugin_api.hpp version_line
      REGEX "^#define OMNITRAJ_VERSION_STRING ")
 string(REGEX REPLACE ".*\"(.*)\".*" "\\1" header_version "${version_line}")
 if(NOT header_version STREQUAL PROJECT_VERSION)
-  message(FATAL_ERROR "core/plugin_api.hpp says omnitraj ${header_version} but the project is "
+  message(FATAL_ERROR "plugins/plugin_api.hpp says omnitraj ${header_version} but the project is "
                       "${PROJECT_VERSION}: update OMNITRAJ_VERSION_* there")
 endif()
-file(STRINGS ${PROJECT_SOURCE_DIR}/core/plugin_api.hpp abi_line
+file(STRINGS ${PROJECT_SOURCE_DIR}/plugins/plugin_api.hpp abi_line
      REGEX "^#define OMNITRAJ_PLUGIN_ABI_VERSION [0-9]+")
 string(REGEX REPLACE ".* ([0-9]+)$" "\\1" OMNITRAJ_PLUGIN_ABI_VERSION "${abi_line}")
 
@@ -32,18 +32,15 @@ install(TARGETS omnitraj omnitraj_cli EXPORT omnitrajTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR})
 
-# Every module's headers that are part of the library. The backends' own headers need their
-# libraries' headers; they are installed as well (harmless unless included).
-foreach(folder attitude core penalties solvers io frontend)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${folder})
-    install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
-            DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR}/${folder}
-            FILES_MATCHING PATTERN "*.hpp")
-  endif()
+# Every layer's headers (docs/architecture.md), the verify layer's gradient checker among them
+# (for plugins' own tests: #include "verify/gradient_checker.hpp"). The backends' own headers
+# need their libraries' headers; they are installed as well (harmless unless included).
+foreach(folder core math state attitude penalties solvers plugins problem planner io frontend
+               verify sim bench)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
+          DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR}/${folder}
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "corpus" EXCLUDE)
 endforeach()
-# The gradient checker, for plugins' own tests: #include "tests/support/gradient_checker.hpp".
-install(FILES ${PROJECT_SOURCE_DIR}/tests/support/gradient_checker.hpp
-        DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR}/tests/support)
 
 install(EXPORT omnitrajTargets NAMESPACE omnitraj:: DESTINATION ${OMNITRAJ_INSTALL_CMAKEDIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/omnitrajConfig.cmake.in

@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/polytope.hpp"
+#include "math/polytope.hpp"
 
 namespace omnitraj {
 

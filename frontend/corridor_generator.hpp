@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/polytope.hpp"
+#include "math/polytope.hpp"
 #include "frontend/body_fit.hpp"
 #include "frontend/obstacle_map.hpp"
 

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "core/plan_check.hpp"
+#include "problem/plan_check.hpp"
 #include "frontend/gjk.hpp"
 
 namespace omnitraj {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/trajectory.hpp"
+#include "problem/trajectory.hpp"
 #include "frontend/convex_obstacles.hpp"
 
 namespace omnitraj {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/trajectory.hpp"
+#include "problem/trajectory.hpp"
 
 namespace omnitraj {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "core/problem_spec.hpp"
+#include "problem/problem_spec.hpp"
 
 namespace omnitraj {
 namespace {

@@ -5,7 +5,7 @@
 #include <array>
 #include <vector>
 
-#include "core/problem_spec.hpp"
+#include "problem/problem_spec.hpp"
 #include "frontend/corridor_generator.hpp"
 #include "frontend/obstacle_map.hpp"
 #include "frontend/path_search.hpp"

@@ -19,14 +19,14 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "core/planner.hpp"
+#include "planner/planner.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "io/json_file.hpp"
 #include "io/problem_reader.hpp"
 #include "io/problem_writer.hpp"
 #include "io/trajectory_reader.hpp"
 #include "io/trajectory_writer.hpp"
-#include "tests/support/independent_check.hpp"
+#include "verify/independent_check.hpp"
 
 namespace omnitraj {
 namespace {

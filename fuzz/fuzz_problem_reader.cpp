@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/planner.hpp"
+#include "planner/planner.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "io/json_file.hpp"
 #include "io/problem_reader.hpp"

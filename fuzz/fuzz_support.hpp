@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "core/builtins.hpp"
+#include "plugins/builtins.hpp"
 
 #define FUZZ_CHECK(condition)                                                          \
   do {                                                                                 \

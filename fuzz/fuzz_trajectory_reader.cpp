@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/scenarios.hpp"
+#include "problem/scenarios.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "io/json_file.hpp"
 #include "io/trajectory_reader.hpp"

@@ -1,2 +1,2 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-omnitraj_module(omnitraj_io ${sources})
+# JSON files: reading with one clear error, atomic writing.
+omnitraj_layer(io DEPENDS core math attitude penalties solvers plugins problem planner)

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "attitude/attitude_map.hpp"
-#include "core/builtins.hpp"
+#include "plugins/builtins.hpp"
 #include "core/error.hpp"
-#include "core/plugin_loader.hpp"
+#include "plugins/plugin_loader.hpp"
 #include "io/json_file.hpp"
 #include "penalties/penalty.hpp"
 #include "solvers/solver.hpp"

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/problem_spec.hpp"
+#include "problem/problem_spec.hpp"
 
 namespace omnitraj {
 

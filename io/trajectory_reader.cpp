@@ -4,7 +4,7 @@
 #include <string>
 
 #include "attitude/attitude_map.hpp"
-#include "core/builtins.hpp"
+#include "plugins/builtins.hpp"
 #include "core/error.hpp"
 #include "io/json_file.hpp"
 #include "io/trajectory_writer.hpp"

@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/minco.hpp"
-#include "core/problem_spec.hpp"
-#include "core/trajectory.hpp"
+#include "math/minco.hpp"
+#include "problem/problem_spec.hpp"
+#include "problem/trajectory.hpp"
 
 namespace omnitraj {
 

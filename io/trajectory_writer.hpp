@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/planner.hpp"
+#include "planner/planner.hpp"
 
 namespace omnitraj {
 

@@ -1,2 +1,2 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-omnitraj_module(omnitraj_penalties ${sources})
+# Penalty terms as functions of one sampled state.
+omnitraj_layer(penalties DEPENDS core math state)

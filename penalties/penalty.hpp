@@ -8,43 +8,13 @@
 #include <vector>
 
 #include "core/params.hpp"
-#include "core/polytope.hpp"
-#include "core/problem_spec.hpp"
 #include "core/registry.hpp"
 #include "core/types.hpp"
+#include "math/polytope.hpp"
+#include "state/sample_state.hpp"
+#include "state/vehicle.hpp"
 
 namespace omnitraj {
-
-// What a term reads besides p, v, a (always available). The core computes the attitude
-// quantities only when some enabled term asks for them.
-enum StateNeeds : unsigned {
-  kNeedAttitude = 1u << 0,            // q, R
-  kNeedAngularVelocity = 1u << 1,     // omega (implies attitude)
-  kNeedAngularAcceleration = 1u << 2, // omega_dot (implies angular velocity)
-  kNeedJerk = 1u << 3,                // j
-};
-
-// One sampled state of the trajectory (world frame, SI units).
-struct SampleState {
-  double t = 0.0;    // time since the start
-  int piece = 0;     // index of the polynomial piece
-  int polytope = 0;  // index of the corridor polytope the piece is assigned to
-  Vec3 p, v, a, j;
-  Vec4 q;            // attitude [w, x, y, z]
-  Mat3 R;            // body -> world
-  Vec3 omega, omega_dot;
-};
-
-// dcost/dstate for the fields a term uses; the core zeroes it before each sample.
-struct StateGradient {
-  Vec3 p, v, a, j;
-  Mat3 R;
-  Vec3 omega, omega_dot;
-  void setZero() {
-    p.setZero(); v.setZero(); a.setZero(); j.setZero();
-    R.setZero(); omega.setZero(); omega_dot.setZero();
-  }
-};
 
 // What a term may know of the problem besides its own parameters.
 struct PenaltyContext {
@@ -76,7 +46,7 @@ class Penalty {
 
   // --- The hard-constrained form (optional) ---------------------------------------------
   // For solvers that take inequality constraints instead of penalties
-  // (core/constraint_problem.hpp), a term may state itself as residuals r_k(state) <= 0 at
+  // (problem/constraint_problem.hpp), a term may state itself as residuals r_k(state) <= 0 at
   // every sample. A term that keeps the default (no residuals) is simply ABSENT from the
   // constrained form: its penalty is not added either, so say so in its docs.
   //

@@ -1,5 +1,5 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-omnitraj_module(omnitraj_solvers ${sources})
+# Optimisation backends behind one Solver interface; they know nothing of trajectories.
+omnitraj_layer(solvers DEPENDS core)
 
 # External backends (required; Debian: libnlopt-cxx-dev coinor-libipopt-dev libceres-dev).
 # There are two NLopt config packages (nlopt, nlopt_cxx); either provides the C API we use.

@@ -35,7 +35,7 @@ void register_external_solvers(SolverRegistry& registry) {
   registry.add(
       "ceres_lbfgs", [] { return std::unique_ptr<Solver>(new CeresLbfgsSolver()); },
       "Ceres GradientProblemSolver, L-BFGS with a Wolfe line search");
-  // On the hard-constrained form (core/constraint_problem.hpp).
+  // On the hard-constrained form (problem/constraint_problem.hpp).
   registry.add(
       "ipopt_constrained",
       [] { return std::unique_ptr<Solver>(new IpoptConstrainedSolver()); },

@@ -105,7 +105,7 @@ class Solver {
   virtual SolverSummary solve(Objective& f, VecX& x, const SolverOptions& options) = 0;
 
   // Whether this solver wants the hard-constrained form of a problem: a caller that has one
-  // (core/constraint_problem.hpp) then calls solve_constrained instead of solve.
+  // (problem/constraint_problem.hpp) then calls solve_constrained instead of solve.
   virtual bool takes_constraints() const { return false; }
   // Minimises f subject to its constraints; x (in/out) holds the best iterate on return
   // (feasible ones first). The default, for solvers that do not take constraints, returns
@@ -124,7 +124,7 @@ using SolverRegistry = Registry<Solver>;
 SolverRegistry& solvers();
 
 // Adds lbfgs; the external backends come from register_external_solvers
-// (solvers/external_solvers.hpp), called by register_builtins (core/builtins.hpp).
+// (solvers/external_solvers.hpp), called by register_builtins (plugins/builtins.hpp).
 void register_builtin_solvers(SolverRegistry& registry);
 
 }  // namespace omnitraj

@@ -6,7 +6,7 @@ include(GoogleTest)
 function(omnitraj_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-    return()
+    message(FATAL_ERROR "tests/CMakeLists.txt: omnitraj_test(${name}) but ${name}.cpp is missing")
   endif()
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
@@ -27,7 +27,6 @@ omnitraj_test(scenario_test LIBS omnitraj)
 omnitraj_test(cli_test LIBS omnitraj)
 omnitraj_test(initial_guess_test LIBS omnitraj)
 omnitraj_test(bench_runner_test LIBS omnitraj)
-# Later parts (built once their files exist).
 foreach(t map_test path_search_test corridor_generation_test pipeline_test
           bench_command_test constrained_test plugin_test check_test omav_limits_test
           simulate_test determinism_test failure_handling_test)
@@ -42,3 +41,7 @@ foreach(t scenario_test cli_test pipeline_test bench_command_test plugin_test ch
     add_dependencies(${t} omnitraj_cli)
   endif()
 endforeach()
+
+# The layer check (tools/check_layers) on this tree, on planted faults, and its graph in the docs.
+add_test(NAME check_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh
+         ${PROJECT_SOURCE_DIR})

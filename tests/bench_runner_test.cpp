@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/bench_runner.hpp"
+#include "bench/bench_runner.hpp"
 
 namespace omnitraj::bench {
 namespace {

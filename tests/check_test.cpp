@@ -1,4 +1,4 @@
-// `omnitraj check` and the gradient checker behind it (tests/support/gradient_checker.hpp):
+// `omnitraj check` and the gradient checker behind it (verify/gradient_checker.hpp):
 // every built-in term and the example plugins pass with every attitude map; a plugin with a
 // deliberately wrong gradient is caught (exit 1, the term, the error and where); and each
 // contract fault a term author can make is reported as such, including an error as small as
@@ -15,8 +15,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/builtins.hpp"
-#include "tests/support/gradient_checker.hpp"
+#include "plugins/builtins.hpp"
+#include "verify/gradient_checker.hpp"
 
 namespace omnitraj {
 namespace {

@@ -20,7 +20,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/scenarios.hpp"
+#include "problem/scenarios.hpp"
 #include "io/problem_writer.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"

@@ -11,11 +11,11 @@
 #include <random>
 #include <stdexcept>
 
-#include "core/builtins.hpp"
-#include "core/constraint_problem.hpp"
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
-#include "support/finite_difference.hpp"
+#include "plugins/builtins.hpp"
+#include "problem/constraint_problem.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
+#include "verify/finite_difference.hpp"
 
 namespace omnitraj {
 namespace {
@@ -309,7 +309,7 @@ TEST(ConstrainedForm, TermWithoutResidualsIsAbsent) {
   spec.settings.samples_per_piece = 2;
   spec.settings.max_iterations = 2;
   Planner planner(spec);
-  const PlanResult r = plan_with_any_solver(planner);
+  const PlanResult r = planner.plan();
   EXPECT_NE(r.summary.message.find("left out, no residuals: test_no_residuals"), std::string::npos)
       << r.summary.message;
 }
@@ -434,7 +434,7 @@ TEST(ConstrainedBackends, ExceptionsPropagateAndNanStartIsReported) {
   }
 }
 
-// Every registered solver through plan_with_any_solver on the slot at a coarse sampling and a
+// Every registered solver through Planner::plan on the slot at a coarse sampling and a
 // short time limit: whatever the outcome, the result is complete (a trajectory, a check, the
 // penalty cost parts) and says which form was solved.
 TEST(ConstrainedBackends, PlanWithAnySolverOnTheSlot) {
@@ -445,7 +445,7 @@ TEST(ConstrainedBackends, PlanWithAnySolverOnTheSlot) {
     spec.settings.samples_per_piece = 2;
     spec.settings.max_iterations = 3;
     Planner planner(spec);
-    const PlanResult r = plan_with_any_solver(planner);
+    const PlanResult r = planner.plan();
     EXPECT_TRUE(r.summary.usable()) << name << ": " << r.summary.BriefReport();
     EXPECT_NE(r.summary.message.find("constraints"), std::string::npos) << r.summary.message;
     EXPECT_GT(r.trajectory.pieces(), 0);

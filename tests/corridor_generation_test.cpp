@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/scenarios.hpp"
+#include "problem/scenarios.hpp"
 #include "frontend/convex_obstacles.hpp"
 #include "frontend/corridor_generator.hpp"
 #include "frontend/gjk.hpp"

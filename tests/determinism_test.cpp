@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/builtins.hpp"
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
+#include "plugins/builtins.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
 #include "io/problem_writer.hpp"
 #include "support/run_binary.hpp"
 

@@ -21,11 +21,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/builtins.hpp"
-#include "core/diagnosis.hpp"
+#include "plugins/builtins.hpp"
+#include "planner/diagnosis.hpp"
 #include "core/error.hpp"
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
 #include "frontend/map_check.hpp"
 #include "io/json_file.hpp"
 #include "io/problem_reader.hpp"
@@ -58,6 +58,12 @@ class NanTrap final : public Penalty {
     return s.v.norm() >= above_ ? kNaN : -1.0;
   }
   std::string unit() const override { return "-"; }
+  // The same trap as a residual, so that the hard-constrained form (which the constrained
+  // solvers get) meets it too.
+  int residual_count(int) const override { return 1; }
+  void residuals(const SampleState& s, double* r, StateGradient*) const override {
+    r[0] = s.v.norm() >= above_ ? kNaN : -1.0;
+  }
 
  private:
   double above_;
@@ -388,7 +394,7 @@ TEST(Output, AnAbsurdlyLongFlightIsNotCheckedAndItsFileIsBounded) {
   x.tail(M).setConstant(1e5);  // T(tau) ~ tau^2 / 2: 5e9 s per piece
   SolverSummary summary;
   summary.status = SolverStatus::max_iterations;
-  const PlanResult r = planner.result_at(x, summary);
+  const PlanResult r = planner.result_at(x, summary, "lbfgs");
   ASSERT_GT(r.trajectory.duration(), 1e9);
   EXPECT_FALSE(r.check.ok);
   EXPECT_EQ(r.check.samples, 0);

@@ -2,8 +2,8 @@
 // every joint where it can, and a warning where an overlap cannot hold the body.
 #include <gtest/gtest.h>
 
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
 
 namespace omnitraj {
 namespace {

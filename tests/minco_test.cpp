@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "core/minco.hpp"
+#include "math/minco.hpp"
 
 namespace omnitraj {
 namespace {

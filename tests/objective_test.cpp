@@ -6,9 +6,9 @@
 #include <limits>
 #include <random>
 
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
-#include "support/finite_difference.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
+#include "verify/finite_difference.hpp"
 
 namespace omnitraj {
 namespace {

@@ -13,12 +13,12 @@
 #include <random>
 #include <string>
 
-#include "core/builtins.hpp"
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
+#include "plugins/builtins.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
 #include "penalties/body_wrench.hpp"
 #include "penalties/penalty.hpp"
-#include "support/finite_difference.hpp"
+#include "verify/finite_difference.hpp"
 
 namespace omnitraj {
 namespace {

@@ -7,10 +7,10 @@
 #include <random>
 #include <string>
 
-#include "core/builtins.hpp"
-#include "core/scenarios.hpp"
+#include "plugins/builtins.hpp"
+#include "problem/scenarios.hpp"
 #include "penalties/penalty.hpp"
-#include "support/finite_difference.hpp"
+#include "verify/finite_difference.hpp"
 
 namespace omnitraj {
 namespace {

@@ -1,7 +1,7 @@
 // The whole way from obstacles to trajectory through the real program: `omnitraj map` writes a
 // small seeded random map, `omnitraj corridor` the problem along a path on it, `omnitraj plan`
 // the trajectory. The result is checked twice, by code that shares nothing with the planner:
-// against the corridor (tests/support/independent_check.hpp) and against the map's own
+// against the corridor (verify/independent_check.hpp) and against the map's own
 // obstacles, with this file's closed-form distances to cylinders, tori and the bounds for
 // points on every edge of the body at every sample.
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "support/independent_check.hpp"
+#include "verify/independent_check.hpp"
 #include "support/run_binary.hpp"
 
 namespace omnitraj {

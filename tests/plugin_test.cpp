@@ -20,10 +20,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/builtins.hpp"
+#include "plugins/builtins.hpp"
 #include "core/error.hpp"
-#include "core/planner.hpp"
-#include "core/plugin_loader.hpp"
+#include "planner/planner.hpp"
+#include "plugins/plugin_loader.hpp"
 #include "io/problem_reader.hpp"
 #include "support/temp_dir.hpp"
 
@@ -130,7 +130,7 @@ TEST(PluginLoader, RefusesWhatIsNotAPluginNamingTheFile) {
   EXPECT_EQ(load_error(plugin("test_no_entry")),
             "cannot load plugin '" + plugin("test_no_entry") +
                 "': it is not an omnitraj plugin: it has no 'omnitraj_plugin_entry' entry point "
-                "(a plugin defines it with OMNITRAJ_PLUGIN from core/plugin_api.hpp)");
+                "(a plugin defines it with OMNITRAJ_PLUGIN from plugins/plugin_api.hpp)");
   EXPECT_EQ(load_error(""), "cannot load plugin '': the path is empty");
 }
 

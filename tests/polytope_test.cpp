@@ -1,6 +1,6 @@
 // make_polytope, intersect and shrink against polytopes whose vertices are known exactly, and
 // every rejection reason.
-#include "core/polytope.hpp"
+#include "math/polytope.hpp"
 
 #include <gtest/gtest.h>
 

@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "attitude/attitude_map.hpp"
-#include "core/builtins.hpp"
+#include "plugins/builtins.hpp"
 #include "core/error.hpp"
 #include "io/json_file.hpp"
 #include "io/problem_reader.hpp"

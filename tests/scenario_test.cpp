@@ -1,6 +1,6 @@
 // End to end: the built-in scenarios are written to files, planned by the real `omnitraj`
 // binary with every attitude map, and the written trajectories are re-checked by the
-// independent dense-sample check (tests/support/independent_check.hpp), which shares no
+// independent dense-sample check (verify/independent_check.hpp), which shares no
 // evaluation code with the planner. Also: an impossible problem is reported as such, the
 // gimbal-lock warning appears when Euler angles meet it, and the check itself can fail.
 #include <stdlib.h>
@@ -20,10 +20,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/builtins.hpp"
-#include "core/scenarios.hpp"
+#include "plugins/builtins.hpp"
+#include "problem/scenarios.hpp"
 #include "io/problem_writer.hpp"
-#include "support/independent_check.hpp"
+#include "verify/independent_check.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 

@@ -1,4 +1,4 @@
-// The flight simulation (core/simulator.hpp, `omnitraj simulate`): with the feed-forward alone
+// The flight simulation (sim/simulator.hpp, `omnitraj simulate`): with the feed-forward alone
 // and no disturbance the rigid body flies the plan (which checks the flatness maps end to
 // end, for every attitude map), a wrong mass or inertia makes it drift (so the check can
 // fail), RK4 converges at fourth order, disturbances stay bounded under the PD law, and the
@@ -14,10 +14,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "core/builtins.hpp"
-#include "core/planner.hpp"
-#include "core/scenarios.hpp"
-#include "core/simulator.hpp"
+#include "plugins/builtins.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
+#include "sim/simulator.hpp"
 #include "io/problem_writer.hpp"
 #include "io/trajectory_writer.hpp"
 #include "support/run_binary.hpp"

@@ -1,13 +1,13 @@
 // The duration map and the convex-hull waypoint map: values, smoothness, derivatives against
 // central differences, and inverses.
-#include "core/waypoint_map.hpp"
+#include "math/waypoint_map.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/polytope.hpp"
+#include "math/polytope.hpp"
 
 namespace omnitraj {
 namespace {

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <memory>
 
-#include "core/plugin_api.hpp"
+#include "plugins/plugin_api.hpp"
 
 namespace {
 

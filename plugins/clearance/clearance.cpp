@@ -8,7 +8,7 @@
 // boundary. Penalty f = max(g, 0)^3, so df/dp = 3 g^2 dg/dp with dg/dp = -d / radius.
 #include <memory>
 
-#include "core/plugin_api.hpp"
+#include "plugins/plugin_api.hpp"
 
 namespace {
 

@@ -3,9 +3,9 @@
 // map. Exit status 0 when every check passes.
 #include <iostream>
 
-#include "core/plugin_loader.hpp"
+#include "plugins/plugin_loader.hpp"
 #include "io/problem_reader.hpp"
-#include "tests/support/gradient_checker.hpp"
+#include "verify/gradient_checker.hpp"
 
 int main() {
   using namespace omnitraj;

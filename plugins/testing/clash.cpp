@@ -2,7 +2,7 @@
 // it as a whole, so "clash_first" must not be registered either.
 #include <memory>
 
-#include "core/plugin_api.hpp"
+#include "plugins/plugin_api.hpp"
 
 namespace {
 

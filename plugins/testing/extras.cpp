@@ -6,7 +6,7 @@
 //  - "plugin_lbfgs": a solver (the built-in one under another name).
 #include <memory>
 
-#include "core/plugin_api.hpp"
+#include "plugins/plugin_api.hpp"
 
 namespace {
 

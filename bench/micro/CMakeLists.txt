@@ -1,0 +1,4 @@
+# The Google Benchmark microbenchmarks (bench/README.md).
+find_package(benchmark REQUIRED)
+add_executable(omnitraj-microbench microbench.cpp minco_bench.cpp objective_bench.cpp)
+target_link_libraries(omnitraj-microbench PRIVATE omnitraj benchmark::benchmark)

@@ -1,0 +1,267 @@
+#include "math/minco.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+
+namespace omnitraj {
+namespace {
+
+// n! / (n - k)!: the k-th derivative of t^n is falling(n, k) t^(n-k).
+double falling(int n, int k) {
+  double r = 1.0;
+  for (int i = 0; i < k; ++i) r *= static_cast<double>(n - i);
+  return r;
+}
+
+}  // namespace
+
+void Minco::configure(int order, int pieces, int columns) {
+  if (order < 2 || order > 8 || pieces < 1 || columns < 1 || columns > 16)
+    throw std::invalid_argument(
+        "Minco: 2 <= order <= 8, pieces >= 1 and 1 <= columns <= 16 required");
+  for (int k = 0; k <= kMaxTerms; ++k)
+    for (int n = 0; n < kMaxTerms; ++n) falling_[k][n] = n >= k ? falling(n, k) : 0.0;
+  s_ = order;
+  M_ = pieces;
+  cols_ = columns;
+  n_ = 2 * s_ * M_;
+  band_ = 2 * s_;
+  head_ = RowMat::Zero(s_, cols_);
+  tail_ = RowMat::Zero(s_, cols_);
+  c_ = RowMat::Zero(n_, cols_);
+  adj_ = RowMat::Zero(n_, cols_);
+  T_ = VecX::Ones(M_);
+  lu_ = RowMat::Zero(n_, 2 * band_ + 1);
+}
+
+void Minco::set_boundary(const RowMat& head, const RowMat& tail) {
+  if (head.rows() != s_ || head.cols() != cols_ || tail.rows() != s_ || tail.cols() != cols_)
+    throw std::invalid_argument("Minco: boundary conditions must be s x columns");
+  head_ = head;
+  tail_ = tail;
+}
+
+// Row order (see minco.hpp): start rows 0..s-1 hold z^(d)(0) = head_d; joint i holds, from row
+// 2si+s: continuity of derivatives s..2s-2, the point z_i(T_i) = q_i, continuity of
+// derivatives 0..s-1; the last s rows hold z^(d)(T_M) = tail_d. This keeps every diagonal
+// entry non-zero, so the banded LU needs no pivoting.
+void Minco::fill_matrix() {
+  lu_.setZero();
+  const int s = s_, two_s = 2 * s_;
+  auto put = [&](int r, int c, double v) { lu_(r, c - r + band_) = v; };
+  for (int d = 0; d < s; ++d) put(d, d, falling(d, d));
+  double pw[16];
+  for (int i = 0; i < M_; ++i) {
+    const int base = two_s * i;
+    pw[0] = 1.0;
+    for (int k = 1; k < two_s; ++k) pw[k] = pw[k - 1] * T_[i];
+    // Row of the d-th derivative of piece i at its end.
+    auto end_derivative_row = [&](int r, int d) {
+      for (int n = d; n < two_s; ++n) put(r, base + n, falling_[d][n] * pw[n - d]);
+    };
+    if (i + 1 < M_) {
+      for (int d = s; d <= two_s - 2; ++d) {
+        const int r = base + d;
+        end_derivative_row(r, d);
+        put(r, base + two_s + d, -falling(d, d));
+      }
+      end_derivative_row(base + two_s - 1, 0);
+      for (int d = 0; d < s; ++d) {
+        const int r = base + two_s + d;
+        end_derivative_row(r, d);
+        put(r, base + two_s + d, -falling(d, d));
+      }
+    } else {
+      for (int d = 0; d < s; ++d) end_derivative_row(base + s + d, d);
+    }
+  }
+}
+
+void Minco::factorise() {
+  const int w = 2 * band_ + 1;
+  double* B = lu_.data();
+  for (int k = 0; k < n_; ++k) {
+    const double* rk = B + static_cast<size_t>(k) * w + band_ - k;  // rk[j] = A(k, j)
+    const double inv_pivot = 1.0 / rk[k];
+    const int last = std::min(n_ - 1, k + band_);
+    for (int i = k + 1; i <= last; ++i) {
+      double* ri = B + static_cast<size_t>(i) * w + band_ - i;  // ri[j] = A(i, j)
+      if (ri[k] == 0.0) continue;  // most of the band below the diagonal is structurally zero
+      const double l = ri[k] * inv_pivot;
+      ri[k] = l;
+      for (int j = k + 1; j <= last; ++j) ri[j] -= l * rk[j];
+    }
+  }
+}
+
+// The solves run over contiguous rows of the row-major right-hand side (one row = all columns),
+// so the inner loops are short and vectorise.
+void Minco::solve_in_place(RowMat& x) const {
+  const int m = cols_, w = 2 * band_ + 1;
+  double* X = x.data();
+  const double* B = lu_.data();
+  for (int i = 0; i < n_; ++i) {
+    double* xi = X + static_cast<size_t>(i) * m;
+    const double* li = B + static_cast<size_t>(i) * w + band_ - i;  // li[j] = L(i, j)
+    for (int j = std::max(0, i - band_); j < i; ++j) {
+      const double l = li[j];
+      const double* xj = X + static_cast<size_t>(j) * m;
+      for (int c = 0; c < m; ++c) xi[c] -= l * xj[c];
+    }
+  }
+  for (int i = n_ - 1; i >= 0; --i) {
+    double* xi = X + static_cast<size_t>(i) * m;
+    const double* ui = B + static_cast<size_t>(i) * w + band_ - i;  // ui[j] = U(i, j)
+    const int last = std::min(n_ - 1, i + band_);
+    for (int j = i + 1; j <= last; ++j) {
+      const double u = ui[j];
+      const double* xj = X + static_cast<size_t>(j) * m;
+      for (int c = 0; c < m; ++c) xi[c] -= u * xj[c];
+    }
+    const double inv = 1.0 / ui[i];
+    for (int c = 0; c < m; ++c) xi[c] *= inv;
+  }
+}
+
+void Minco::solve_transposed_in_place(RowMat& x) const {
+  // A^T = U^T L^T: forward with U^T (lower), then backward with L^T (unit upper).
+  const int m = cols_, w = 2 * band_ + 1;
+  double* X = x.data();
+  const double* B = lu_.data();
+  auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band_]; };
+  for (int i = 0; i < n_; ++i) {
+    double* xi = X + static_cast<size_t>(i) * m;
+    for (int j = std::max(0, i - band_); j < i; ++j) {
+      const double u = at(j, i);
+      const double* xj = X + static_cast<size_t>(j) * m;
+      for (int c = 0; c < m; ++c) xi[c] -= u * xj[c];
+    }
+    const double inv = 1.0 / at(i, i);
+    for (int c = 0; c < m; ++c) xi[c] *= inv;
+  }
+  for (int i = n_ - 1; i >= 0; --i) {
+    double* xi = X + static_cast<size_t>(i) * m;
+    const int last = std::min(n_ - 1, i + band_);
+    for (int j = i + 1; j <= last; ++j) {
+      const double l = at(j, i);
+      const double* xj = X + static_cast<size_t>(j) * m;
+      for (int c = 0; c < m; ++c) xi[c] -= l * xj[c];
+    }
+  }
+}
+
+void Minco::generate(const RowMat& points, const VecX& durations) {
+  assert(points.rows() == M_ - 1 && points.cols() == cols_ && durations.size() == M_);
+  T_ = durations;
+  fill_matrix();
+  factorise();
+  c_.setZero();
+  const int two_s = 2 * s_;
+  c_.topRows(s_) = head_;
+  for (int i = 0; i + 1 < M_; ++i) c_.row(two_s * i + two_s - 1) = points.row(i);
+  c_.bottomRows(s_) = tail_;
+  solve_in_place(c_);
+}
+
+// int_0^T beta_a^(s) beta_b^(s) dt = f_a f_b T^e / e with f = falling(., s), e = a + b - 2s + 1.
+double Minco::energy() const {
+  const int s = s_, two_s = 2 * s_;
+  double J = 0.0;
+  for (int i = 0; i < M_; ++i) {
+    double pw[2 * kMaxTerms];
+    pw[0] = 1.0;
+    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
+    const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
+    for (int a = s; a < two_s; ++a)
+      for (int b = s; b < two_s; ++b) {
+        const int e = a + b - two_s + 1;
+        const double q = falling_[s][a] * falling_[s][b] * pw[e] / e;
+        double dot = 0.0;
+        for (int k = 0; k < cols_; ++k) dot += ci[a * cols_ + k] * ci[b * cols_ + k];
+        J += q * dot;
+      }
+  }
+  return J;
+}
+
+void Minco::add_energy_gradient(RowMat& gc, VecX& gT) const {
+  const int s = s_, two_s = 2 * s_;
+  for (int i = 0; i < M_; ++i) {
+    double pw[2 * kMaxTerms];
+    pw[0] = 1.0;
+    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
+    const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
+    double* gi = gc.data() + static_cast<size_t>(two_s * i) * cols_;
+    for (int a = s; a < two_s; ++a)
+      for (int b = s; b < two_s; ++b) {
+        const int e = a + b - two_s + 1;
+        const double q2 = 2.0 * falling_[s][a] * falling_[s][b] * pw[e] / e;
+        for (int k = 0; k < cols_; ++k) gi[a * cols_ + k] += q2 * ci[b * cols_ + k];
+      }
+    // d/dT of int_0^T |z^(s)|^2 = |z^(s)(T)|^2.
+    double z[16] = {0.0};
+    for (int n = s; n < two_s; ++n) {
+      const double f = falling_[s][n] * pw[n - s];
+      for (int k = 0; k < cols_; ++k) z[k] += f * ci[n * cols_ + k];
+    }
+    double sq = 0.0;
+    for (int k = 0; k < cols_; ++k) sq += z[k] * z[k];
+    gT[i] += sq;
+  }
+}
+
+void Minco::propagate(const RowMat& gc, VecX& gT, RowMat& gq) {
+  const int s = s_, two_s = 2 * s_;
+  adj_ = gc;
+  solve_transposed_in_place(adj_);
+  if (gq.rows() != M_ - 1 || gq.cols() != cols_) gq.resize(M_ - 1, cols_);
+  for (int i = 0; i + 1 < M_; ++i) gq.row(i) = adj_.row(two_s * i + two_s - 1);
+  // dL/dT_i -= adj_r . (dA_r/dT_i c) for every row r that involves piece i's end; the T-
+  // derivative of "derivative d of piece i at T_i" is derivative d + 1 there.
+  double der[kMaxTerms + 1][16];
+  for (int i = 0; i < M_; ++i) {
+    const int base = two_s * i;
+    const double T = T_[i];
+    double pw[kMaxTerms];
+    pw[0] = 1.0;
+    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T;
+    // All end derivatives 1..2s-1 of piece i in one pass.
+    const double* ci = c_.data() + static_cast<size_t>(base) * cols_;
+    for (int d = 1; d < two_s; ++d) {
+      for (int k = 0; k < cols_; ++k) der[d][k] = 0.0;
+      for (int n = d; n < two_s; ++n) {
+        const double f = falling_[d][n] * pw[n - d];
+        for (int k = 0; k < cols_; ++k) der[d][k] += f * ci[n * cols_ + k];
+      }
+    }
+    auto adj_dot = [&](int row, int d) {
+      const double* a2 = adj_.data() + static_cast<size_t>(row) * cols_;
+      double acc = 0.0;
+      for (int k = 0; k < cols_; ++k) acc += a2[k] * der[d][k];
+      return acc;
+    };
+    double acc = 0.0;
+    if (i + 1 < M_) {
+      for (int d = s; d <= two_s - 2; ++d) acc += adj_dot(base + d, d + 1);
+      acc += adj_dot(base + two_s - 1, 1);
+      for (int d = 0; d < s; ++d) acc += adj_dot(base + two_s + d, d + 1);
+    } else {
+      for (int d = 0; d < s; ++d) acc += adj_dot(base + s + d, d + 1);
+    }
+    gT[i] -= acc;
+  }
+}
+
+Minco::Row Minco::evaluate(int piece, double t, int derivative) const {
+  const int two_s = 2 * s_;
+  Row out = Row::Zero(cols_);
+  double tp = 1.0;
+  for (int n = derivative; n < two_s; ++n) {
+    out += falling_[derivative][n] * tp * c_.row(two_s * piece + n);
+    tp *= t;
+  }
+  return out;
+}
+
+}  // namespace omnitraj

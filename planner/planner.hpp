@@ -1,0 +1,65 @@
+// Planner: from a ProblemSpec to a verified trajectory. Construction validates the problem
+// (InputError on bad input) and builds the model, the decision-vector layout and the initial
+// guess; plan() runs the chosen solver and reports on dense samples.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "problem/plan_check.hpp"
+#include "problem/problem_model.hpp"
+#include "problem/trajectory.hpp"
+#include "problem/trajectory_objective.hpp"
+#include "solvers/solver.hpp"
+
+namespace omnitraj {
+
+struct PlanResult {
+  SolverSummary summary;
+  std::string solver;
+  std::string attitude_map;
+  CostParts cost;          // at the returned trajectory
+  Trajectory trajectory;
+  CheckReport check;       // dense samples, settings' tolerances
+  // True when the solver returned a point and the dense check accepts it (exit status 0).
+  bool usable() const { return summary.usable() && check.ok; }
+};
+
+class Planner {
+ public:
+  explicit Planner(ProblemSpec spec);
+
+  const ProblemModel& model() const { return *model_; }
+  const VecX& initial_guess() const { return x0_; }
+  TrajectoryObjective& objective() { return *objective_; }
+
+  // Runs settings.solver from the initial guess on the form it takes: the penalty objective,
+  // or the hard-constrained form (problem/constraint_problem.hpp) for a solver that takes
+  // constraints. Both are judged alike (cost parts of the penalty objective at the returned
+  // point, trajectory, dense check); result.solver names the solver that ran. `on_iteration`
+  // (optional) sees every iteration and may stop the run by returning false.
+  PlanResult plan(std::function<bool(const IterationInfo&)> on_iteration = {});
+  // The same with a solver the caller made.
+  PlanResult plan_with(Solver& solver, std::function<bool(const IterationInfo&)> on_iteration = {});
+
+  // The trajectory a decision vector stands for.
+  Trajectory trajectory_of(const VecX& x);
+
+  // The settings' iteration and time limits, tolerances and memory as solver options.
+  SolverOptions solver_options() const;
+  // The result of a run that ended at x: the penalty cost parts there, the trajectory and its
+  // dense check (so that every solver and form is judged alike).
+  // `solver` is the name the result reports.
+  PlanResult result_at(const VecX& x, SolverSummary summary, std::string solver);
+
+  // Sample spacing of the dense check.
+  double check_dt = 0.01;
+
+ private:
+  std::unique_ptr<ProblemModel> model_;
+  std::unique_ptr<TrajectoryObjective> objective_;
+  VecX x0_;
+};
+
+}  // namespace omnitraj

@@ -1,0 +1,186 @@
+#include "problem/initial_guess.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace omnitraj {
+namespace {
+
+Vec4 slerp(Vec4 a, Vec4 b, double u) {
+  Eigen::Quaterniond qa(a[0], a[1], a[2], a[3]), qb(b[0], b[1], b[2], b[3]);
+  Eigen::Quaterniond q = qa.normalized().slerp(u, qb.normalized());
+  return Vec4(q.w(), q.x(), q.y(), q.z());
+}
+
+double angle_between(const Vec4& a, const Vec4& b) {
+  const double d = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
+  return 2.0 * std::acos(d);
+}
+
+// sigma', sigma'' at a boundary for a given world angular velocity and zero angular
+// acceleration: omega = E(sigma) sigma', omega_dot = E sigma'' + (dE/dt) sigma'.
+void boundary_rates(const ProblemModel& m, const Vec3& sigma, const Vec3& omega,
+                    const char* which, Vec3& ds, Vec3& dds) {
+  ds.setZero();
+  dds.setZero();
+  if (omega.norm() == 0.0) return;
+  Mat3 E;
+  AttitudeState a;
+  for (int k = 0; k < 3; ++k) {
+    m.attitude->forward(sigma, Vec3::Unit(k), Vec3::Zero(), a);
+    E.col(k) = a.omega;
+  }
+  Eigen::JacobiSVD<Mat3> svd(E);
+  if (svd.singularValues()[2] < 1e-9 * std::max(1.0, svd.singularValues()[0]))
+    throw InputError(m.spec.source, std::string(which) + ".angular_velocity",
+                     fmt::format("cannot be expressed with the {} attitude map at this "
+                                 "attitude (its Jacobian is singular there: {})",
+                                 m.attitude->name(), m.attitude->singularity_note()));
+  ds = E.colPivHouseholderQr().solve(omega);
+  m.attitude->forward(sigma, ds, Vec3::Zero(), a);
+  dds = E.colPivHouseholderQr().solve(-a.omega_dot);
+}
+
+Vec4 times(const Vec4& a, const Vec4& b) {
+  Eigen::Quaterniond p(a[0], a[1], a[2], a[3]), q(b[0], b[1], b[2], b[3]);
+  Eigen::Quaterniond r = p * q;
+  return Vec4(r.w(), r.x(), r.y(), r.z());
+}
+
+// How far the body at (p, q) sticks out of P: its worst vertex's signed distance.
+double protrusion(const ConvexPolytope& P, const std::vector<Vec3>& shape, const Vec3& p,
+                  const Vec4& q) {
+  const Mat3 R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+  double worst = -1e300;
+  for (const Vec3& v : shape) worst = std::max(worst, P.signed_distance(p + R * v));
+  return worst;
+}
+
+// An attitude near `guess` with which the body fits in P at p, from turns about the body axes
+// in 15 degree steps up to 90 degrees. Without it a level body in a narrow slot sits on a
+// saddle: by symmetry the gradient with respect to roll vanishes and the solver cannot start
+// rolling.
+Vec4 fitting_attitude(const ConvexPolytope& P, const std::vector<Vec3>& shape, const Vec3& p,
+                      const Vec4& guess, const Vec4& previous) {
+  Vec4 best = guess;
+  double best_score = 1e300;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int k = -6; k <= 6; ++k) {
+      if (k == 0 && axis > 0) continue;
+      const double a = k * M_PI / 12.0;
+      const Vec3 u = Vec3::Unit(axis) * std::sin(a / 2);
+      const Vec4 q = times(guess, Vec4(std::cos(a / 2), u.x(), u.y(), u.z()));
+      const double out = protrusion(P, shape, p, q);
+      // Fitting wins; among fits prefer the least turn from the guess, then from the previous.
+      const double score = (out > 0.0 ? 1e3 + out : 0.0) + angle_between(q, guess) +
+                           0.5 * angle_between(q, previous);
+      if (score < best_score) best_score = score, best = q;
+    }
+  return best;
+}
+
+}  // namespace
+
+VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angular_speed) {
+  const Settings& S = m.spec.settings;
+  const CorridorModel& C = m.corridor;
+  const int N = static_cast<int>(C.given.size());
+
+  // The initial path and its segments, one per polytope.
+  std::vector<Vec3> path{m.spec.start.position};
+  for (const auto& o : C.overlaps) path.push_back(o.centroid());
+  path.push_back(m.spec.goal.position);
+  std::vector<int> pieces_in(N);
+  for (int k = 0; k < N; ++k) {
+    const double len = (path[k + 1] - path[k]).norm();
+    pieces_in[k] = std::max(S.min_pieces_per_polytope,
+                            static_cast<int>(std::ceil(len / S.piece_length - 1e-9)));
+  }
+
+  DecisionLayout& L = m.layout;
+  L = DecisionLayout{};
+  std::vector<Vec3> joints;
+  std::vector<const ConvexPolytope*> joint_region;
+  for (int k = 0; k < N; ++k) {
+    for (int p = 0; p < pieces_in[k]; ++p) L.piece_polytope.push_back(k);
+    for (int p = 1; p < pieces_in[k]; ++p) {
+      joints.push_back(path[k] + (path[k + 1] - path[k]) * (double(p) / pieces_in[k]));
+      L.hulls.emplace_back(C.shrunk[k].vertices);
+      joint_region.push_back(&C.shrunk[k]);
+    }
+    if (k + 1 < N) {
+      joints.push_back(path[k + 1]);
+      L.hulls.emplace_back(C.overlaps[k].vertices);
+      joint_region.push_back(&C.overlaps[k]);
+    }
+  }
+  const int M = static_cast<int>(L.piece_polytope.size());
+  L.pieces = M;
+  int offset = 0;
+  for (const auto& h : L.hulls) L.xi_offset.push_back(offset), offset += h.dimension();
+  L.sigma_offset = offset;
+  L.tau_offset = offset + 3 * (M - 1);
+  L.dimension = L.tau_offset + M;
+
+  // Cumulative path length at every joint, for the attitude interpolation.
+  std::vector<Vec3> all{m.spec.start.position};
+  all.insert(all.end(), joints.begin(), joints.end());
+  all.push_back(m.spec.goal.position);
+  std::vector<double> arc(all.size(), 0.0);
+  for (size_t i = 1; i < all.size(); ++i) arc[i] = arc[i - 1] + (all[i] - all[i - 1]).norm();
+  const double total = std::max(arc.back(), 1e-12);
+
+  VecX x(L.dimension);
+  const Vec3 sigma_start = m.attitude->from_quaternion(m.spec.start.attitude, Vec3::Zero());
+  Vec3 previous = sigma_start;
+  std::vector<Vec4> q_at{m.spec.start.attitude.normalized()};
+  for (int j = 0; j + 1 < M; ++j) {
+    x.segment(L.xi_offset[j], L.hulls[j].dimension()) = L.hulls[j].inverse(joints[j]);
+    const double u = arc.back() > 1e-12 ? arc[j + 1] / total : double(j + 1) / M;
+    const Vec4 guess = slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
+    const Vec4 q = fitting_attitude(*joint_region[j], m.spec.vehicle.shape, joints[j], guess,
+                                    q_at.back());
+    const double out = protrusion(*joint_region[j], m.spec.vehicle.shape, joints[j], q);
+    if (out > 0.0 && joint_region[j] != &C.shrunk[L.piece_polytope[j]])
+      m.warnings.push_back(fmt::format(
+          "the overlap of corridor[{}] and corridor[{}] may be too small for the body: at its "
+          "centre no tried attitude fits (best: {:.3f} m out). At a joint the body must be "
+          "inside both polytopes; enlarge the overlap",
+          L.piece_polytope[j], L.piece_polytope[j] + 1, out));
+    q_at.push_back(q);
+    previous = m.attitude->from_quaternion(q, previous);
+    x.segment<3>(L.sigma_offset + 3 * j) = previous;
+  }
+  q_at.push_back(m.spec.goal.attitude.normalized());
+  const Vec3 sigma_goal = m.attitude->from_quaternion(m.spec.goal.attitude, previous);
+  for (int i = 0; i < M; ++i) {
+    const double len = (all[i + 1] - all[i]).norm();
+    const double rot = angle_between(q_at[i], q_at[i + 1]);
+    const double T = std::max({len / speed, rot / angular_speed, 0.1});
+    x[L.tau_offset + i] = time_map::inverse(T);
+  }
+
+  // Boundary conditions: position derivatives from the file, attitude rates from omega.
+  const int s = S.order;
+  auto boundary = [&](const BoundaryState& b, const Vec3& sigma, const char* which) {
+    Minco::RowMat z = Minco::RowMat::Zero(s, 6);
+    Vec3 ds, dds;
+    boundary_rates(m, sigma, b.angular_velocity, which, ds, dds);
+    const Vec3 lin[4] = {b.position, b.velocity, b.acceleration, b.jerk};
+    const Vec3 ang[4] = {sigma, ds, dds, Vec3::Zero()};
+    for (int d = 0; d < s && d < 4; ++d) {
+      z.row(d).head<3>() = lin[d].transpose();
+      z.row(d).tail<3>() = ang[d].transpose();
+    }
+    return z;
+  };
+  m.head = boundary(m.spec.start, sigma_start, "start");
+  m.tail = boundary(m.spec.goal, sigma_goal, "goal");
+  return x;
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,80 @@
+#include "problem/plan_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+namespace omnitraj {
+
+CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajectory,
+                             double dt) {
+  const Settings& S = model.spec.settings;
+  CheckReport report;
+  for (const Term& term : model.terms) {
+    TermReport r;
+    r.type = term.type;
+    r.unit = term.penalty->unit();
+    r.enabled = term.enabled;
+    r.max_violation = -std::numeric_limits<double>::infinity();
+    const double limit = term.penalty->limit();
+    r.allowed = limit > 0.0 ? S.check_limit_tolerance * limit : S.check_corridor_tolerance;
+    report.terms.push_back(r);
+  }
+  const double T = trajectory.duration();
+  const double steps = std::ceil(T / dt - 1e-9);
+  if (!std::isfinite(T) || !(steps <= kMaxCheckSamples)) {
+    for (auto& r : report.terms) {
+      r.max_violation = std::numeric_limits<double>::infinity();
+      r.ok = !r.enabled;
+    }
+    report.ok = report.body_inside = false;
+    report.body_outside = std::numeric_limits<double>::infinity();
+    report.warning = fmt::format(
+        "the trajectory lasts {:.4g} s: more than {:.0e} samples {:g} s apart, so it was not "
+        "checked (not verified)", T, kMaxCheckSamples, dt);
+    return report;
+  }
+  const int n = std::max(1, static_cast<int>(steps));
+  report.samples = n + 1;
+  report.min_singularity_margin = std::numeric_limits<double>::infinity();
+  report.body_outside = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= n; ++k) {
+    const double t = std::min(T, k * dt);
+    const SampleState s = trajectory.sample(t);
+    const ConvexPolytope& P = model.corridor.given[s.polytope];
+    for (const Vec3& v : model.spec.vehicle.shape) {
+      double d = P.signed_distance(s.p + s.R * v);
+      if (std::isnan(d)) d = std::numeric_limits<double>::infinity();
+      if (d > report.body_outside) report.body_outside = d, report.body_outside_time = t;
+    }
+    for (size_t i = 0; i < model.terms.size(); ++i) {
+      double v = model.terms[i].penalty->violation(s);
+      if (std::isnan(v)) v = std::numeric_limits<double>::infinity();  // never "satisfied"
+
+      if (v > report.terms[i].max_violation) {
+        report.terms[i].max_violation = v;
+        report.terms[i].at_time = t;
+      }
+    }
+    const double margin = model.attitude->singularity_margin(trajectory.state(t).sigma);
+    if (margin < report.min_singularity_margin) {
+      report.min_singularity_margin = margin;
+      report.singularity_time = t;
+    }
+  }
+  for (auto& r : report.terms) {
+    r.ok = !r.enabled || r.max_violation <= r.allowed;
+    report.ok = report.ok && r.ok;
+  }
+  report.body_inside = report.body_outside <= S.check_corridor_tolerance;
+  report.ok = report.ok && report.body_inside;
+  if (report.min_singularity_margin < model.attitude->singularity_threshold())
+    report.warning = fmt::format("{}: {} at t = {:.2f} s (margin {:.3g})",
+                                 model.attitude->name(), model.attitude->singularity_note(),
+                                 report.singularity_time, report.min_singularity_margin);
+  return report;
+}
+
+}  // namespace omnitraj

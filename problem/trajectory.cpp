@@ -1,0 +1,85 @@
+#include "problem/trajectory.hpp"
+
+#include <algorithm>
+
+namespace omnitraj {
+
+Trajectory::Trajectory(int order, Minco::RowMat coefficients, VecX durations,
+                       std::vector<int> piece_polytope,
+                       std::shared_ptr<const AttitudeMap> attitude, Vehicle vehicle,
+                       double gravity)
+    : s_(order),
+      c_(std::move(coefficients)),
+      T_(std::move(durations)),
+      total_(T_.sum()),
+      piece_polytope_(std::move(piece_polytope)),
+      attitude_(std::move(attitude)),
+      vehicle_(std::move(vehicle)),
+      gravity_(gravity) {}
+
+int Trajectory::locate(double t, double* local) const {
+  t = std::clamp(t, 0.0, total_);
+  int i = 0;
+  while (i + 1 < pieces() && t > T_[i]) t -= T_[i], ++i;
+  *local = std::min(std::max(t, 0.0), T_[i]);
+  return i;
+}
+
+Trajectory::Vec6 Trajectory::derivative(int piece, double t, int k) const {
+  Vec6 out = Vec6::Zero();
+  double tp = 1.0;
+  for (int n = k; n < 2 * s_; ++n) {
+    double f = 1.0;
+    for (int r = 0; r < k; ++r) f *= n - r;
+    out += f * tp * c_.row(2 * s_ * piece + n).transpose();
+    tp *= t;
+  }
+  return out;
+}
+
+FlatState Trajectory::state(double t) const {
+  double local = 0.0;
+  const int i = locate(t, &local);
+  FlatState f;
+  f.t = std::clamp(t, 0.0, total_);
+  const Vec6 z0 = derivative(i, local, 0), z1 = derivative(i, local, 1),
+             z2 = derivative(i, local, 2), z3 = derivative(i, local, 3);
+  f.position = z0.head<3>();
+  f.velocity = z1.head<3>();
+  f.acceleration = z2.head<3>();
+  f.jerk = z3.head<3>();
+  f.sigma = z0.tail<3>();
+  AttitudeState a;
+  attitude_->forward(z0.tail<3>(), z1.tail<3>(), z2.tail<3>(), a);
+  f.attitude = a.q;
+  f.R = a.R;
+  f.angular_velocity = a.omega;
+  f.angular_acceleration = a.omega_dot;
+  // Newton-Euler in the body frame (the flatness map Psi_u). d(R^T w)/dt = R^T dw/dt because
+  // R^T-dot w = -R^T [w]x w = 0.
+  const Vec3 g(0.0, 0.0, -gravity_);
+  f.force = vehicle_.mass * a.R.transpose() * (f.acceleration - g);
+  const Vec3 wb = a.R.transpose() * a.omega, dwb = a.R.transpose() * a.omega_dot;
+  f.torque = wb.cross(vehicle_.inertia * wb) + vehicle_.inertia * dwb;
+  return f;
+}
+
+SampleState Trajectory::sample(double t) const {
+  const FlatState f = state(t);
+  double local = 0.0;
+  SampleState s;
+  s.t = f.t;
+  s.piece = locate(t, &local);
+  s.polytope = piece_polytope_[s.piece];
+  s.p = f.position;
+  s.v = f.velocity;
+  s.a = f.acceleration;
+  s.j = f.jerk;
+  s.q = f.attitude;
+  s.R = f.R;
+  s.omega = f.angular_velocity;
+  s.omega_dot = f.angular_acceleration;
+  return s;
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,53 @@
+// The planned trajectory as an object: evaluates position, attitude and every derivative the
+// flatness maps give (the paper's Psi_x and Psi_u) at any time.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "attitude/attitude_map.hpp"
+#include "math/minco.hpp"
+#include "problem/problem_spec.hpp"
+#include "state/flat_state.hpp"
+#include "state/sample_state.hpp"
+#include "state/vehicle.hpp"
+
+namespace omnitraj {
+
+class Trajectory {
+ public:
+  Trajectory() = default;
+  Trajectory(int order, Minco::RowMat coefficients, VecX durations,
+             std::vector<int> piece_polytope, std::shared_ptr<const AttitudeMap> attitude,
+             Vehicle vehicle, double gravity);
+
+  int order() const { return s_; }
+  int pieces() const { return static_cast<int>(T_.size()); }
+  double duration() const { return total_; }
+  const VecX& durations() const { return T_; }
+  const Minco::RowMat& coefficients() const { return c_; }
+  const std::vector<int>& piece_polytope() const { return piece_polytope_; }
+  const AttitudeMap& attitude_map() const { return *attitude_; }
+
+  // t is clamped to [0, duration()].
+  FlatState state(double t) const;
+  // The same instant as the state a penalty term sees.
+  SampleState sample(double t) const;
+  // Which piece holds time t, and the local time within it.
+  int locate(double t, double* local) const;
+
+ private:
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  Vec6 derivative(int piece, double t, int k) const;
+
+  int s_ = 4;
+  Minco::RowMat c_;
+  VecX T_;
+  double total_ = 0.0;
+  std::vector<int> piece_polytope_;
+  std::shared_ptr<const AttitudeMap> attitude_;
+  Vehicle vehicle_;
+  double gravity_ = 9.81;
+};
+
+}  // namespace omnitraj

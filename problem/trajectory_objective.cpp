@@ -1,0 +1,177 @@
+#include "problem/trajectory_objective.hpp"
+
+#include <cmath>
+
+namespace omnitraj {
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 1, 6>;
+constexpr int kMaxCoeffs = 16;  // 2s for s <= 8
+constexpr int kMaxDeriv = 5;    // state derivatives up to jerk, plus one for dT
+
+}  // namespace
+
+TrajectoryObjective::TrajectoryObjective(const ProblemModel& model) : model_(model) {
+  const int s = model.spec.settings.order, M = model.layout.pieces;
+  minco_.configure(s, M, 6);
+  minco_.set_boundary(model.head, model.tail);
+  points_.resize(M - 1, 6);
+  gc_.resize(2 * s * M, 6);
+  gq_.resize(M - 1, 6);
+  T_.resize(M);
+  gT_.resize(M);
+  parts_.terms.assign(model.terms.size(), 0.0);
+  deriv_ = (model.needs & kNeedJerk) ? 3 : 2;
+}
+
+void TrajectoryObjective::decode(const VecX& x, Minco::RowMat& points, VecX& durations) const {
+  const DecisionLayout& L = model_.layout;
+  points.resize(L.pieces - 1, 6);
+  durations.resize(L.pieces);
+  for (int j = 0; j + 1 < L.pieces; ++j) {
+    points.row(j).head<3>() = L.hulls[j].forward(x.data() + L.xi_offset[j]).transpose();
+    points.row(j).tail<3>() = x.segment<3>(L.sigma_offset + 3 * j).transpose();
+  }
+  for (int i = 0; i < L.pieces; ++i) durations[i] = time_map::forward(x[L.tau_offset + i]);
+}
+
+const Minco& TrajectoryObjective::trajectory_of(const VecX& x) {
+  decode(x, points_, T_);
+  minco_.generate(points_, T_);
+  return minco_;
+}
+
+double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
+  const DecisionLayout& L = model_.layout;
+  const Settings& S = model_.spec.settings;
+  decode(x, points_, T_);
+  minco_.generate(points_, T_);
+
+  gc_.setZero();
+  gT_.setZero();
+  parts_.energy = minco_.energy();
+  minco_.add_energy_gradient(gc_, gT_);
+  parts_.time = S.time_weight * T_.sum();
+  gT_.array() += S.time_weight;
+  add_penalties(true);
+  minco_.propagate(gc_, gT_, gq_);
+
+  g.setZero();
+  parts_.regulariser = 0.0;
+  for (int j = 0; j + 1 < L.pieces; ++j) {
+    const double* xi = x.data() + L.xi_offset[j];
+    double* gxi = g.data() + L.xi_offset[j];
+    L.hulls[j].backward(xi, gq_.row(j).head<3>().transpose(), gxi);
+    parts_.regulariser +=
+        HullMap::norm_penalty(xi, L.hulls[j].dimension(), S.waypoint_norm_weight, gxi);
+    g.segment<3>(L.sigma_offset + 3 * j) = gq_.row(j).tail<3>().transpose();
+  }
+  for (int i = 0; i < L.pieces; ++i)
+    g[L.tau_offset + i] = gT_[i] * time_map::derivative(x[L.tau_offset + i]);
+
+  parts_.total = parts_.energy + parts_.time + parts_.regulariser;
+  for (double t : parts_.terms) parts_.total += t;
+  return parts_.total;
+}
+
+// Trapezoidal quadrature of every term over every piece at kappa + 1 samples
+// t_ij = (j / kappa) T_i, with the chain rule into c_i and T_i:
+//   cost_ij = W f(state(c_i, t_ij)) w_j T_i / kappa,
+//   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
+//   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
+void TrajectoryObjective::add_penalties(bool with_gradient) {
+  const ProblemModel& m = model_;
+  const int s = m.spec.settings.order, n = 2 * s, kappa = m.spec.settings.samples_per_piece;
+  const bool attitude = (m.needs & (kNeedAttitude | kNeedAngularVelocity |
+                                    kNeedAngularAcceleration)) != 0;
+  const int K = deriv_ + 1;  // one derivative beyond what the terms read, for dT
+  double falling[kMaxDeriv][kMaxCoeffs];
+  for (int k = 0; k < kMaxDeriv; ++k)
+    for (int c = 0; c < n; ++c) {
+      double f = c >= k ? 1.0 : 0.0;
+      for (int r = 0; r < k && c >= k; ++r) f *= c - r;
+      falling[k][c] = f;
+    }
+  std::fill(parts_.terms.begin(), parts_.terms.end(), 0.0);
+
+  SampleState st;
+  StateGradient grad;
+  AttitudeState att;
+  const double* coeffs = minco_.coefficients().data();
+  double t0 = 0.0;
+  for (int i = 0; i < m.layout.pieces; ++i) {
+    const double T = T_[i];
+    const double* c = coeffs + static_cast<size_t>(n) * 6 * i;
+    double* gc = gc_.data() + static_cast<size_t>(n) * 6 * i;
+    st.piece = i;
+    st.polytope = m.layout.piece_polytope[i];
+    double gTi = 0.0;
+    for (int j = 0; j <= kappa; ++j) {
+      const double alpha = static_cast<double>(j) / kappa;
+      const double t = alpha * T;
+      const double w = ((j == 0 || j == kappa) ? 0.5 : 1.0) * T / kappa;
+      double tp[kMaxCoeffs];
+      tp[0] = 1.0;
+      for (int c2 = 1; c2 < n; ++c2) tp[c2] = tp[c2 - 1] * t;
+      double b[kMaxDeriv][kMaxCoeffs];
+      Vec6 z[kMaxDeriv];
+      for (int k = 0; k <= K; ++k) {
+        z[k].setZero();
+        for (int c2 = k; c2 < n; ++c2) {
+          b[k][c2] = falling[k][c2] * tp[c2 - k];
+          z[k] += b[k][c2] * Eigen::Map<const Vec6>(c + 6 * c2);
+        }
+        for (int c2 = 0; c2 < k && c2 < n; ++c2) b[k][c2] = 0.0;
+      }
+      st.t = t0 + t;
+      st.p = z[0].head<3>().transpose();
+      st.v = z[1].head<3>().transpose();
+      st.a = z[2].head<3>().transpose();
+      st.j = z[3].head<3>().transpose();
+      if (attitude) {
+        m.attitude->forward(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
+                            z[2].tail<3>().transpose(), att);
+        st.q = att.q;
+        st.R = att.R;
+        st.omega = att.omega;
+        st.omega_dot = att.omega_dot;
+      }
+      grad.setZero();
+      double F = 0.0;
+      for (size_t k = 0; k < m.terms.size(); ++k) {
+        const Term& term = m.terms[k];
+        if (!term.enabled) continue;
+        const double f = term.penalty->evaluate(st, term.weight * w, grad);
+        if (f == 0.0) continue;
+        F += term.weight * f;
+        parts_.terms[k] += term.weight * w * f;
+      }
+      if (F == 0.0 || !with_gradient) continue;
+
+      Vec6 gz[4];
+      gz[0] << grad.p.transpose(), 0.0, 0.0, 0.0;
+      gz[1] << grad.v.transpose(), 0.0, 0.0, 0.0;
+      gz[2] << grad.a.transpose(), 0.0, 0.0, 0.0;
+      gz[3] << grad.j.transpose(), 0.0, 0.0, 0.0;
+      if (attitude) {
+        Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
+        m.attitude->backward(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
+                             z[2].tail<3>().transpose(), grad.R, grad.omega, grad.omega_dot,
+                             gs, gds, gdds);
+        gz[0].tail<3>() = gs.transpose();
+        gz[1].tail<3>() = gds.transpose();
+        gz[2].tail<3>() = gdds.transpose();
+      }
+      double dT = F * w / T;
+      for (int k = 0; k <= deriv_; ++k) {
+        for (int c2 = k; c2 < n; ++c2) Eigen::Map<Vec6>(gc + 6 * c2) += b[k][c2] * gz[k];
+        dT += alpha * gz[k].dot(z[k + 1]);
+      }
+      gTi += dT;
+    }
+    gT_[i] += gTi;
+    t0 += T;
+  }
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,49 @@
+// The objective of the paper's problem (its Eq. 13) as a function of the decision vector, with
+// the whole chain rule: x -> (q, T) -> c (MINCO) -> sampled states -> terms, and back.
+// Terms see states only; the attitude map owns R(sigma) and its derivatives; this file owns
+// every chain rule into coefficients and durations.
+#pragma once
+
+#include <vector>
+
+#include "math/minco.hpp"
+#include "problem/problem_model.hpp"
+#include "solvers/solver.hpp"
+
+namespace omnitraj {
+
+struct CostParts {
+  double total = 0.0;
+  double energy = 0.0;        // int |z^(s)|^2
+  double time = 0.0;          // time_weight * sum T
+  double regulariser = 0.0;   // keeps |xi| near 1 (no effect on the trajectory)
+  std::vector<double> terms;  // weight * integral, one per ProblemModel::terms entry
+};
+
+class TrajectoryObjective final : public Objective {
+ public:
+  explicit TrajectoryObjective(const ProblemModel& model);
+
+  int dimension() const override { return model_.layout.dimension; }
+  double evaluate(const VecX& x, VecX& g) override;
+
+  // x -> joint points ((M-1) x 6) and durations (M).
+  void decode(const VecX& x, Minco::RowMat& points, VecX& durations) const;
+  // Builds the trajectory coefficients for x (no gradient).
+  const Minco& trajectory_of(const VecX& x);
+
+  const CostParts& parts() const { return parts_; }  // of the last evaluate()
+  const ProblemModel& model() const { return model_; }
+
+ private:
+  void add_penalties(bool with_gradient);
+
+  const ProblemModel& model_;
+  Minco minco_;
+  Minco::RowMat points_, gc_, gq_;
+  VecX T_, gT_;
+  CostParts parts_;
+  int deriv_ = 2;  // highest state derivative the terms read (3 when one reads jerk)
+};
+
+}  // namespace omnitraj

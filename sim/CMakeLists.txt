@@ -1,0 +1,2 @@
+# Rigid-body simulation of a planned flight.
+omnitraj_layer(sim DEPENDS attitude problem)
