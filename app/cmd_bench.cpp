@@ -194,6 +194,7 @@ int run_bench(const Args& a) {
   std::vector<bench::Case> cases;
   for (const std::string& file : problem_files(a.problems)) {
     const ProblemSpec base = read_problem_file(file);
+    load_problem_plugins(base);  // the problem's "plugins", loaded explicitly
     const std::string name = fs::path(file).stem().string();
     const std::string dir = fs::path(file).has_parent_path() ? fs::path(file).parent_path().string() : "";
     for (const auto& combo : combos) {

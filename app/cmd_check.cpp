@@ -108,6 +108,7 @@ Run add_check_command(CLI::App& app) {
       throw InputError("", "--tolerance",
                        fmt::format("must be in (0, 1) (got {})", args->tolerance));
     ProblemSpec spec = read_problem_file(args->problem);
+    load_problem_plugins(spec);  // the problem's "plugins", loaded explicitly
     if (!args->attitude_map.empty()) {
       if (!attitude_maps().contains(args->attitude_map))
         throw InputError("", "--attitude-map",

@@ -45,6 +45,7 @@ Run add_plan_command(CLI::App& app) {
     check_output_path(args->output);
     // Read first: the problem's own plugins may register the names given on the command line.
     ProblemSpec spec = read_problem_file(args->problem);
+    load_problem_plugins(spec);  // the problem's "plugins", loaded explicitly
     if (!args->solver.empty() && !solvers().contains(args->solver))
       throw InputError("", "--solver", fmt::format("unknown solver '{}' (known: {})",
                                                    args->solver, solvers().known()));

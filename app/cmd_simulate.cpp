@@ -148,6 +148,7 @@ Run add_simulate_command(CLI::App& app) {
     if (!a->output.empty()) check_output_path(a->output);
 
     const ProblemSpec problem = read_problem_file(a->problem);
+    load_problem_plugins(problem);  // the problem's "plugins", loaded explicitly
     const TrajectoryFile file = read_trajectory_file(a->trajectory);
     const Trajectory trajectory = make_trajectory(file, problem);
     if ((trajectory.duration() + o.hold) / o.dt > kMaxSteps)

@@ -42,6 +42,9 @@ struct SubcommandRegistrar {
 std::vector<std::pair<CLI::App*, Run>> add_subcommands_of(const std::string& parent_name,
                                                           CLI::App& parent);
 
+// `omnitraj suite` (app/cmd_suite.cpp), registered there with OMNITRAJ_COMMAND like the others.
+Run add_suite_command(CLI::App& app);
+
 }  // namespace omnitraj::cli
 
 #define OMNITRAJ_COMMAND(position, function) \

@@ -76,7 +76,17 @@ int main(int argc, char** argv) {
     omnitraj::register_builtins();
     for (const std::string& path : plugin_paths) omnitraj::load_plugin(path, "", "--plugin");
     for (auto& [sub, run] : runs)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) {
+        const int status = run();
+        // What a command printed is part of its result (list --json, check): a standard
+        // output that could not take it (a full disk, /dev/full) is a failure, not exit 0.
+        std::cout.flush();
+        if (!std::cout || std::fflush(stdout) != 0) {
+          std::cerr << "omnitraj: error: cannot write to standard output\n";
+          return status == 0 ? 2 : status;
+        }
+        return status;
+      }
   } catch (const omnitraj::InputError& e) {
     std::cerr << "omnitraj: error: " << e.what() << "\n";
     return 2;

@@ -1,5 +1,7 @@
 #include "app/output_path.hpp"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -14,6 +16,15 @@ void check_output_path(const std::string& path, const char* option) {
   if (!fs::is_directory(dir))
     throw InputError(path, option, "the directory '" + dir.string() + "' does not exist");
   if (fs::is_directory(p)) throw InputError(path, option, "is a directory");
+  // Permissions are known now; a full disk is found only when writing (and reported then,
+  // nothing claimed). An existing file that is no regular one (/dev/null) is written into.
+  std::error_code ec;
+  if (fs::exists(p, ec)) {
+    if (::access(path.c_str(), W_OK) != 0)
+      throw InputError(path, option, "cannot be written (permission denied)");
+  } else if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    throw InputError(path, option, "the directory '" + dir.string() + "' is not writable");
+  }
 }
 
 }  // namespace omnitraj::cli

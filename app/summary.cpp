@@ -1,5 +1,6 @@
 #include "app/summary.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -8,6 +9,43 @@
 #include "planner/diagnosis.hpp"
 
 namespace omnitraj::cli {
+namespace {
+
+// Terms of the same type, in the order of their first appearance. With many terms (a
+// generated or hostile problem may have hundreds) the summary shows one entry per type,
+// like the trajectory file's "cost" and "max_violation".
+struct TermGroup {
+  std::string type;
+  int count = 0;
+  double cost = 0.0;
+  std::size_t worst = 0;  // the term shown: failing before passing before off, then by violation
+};
+
+std::vector<TermGroup> group_terms(const PlanResult& r, const ProblemModel& model) {
+  std::vector<TermGroup> groups;
+  for (std::size_t i = 0; i < model.terms.size(); ++i) {
+    auto g = std::find_if(groups.begin(), groups.end(),
+                          [&](const TermGroup& x) { return x.type == model.terms[i].type; });
+    if (g == groups.end()) {
+      groups.push_back({model.terms[i].type, 0, 0.0, i});
+      g = groups.end() - 1;
+    }
+    ++g->count;
+    g->cost += r.cost.terms[i];
+    if (i < r.check.terms.size()) {
+      const TermReport& a = r.check.terms[i];
+      const TermReport& b = r.check.terms[g->worst];
+      const auto rank = [](const TermReport& t) {
+        return std::make_pair(!t.ok && t.enabled, t.enabled);
+      };
+      if (rank(a) > rank(b) || (rank(a) == rank(b) && a.max_violation > b.max_violation))
+        g->worst = i;
+    }
+  }
+  return groups;
+}
+
+}  // namespace
 
 void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& model,
                    double check_dt) {
@@ -20,16 +58,46 @@ void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& m
                      r.summary.iterations, r.summary.evaluations, r.summary.time_ms,
                      r.summary.time_ms / std::max(1, r.trajectory.pieces()));
   std::string parts = fmt::format("energy {:.4g}, time {:.4g}", r.cost.energy, r.cost.time);
-  for (size_t i = 0; i < model.terms.size(); ++i)
-    parts += fmt::format(", {} {:.3g}", model.terms[i].type, r.cost.terms[i]);
+  const bool condensed = model.terms.size() > kSummaryTermLines;
+  const std::vector<TermGroup> groups =
+      condensed ? group_terms(r, model) : std::vector<TermGroup>{};
+  const std::size_t shown_groups = std::min(groups.size(), kSummaryTermLines);
+  const std::string more_types =
+      groups.size() > shown_groups
+          ? fmt::format("... and {} more term types (listed in the trajectory file)",
+                        groups.size() - shown_groups)
+          : "";
+  if (!condensed) {
+    for (size_t i = 0; i < model.terms.size(); ++i)
+      parts += fmt::format(", {} {:.3g}", model.terms[i].type, r.cost.terms[i]);
+  } else {
+    for (std::size_t k = 0; k < shown_groups; ++k)
+      parts += fmt::format(", {} {:.3g} ({} terms)", groups[k].type, groups[k].cost,
+                           groups[k].count);
+    if (!more_types.empty()) parts += ", " + more_types;
+  }
   out << fmt::format("  duration {:.2f} s, cost {:.6g} ({})\n", r.trajectory.duration(),
                      r.cost.total, parts);
   out << fmt::format("  worst violation on {} samples {} s apart (<= 0 means satisfied):\n",
                      r.check.samples, check_dt);
-  for (const TermReport& t : r.check.terms) {
+  auto print_check = [&](const TermReport& t, const std::string& label, std::size_t width) {
     const char* verdict = !t.enabled ? "off" : t.ok ? "ok" : "EXCEEDED";
-    out << fmt::format("    {:<18} {:>+10.4f} {:<7} at t = {:6.2f} s  (allowed {:.4g})  {}\n",
-                       t.type, t.max_violation, t.unit, t.at_time, t.allowed, verdict);
+    out << fmt::format("    {:<{}} {:>+10.4f} {:<7} at t = {:6.2f} s  (allowed {:.4g})  {}\n",
+                       label, width, t.max_violation, t.unit, t.at_time, t.allowed, verdict);
+  };
+  if (!condensed) {
+    for (const TermReport& t : r.check.terms) print_check(t, t.type, 18);
+  } else {
+    std::vector<std::string> labels;
+    std::size_t width = 18;
+    for (std::size_t k = 0; k < shown_groups; ++k) {
+      labels.push_back(fmt::format("{} (worst of {})", groups[k].type, groups[k].count));
+      width = std::max(width, labels.back().size());
+    }
+    for (std::size_t k = 0; k < shown_groups; ++k)
+      if (groups[k].worst < r.check.terms.size())
+        print_check(r.check.terms[groups[k].worst], labels[k], width);
+    if (!more_types.empty()) out << "    " << more_types << "\n";
   }
   bool corridor_term = false;
   for (const TermReport& t : r.check.terms) corridor_term = corridor_term || (t.enabled && t.type == "corridor");
@@ -37,7 +105,12 @@ void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& m
     out << fmt::format("    {:<18} {:>+10.4f} {:<7} at t = {:6.2f} s  (allowed {:.4g})  {}\n",
                        "body in corridor", r.check.body_outside, "m", r.check.body_outside_time,
                        S.check_corridor_tolerance, r.check.body_inside ? "ok" : "OUTSIDE");
-  for (const std::string& w : model.warnings) out << "  warning: " << w << "\n";
+  // Warnings may come one per polytope; the trajectory file keeps them all.
+  for (std::size_t i = 0; i < model.warnings.size() && i < kSummaryWarnings; ++i)
+    out << "  warning: " << model.warnings[i] << "\n";
+  if (model.warnings.size() > kSummaryWarnings)
+    out << fmt::format("  ... and {} more warnings (listed in the trajectory file)\n",
+                       model.warnings.size() - kSummaryWarnings);
   if (!r.check.warning.empty()) out << "  warning: " << r.check.warning << "\n";
   if (r.usable())
     out << "  verified: the body is inside the corridor and every enabled term within its "

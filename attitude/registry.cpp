@@ -9,7 +9,10 @@
 namespace omnitraj {
 
 AttitudeMapRegistry& attitude_maps() {
+  // Filled with the built-ins on first use, so no caller can meet an empty registry.
   static AttitudeMapRegistry registry("attitude map");
+  static const bool filled = (register_builtin_attitude_maps(registry), true);
+  (void)filled;
   return registry;
 }
 

@@ -29,7 +29,7 @@ Row run_once(const Case& c, bool verify_it, const Verifier& verify) {
   try {
     Planner planner(c.spec);
     const ProblemModel& model = planner.model();
-    if (solvers().create(c.spec.settings.solver)->takes_constraints()) {
+    if (solvers().create(c.spec.settings.solver)->as_constrained()) {
       r.form = "constrained";
       r.constraints = ConstraintProblem(model).constraint_count();
     }

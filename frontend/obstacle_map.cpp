@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "io/input_limits.hpp"
 #include "io/json_file.hpp"
 
 namespace omnitraj {
@@ -40,7 +41,7 @@ class MapReader {
         list += (list.empty() ? "" : ", ") + std::string(k);
       }
       if (!known)
-        fail(path.empty() ? it.key() : path + "." + it.key(),
+        fail(path.empty() ? capped(it.key()) : path + "." + capped(it.key()),
              fmt::format("is not a known key here (known: {})", list));
     }
   }
@@ -154,7 +155,17 @@ ObstacleMap map_from_json(const json& doc, const std::string& source) {
               {"format", "bounds", "cylinders", "rings", "boxes", "start", "goal", "generator"});
   const json& format = r.required(doc, "", "format");
   if (!format.is_string() || format.get<std::string>() != kMapFormat)
-    r.fail("format", fmt::format("must be \"{}\" (got {})", kMapFormat, format.dump()));
+    r.fail("format", fmt::format("must be \"{}\" (got {})", kMapFormat, capped(format.dump())));
+
+  // Counted before any is read (every distance query visits every obstacle); the message
+  // names the list in which the count passes the limit.
+  std::size_t obstacles = 0;
+  for (const char* key : {"cylinders", "rings", "boxes"}) {
+    if (auto it = doc.find(key); it != doc.end() && it->is_array()) obstacles += it->size();
+    if (obstacles > kMaxMapObstacles)
+      r.fail(key, fmt::format("the map holds {} obstacles or more (cylinders, rings and boxes), "
+                              "more than the {} allowed", obstacles, kMaxMapObstacles));
+  }
 
   ObstacleMap map;
   const json& bounds = r.object(r.required(doc, "", "bounds"), "bounds");

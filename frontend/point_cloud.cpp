@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "io/input_limits.hpp"
 
 namespace omnitraj {
 namespace {
@@ -23,10 +25,32 @@ std::string lower(std::string s) {
   return s;
 }
 
+// The next line of `in` without its '\n', at most kMaxCloudLineBytes long (a file without
+// newlines must not become one huge string). False at the end of the input.
+bool next_line(const std::string& path, std::istream& in, std::string& line, long long number) {
+  char buffer[kMaxCloudLineBytes + 1];
+  in.getline(buffer, sizeof buffer);
+  const std::streamsize got = in.gcount();
+  if (in.fail() && !in.eof() && got == static_cast<std::streamsize>(sizeof buffer - 1))
+    throw InputError(path, fmt::format("line {}", number),
+                     fmt::format("is longer than {} bytes", kMaxCloudLineBytes));
+  if (got == 0 && (in.eof() || in.fail())) return false;
+  line.assign(buffer);
+  return true;
+}
+
+[[noreturn]] void too_many_points(const std::string& path, const std::string& where,
+                                  unsigned long long count) {
+  throw InputError(path, where,
+                   fmt::format("{} {} points, more than the {} a cloud may have",
+                               where == "header" ? "declares" : "holds", count,
+                               kMaxCloudPoints));
+}
+
 std::vector<Vec3> read_text_cloud(const std::string& path, std::istream& in) {
   std::vector<Vec3> pts;
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  for (long long number = 1; next_line(path, in, line, number); ++number) {
     for (char& c : line)
       if (c == ',' || c == ';' || c == '\t' || c == '\r') c = ' ';
     const auto first = line.find_first_not_of(' ');
@@ -37,8 +61,10 @@ std::vector<Vec3> read_text_cloud(const std::string& path, std::istream& in) {
       throw InputError(path, fmt::format("line {}", number), "expected three numbers x y z");
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
       throw InputError(path, fmt::format("line {}", number), "coordinates must be finite");
+    if (pts.size() == kMaxCloudPoints) too_many_points(path, fmt::format("line {}", number), pts.size() + 1);
     pts.emplace_back(x, y, z);
   }
+  if (in.bad()) throw InputError(path, "", "cannot read: read error");
   return pts;
 }
 
@@ -75,18 +101,22 @@ double decode(const unsigned char* b, const std::string& t, bool swap) {
   return get(double{});
 }
 
-std::vector<Vec3> read_ply(const std::string& path, std::istream& in) {
+std::vector<Vec3> read_ply(const std::string& path, std::istream& in, std::uintmax_t file_bytes) {
   auto fail = [&](const std::string& where, const std::string& what) -> void {
     throw InputError(path, where, what);
   };
   std::string line;
-  if (!std::getline(in, line) || line.substr(0, 3) != "ply") fail("header", "does not start with 'ply'");
+  long long line_number = 1;
+  if (!next_line(path, in, line, line_number) || line.substr(0, 3) != "ply")
+    fail("header", "does not start with 'ply'");
   std::string format;
   long long count = -1;
   bool in_vertex = false, vertex_seen = false, other_before = false;
   std::vector<PlyProperty> props;
   while (true) {
-    if (!std::getline(in, line)) fail("header", "ends before 'end_header'");
+    if (!next_line(path, in, line, ++line_number)) fail("header", "ends before 'end_header'");
+    if (static_cast<std::size_t>(in.tellg()) > kMaxPlyHeaderBytes)
+      fail("header", fmt::format("is longer than {} bytes", kMaxPlyHeaderBytes));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream s(line);
     std::string word;
@@ -118,6 +148,9 @@ std::vector<Vec3> read_ply(const std::string& path, std::istream& in) {
         s >> p.name;
         if (type_size(type) == 0) fail("header", "unknown property type '" + type + "'");
       }
+      if (props.size() == kMaxPlyProperties)
+        fail("header", fmt::format("the vertex element has more than {} properties",
+                                   kMaxPlyProperties));
       props.push_back(p);
     }
   }
@@ -131,9 +164,21 @@ std::vector<Vec3> read_ply(const std::string& path, std::istream& in) {
     if (props[i].name == "z") iz = i;
   }
   if (ix < 0 || iy < 0 || iz < 0) fail("header", "the vertex element lacks x, y or z");
+  if (static_cast<unsigned long long>(count) > kMaxCloudPoints)
+    too_many_points(path, "header", static_cast<unsigned long long>(count));
+  // The data must fit in what is left of the file (binary: stride bytes per vertex; ascii: at
+  // least "0 " per property), so a short file claiming millions of vertices reserves nothing.
+  const bool binary = format == "binary_little_endian" || format == "binary_big_endian";
+  std::uintmax_t per_vertex = 0;
+  for (const PlyProperty& p : props) per_vertex += binary ? type_size(p.type) : 2;
+  const std::uintmax_t header_bytes = static_cast<std::uintmax_t>(in.tellg());
+  const std::uintmax_t left = file_bytes > header_bytes ? file_bytes - header_bytes : 0;
+  if (static_cast<std::uintmax_t>(count) * per_vertex > left + (binary ? 0 : 1))
+    fail("header", fmt::format("declares {} vertices, but the {} bytes after the header hold "
+                               "at most {}", count, left, left / std::max<std::uintmax_t>(1, per_vertex)));
 
   std::vector<Vec3> pts;
-  pts.reserve(static_cast<std::size_t>(std::min<long long>(count, 1 << 24)));
+  pts.reserve(static_cast<std::size_t>(count));
   if (format == "ascii") {
     for (long long v = 0; v < count; ++v) {
       std::vector<double> values(props.size());
@@ -171,8 +216,15 @@ std::vector<Vec3> read_ply(const std::string& path, std::istream& in) {
 std::vector<Vec3> read_point_cloud(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot read the file");
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec || !std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, "", "cannot read: not a regular file");
+  if (bytes > kMaxCloudFileBytes)
+    throw InputError(path, "", fmt::format("is {} bytes, more than the {} MiB a point cloud may have",
+                                           bytes, kMaxCloudFileBytes / kMiB));
   const std::string ext = lower(path.size() >= 4 ? path.substr(path.size() - 4) : "");
-  std::vector<Vec3> pts = ext == ".ply" ? read_ply(path, in) : read_text_cloud(path, in);
+  std::vector<Vec3> pts = ext == ".ply" ? read_ply(path, in, bytes) : read_text_cloud(path, in);
   if (pts.empty()) throw InputError(path, "", "holds no points");
   return pts;
 }
@@ -233,6 +285,12 @@ ObstacleMap map_from_points(const std::vector<Vec3>& points, const CloudMapOptio
       a = b + 1;
     }
   }
+  // A map of more boxes could not be read back (kMaxMapObstacles).
+  if (map.boxes.size() > kMaxMapObstacles)
+    throw InputError("", "--voxel",
+                     fmt::format("the cloud makes {} boxes at a voxel of {} m, more than the {} "
+                                 "a map may hold (a larger voxel makes fewer)",
+                                 map.boxes.size(), o.voxel, kMaxMapObstacles));
   map.generator = {{"kind", "point_cloud"}, {"points", points.size()}, {"voxel", o.voxel}};
   return map;
 }

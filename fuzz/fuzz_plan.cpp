@@ -98,16 +98,13 @@ ProblemSpec tiny_problem(FuzzedDataProvider& in) {
     t.type = limits[k];
     t.weight = in_range(in, 1.0, 1e5);
     t.enabled = in.ConsumeBool();
-    t.params = {{"type", t.type}, {"weight", t.weight}, {"max", in_range(in, lo[k], hi[k])}};
-    if (!t.enabled) t.params["enabled"] = false;
+    t.params = {{"max", in_range(in, lo[k], hi[k])}};
     spec.penalties.push_back(t);
   }
   TermSpec corridor;
   corridor.type = "corridor";
   corridor.weight = in_range(in, 1.0, 1e6);
   corridor.enabled = in.ConsumeBool() || in.ConsumeBool();
-  corridor.params = {{"type", "corridor"}, {"weight", corridor.weight}};
-  if (!corridor.enabled) corridor.params["enabled"] = false;
   spec.penalties.push_back(corridor);
 
   Settings& S = spec.settings;

@@ -14,6 +14,7 @@
 #include "plugins/builtins.hpp"
 #include "core/error.hpp"
 #include "plugins/plugin_loader.hpp"
+#include "io/input_limits.hpp"
 #include "io/json_file.hpp"
 #include "penalties/penalty.hpp"
 #include "solvers/solver.hpp"
@@ -91,6 +92,9 @@ class Reader {
       std::string best;
       std::size_t best_distance = 3;  // suggest only close matches
       for (const auto& k : known) {
+        // The distance is at least the difference in length: a huge key costs no O(n m) pass.
+        const std::size_t a = item.key().size(), b = k.size();
+        if ((a > b ? a - b : b - a) >= best_distance) continue;
         const std::size_t d = edit_distance(lower(item.key()), lower(k));
         if (d < best_distance) {
           best_distance = d;
@@ -99,7 +103,7 @@ class Reader {
       }
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      fail(join(path, item.key()),
+      fail(join(path, capped(item.key())),
            "unknown key" + (best.empty() ? std::string() : "; did you mean '" + best + "'?") +
                " (known: " + list + ")");
     }
@@ -141,6 +145,21 @@ class Reader {
     std::string s = v.get<std::string>();
     if (s.empty() && !allow_empty) fail(field, "must not be empty");
     return s;
+  }
+  // A name of a term, attitude map or solver: messages quote it, so its length is bounded.
+  std::string name(const json& v, const std::string& field) const {
+    std::string s = text(v, field);
+    if (s.size() > kMaxNameLength)
+      fail(field, "is " + std::to_string(s.size()) + " characters long, more than the " +
+                      std::to_string(kMaxNameLength) + " a name may have ('" + capped(s) + "')");
+    return s;
+  }
+  // Refuses an array of more than `limit` entries before any of them is read.
+  void at_most(const json& v, const std::string& field, std::size_t limit,
+               const std::string& what) const {
+    if (v.is_array() && v.size() > limit)
+      fail(field, "has " + std::to_string(v.size()) + " " + what + ", more than the " +
+                      std::to_string(limit) + " allowed");
   }
   template <int N>
   Eigen::Matrix<double, N, 1> vector(const json& v, const std::string& field) const {
@@ -195,6 +214,7 @@ Mat3 read_inertia(const Reader& r, const json& v, const std::string& f) {
 
 std::vector<Vec3> read_shape(const Reader& r, const json& v, const std::string& f) {
   r.expect_array(v, f, "vertices [x, y, z]");
+  r.at_most(v, f, kMaxShapeVertices, "vertices");
   std::vector<Vec3> shape;
   for (std::size_t i = 0; i < v.size(); ++i) shape.push_back(r.vector<3>(v[i], at_index(f, i)));
   if (shape.size() < 4)
@@ -262,6 +282,7 @@ PolytopeSpec read_polytope(const Reader& r, const json& v, const std::string& f)
   const json& A = r.required(v, f, "A");
   r.expect_array(A, fA, "rows [nx, ny, nz]");
   if (A.empty()) r.fail(fA, "must have at least one row");
+  r.at_most(A, fA, kMaxPlanesPerPolytope, "rows (planes)");
   PolytopeSpec p;
   p.A.resize(static_cast<Eigen::Index>(A.size()), 3);
   for (std::size_t k = 0; k < A.size(); ++k) {
@@ -286,6 +307,7 @@ std::vector<PolytopeSpec> read_corridor(const Reader& r, const json& doc) {
   const json& v = r.required(doc, "", f);
   r.expect_array(v, f, "polytopes {\"A\": [...], \"b\": [...]}");
   if (v.empty()) r.fail(f, "must contain at least one polytope");
+  r.at_most(v, f, kMaxPolytopes, "polytopes");
   std::vector<PolytopeSpec> corridor;
   for (std::size_t i = 0; i < v.size(); ++i) corridor.push_back(read_polytope(r, v[i], at_index(f, i)));
   return corridor;
@@ -300,17 +322,16 @@ std::vector<TermSpec> read_penalties(const Reader& r, const json& doc) {
   if (!v) return defaults;
   const std::string f = "penalties";
   r.expect_array(*v, f, "terms {\"type\": ..., \"weight\": ...}");
-  // An empty list would read as "the defaults" downstream (ProblemSpec), which is surely not
-  // what the author meant; terms are switched off with "enabled": false instead.
-  if (v->empty())
-    r.fail(f, "must list at least one term (leave it out for the paper's four terms)");
+  r.at_most(*v, f, kMaxTerms, "terms");
+  // An empty list is a problem without terms (the dense check still holds the body inside
+  // the corridor); leaving the key out gives the paper's four.
   std::vector<TermSpec> terms;
   for (std::size_t i = 0; i < v->size(); ++i) {
     const json& t = (*v)[i];
     const std::string fi = at_index(f, i);
     r.expect_object(t, fi);
     TermSpec term;
-    term.type = r.text(r.required(t, fi, "type"), join(fi, "type"));
+    term.type = r.name(r.required(t, fi, "type"), join(fi, "type"));
     auto builtin = std::find_if(defaults.begin(), defaults.end(),
                                 [&](const TermSpec& d) { return d.type == term.type; });
     term.weight = builtin != defaults.end() ? builtin->weight : 1.0;
@@ -320,10 +341,27 @@ std::vector<TermSpec> read_penalties(const Reader& r, const json& doc) {
     // (default_penalties()); any other parameter is the term's own to check.
     if (builtin != defaults.end() && builtin->params.contains("max"))
       if (const json* m = Reader::find(t, "max")) r.positive(*m, join(fi, "max"));
+    if (const json* n = Reader::find(t, "name")) {
+      term.name = r.text(*n, join(fi, "name"));
+      const bool word = !term.name.empty() && term.name.size() <= 64 &&
+                        std::all_of(term.name.begin(), term.name.end(), [](char c) {
+                          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
+                                 c == '-';
+                        });
+      if (!word) r.fail(join(fi, "name"), "must be 1 to 64 letters, digits, '_' or '-'");
+    }
+    // The term's own parameters: its name, type, weight and switch live in TermSpec only.
     term.params = t;
+    for (const char* key : {"type", "weight", "enabled", "name"}) term.params.erase(key);
     term.field = fi;
     terms.push_back(std::move(term));
   }
+  const std::vector<std::string> names = term_names(terms);
+  for (std::size_t k = 0; k < names.size(); ++k)
+    for (std::size_t j = 0; j < k; ++j)
+      if (names[j] == names[k])
+        r.fail(join(terms[k].field, "name"),
+               "the name '" + names[k] + "' is taken by " + terms[j].field);
   return terms;
 }
 
@@ -413,7 +451,7 @@ Settings read_settings(const Reader& r, const json& doc) {
         break;
       case Kind::positive: s.*rule.double_member = r.positive(*x, fk); break;
       case Kind::non_negative: s.*rule.double_member = r.non_negative(*x, fk); break;
-      case Kind::name: s.*rule.string_member = r.text(*x, fk); break;
+      case Kind::name: s.*rule.string_member = r.name(*x, fk); break;
     }
   }
   return s;
@@ -452,8 +490,8 @@ ProblemSpec parse_problem(const json& doc, const std::string& source_name,
     if (!format) r.fail("format", std::string("is required (expected \"") + kProblemFormat + "\")");
     const std::string version = r.text(*format, "format");
     if (version != kProblemFormat) {
-      r.fail("format", "unsupported format \"" + version + "\" (expected \"" + kProblemFormat +
-                           "\")");
+      r.fail("format", "unsupported format \"" + capped(version) + "\" (expected \"" +
+                           kProblemFormat + "\")");
     }
   }
   r.only_known_keys(doc, "", {"format", "name", "description", "vehicle", "gravity", "start",
@@ -469,6 +507,7 @@ ProblemSpec parse_problem(const json& doc, const std::string& source_name,
   spec.goal = read_boundary(r, doc, "goal");
   spec.corridor = read_corridor(r, doc);
   spec.penalties = read_penalties(r, doc);
+  if (const json* p = Reader::find(doc, "plugins")) r.at_most(*p, "plugins", kMaxPlugins, "plugins");
   spec.plugins = read_plugins(r, doc, base_dir);
   spec.settings = read_settings(r, doc);
   // With plugins, a name may be one they register: the loader checks after loading them.
@@ -476,15 +515,17 @@ ProblemSpec parse_problem(const json& doc, const std::string& source_name,
   return spec;
 }
 
+void load_problem_plugins(const ProblemSpec& spec) {
+  if (spec.plugins.empty()) return;
+  load_plugins(spec.plugins, spec.source, "plugins");
+  check_registered_names(spec);
+}
+
 ProblemSpec read_problem_file(const std::string& path) {
   const json doc = read_json_file(path);
   ProblemSpec spec = parse_problem(doc, path, std::filesystem::path(path).parent_path().string());
-  // Reading a problem makes it usable: its plugins are loaded (an error names the file and
-  // "plugins[i]"), and only then can the names it uses be checked.
-  if (!spec.plugins.empty()) {
-    load_plugins(spec.plugins, path, "plugins");
-    check_registered_names(spec);
-  }
+  // Reading loads nothing: a problem with plugins has its names checked by whoever loads them
+  // (load_problem_plugins, plugins/plugin_loader.hpp, as the command line does).
   return spec;
 }
 

@@ -20,9 +20,15 @@ namespace omnitraj {
 inline constexpr const char* kProblemFormat = "omnitraj-problem/1";
 
 // Reads and parses the file; `path` names it in messages and plugins are resolved relative
-// to its directory. Then loads the problem's "plugins" (a missing or refused one is an
-// InputError on "plugins[i]") and checks every name against the registries.
+// to its directory. It loads nothing: a problem's "plugins" are loaded by an explicit
+// load_problem_plugins(spec) (the command line makes it), after which the names it uses are
+// checked. A problem without plugins has its names checked here.
 ProblemSpec read_problem_file(const std::string& path);
+
+// Loads the problem's plugins (a missing or refused one is an InputError on "plugins[i]"),
+// then checks every name against the registries (check_registered_names). No-op without
+// plugins; loading a library again is a no-op too.
+void load_problem_plugins(const ProblemSpec& spec);
 
 // Validates an already parsed document. `source_name` names it in messages (and becomes
 // ProblemSpec::source); relative plugin paths are resolved against `base_dir` ("" = keep
@@ -30,7 +36,9 @@ ProblemSpec read_problem_file(const std::string& path);
 //
 // Conversions: principal moments become a diagonal inertia, a symmetric inertia matrix is
 // symmetrised exactly, attitudes are normalised, an absent "penalties" becomes
-// default_penalties(), and an absent weight is the paper's for the built-in terms (1.0 else).
+// default_penalties() (an empty list is a problem without terms), an absent weight is the
+// paper's for the built-in terms (1.0 else), and a term's params are its own keys (without
+// name, type, weight and enabled, which TermSpec holds).
 ProblemSpec parse_problem(const nlohmann::json& document, const std::string& source_name,
                           const std::string& base_dir);
 

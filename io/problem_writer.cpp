@@ -1,5 +1,6 @@
 #include "io/problem_writer.hpp"
 
+#include "core/error.hpp"
 #include "io/json_file.hpp"
 #include "io/json_vector.hpp"
 #include "io/problem_reader.hpp"
@@ -37,13 +38,17 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
   j["corridor"] = corridor;
   nlohmann::json terms = nlohmann::json::array();
   for (const TermSpec& t : spec.penalties) {
+    if (t.object || t.maker)
+      throw InputError(spec.source, t.field,
+                       "the term '" + t.name + "' was made in code and has no file form");
     nlohmann::json o = t.params.is_object() ? t.params : nlohmann::json::object();
+    if (!t.name.empty()) o["name"] = t.name;
     o["type"] = t.type;
     o["weight"] = t.weight;
     if (!t.enabled) o["enabled"] = false;
     terms.push_back(o);
   }
-  if (!spec.penalties.empty()) j["penalties"] = terms;
+  j["penalties"] = terms;
   const Settings& S = spec.settings;
   j["settings"] = {{"order", S.order},
                    {"samples_per_piece", S.samples_per_piece},

@@ -9,6 +9,9 @@
 #include "io/json_file.hpp"
 #include "io/trajectory_writer.hpp"
 
+static_assert(omnitraj::kMaxTrajectorySamples == omnitraj::kMaxWrittenSamples + 1,
+              "the reader takes every file the writer writes");
+
 namespace omnitraj {
 namespace {
 
@@ -34,9 +37,14 @@ class Fields {
     if (!std::isfinite(d)) fail(field, "must be a finite number");
     return d;
   }
+  // Strings here are names (messages and summaries quote them), so their length is bounded.
   std::string text(const json& v, const std::string& field) const {
     if (!v.is_string()) fail(field, "must be a string (got " + kind(v) + ")");
-    return v.get<std::string>();
+    const std::string& s = v.get_ref<const std::string&>();
+    if (s.size() > kMaxNameLength)
+      fail(field, "is " + std::to_string(s.size()) + " characters long, more than the " +
+                      std::to_string(kMaxNameLength) + " allowed ('" + capped(s) + "')");
+    return s;
   }
 
  private:
@@ -52,7 +60,8 @@ TrajectoryFile parse_trajectory(const json& doc, const std::string& source) {
   out.source = source;
   const std::string format = r.text(r.required(doc, "format"), "format");
   if (format != kTrajectoryFormat)
-    r.fail("format", "must be \"" + std::string(kTrajectoryFormat) + "\" (got \"" + format + "\")");
+    r.fail("format", "must be \"" + std::string(kTrajectoryFormat) + "\" (got \"" + capped(format) +
+                         "\")");
   out.attitude_map = r.text(r.required(doc, "attitude_map"), "attitude_map");
   if (auto it = doc.find("status"); it != doc.end()) out.status = r.text(*it, "status");
   if (auto it = doc.find("solver"); it != doc.end()) out.solver = r.text(*it, "solver");
@@ -60,6 +69,11 @@ TrajectoryFile parse_trajectory(const json& doc, const std::string& source) {
     if (!it->is_boolean()) r.fail("verified", "must be true or false (got " + kind(*it) + ")");
     out.verified = it->get<bool>();
   }
+
+  if (auto it = doc.find("samples"); it != doc.end() && it->is_array() &&
+                                     it->size() > kMaxTrajectorySamples)
+    r.fail("samples", "has " + std::to_string(it->size()) + " samples, more than the " +
+                          std::to_string(kMaxTrajectorySamples) + " allowed");
 
   const json& pieces = r.required(doc, "pieces");
   if (!pieces.is_array() || pieces.empty())
@@ -125,7 +139,12 @@ TrajectoryFile parse_trajectory(const json& doc, const std::string& source) {
 }
 
 TrajectoryFile read_trajectory_file(const std::string& path) {
-  return parse_trajectory(read_json_file(path), path);
+  // A long flight's file is large, but almost all of it is samples, which are not kept.
+  JsonLimits limits;
+  limits.max_bytes = kMaxTrajectoryFileBytes;
+  limits.max_values = kMaxTrajectoryJsonValues;
+  limits.drop_elements_of = "samples";
+  return parse_trajectory(read_json_file(path, limits), path);
 }
 
 Trajectory make_trajectory(const TrajectoryFile& file, const ProblemSpec& problem) {

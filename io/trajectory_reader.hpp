@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/input_limits.hpp"
 #include "math/minco.hpp"
 #include "problem/problem_spec.hpp"
 #include "problem/trajectory.hpp"
@@ -29,9 +30,8 @@ struct TrajectoryFile {
   std::vector<int> piece_polytope;  // pieces
 };
 
-// The most pieces a file may hold (a bound on memory for hostile input; the planner's own
-// problems stay far below it).
-inline constexpr int kMaxTrajectoryPieces = 100000;
+// The limits of a file (kMaxTrajectoryPieces, kMaxTrajectorySamples, ...) are in
+// io/input_limits.hpp; the samples are parsed but not kept.
 
 // Validates an already parsed document.
 TrajectoryFile parse_trajectory(const nlohmann::json& document, const std::string& source_name);

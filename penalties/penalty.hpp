@@ -64,11 +64,15 @@ class Penalty {
                          StateGradient* /*rows*/) const {}
 };
 
-using PenaltyFactory = Registry<Penalty, const Params&, const PenaltyContext&>;
+using PenaltyRegistry = Registry<Penalty, const Params&, const PenaltyContext&>;
 
-PenaltyFactory& penalties();
+// Older name, kept so that plugin sources written against 0.1 still build.
+using PenaltyFactory [[deprecated("use PenaltyRegistry")]] = PenaltyRegistry;
 
-// Adds velocity, acceleration, angular_velocity and corridor.
-void register_builtin_penalties(PenaltyFactory& registry);
+// The process-wide registry, holding the built-ins from its first use on.
+PenaltyRegistry& penalties();
+
+// Adds the built-in terms (penalties() calls it once; for a registry of one's own).
+void register_builtin_penalties(PenaltyRegistry& registry);
 
 }  // namespace omnitraj

@@ -74,7 +74,7 @@ std::unique_ptr<Penalty> norm_limit_from(const Params& p, StateVector which, dou
 }
 
 // The OMAV's own limits, on the flatness maps Psi_x and Psi_u.
-void register_omav_limits(PenaltyFactory& registry) {
+void register_omav_limits(PenaltyRegistry& registry) {
   registry.add(
       "jerk",
       [](const Params& p, const PenaltyContext&) -> std::unique_ptr<Penalty> {
@@ -132,12 +132,15 @@ void register_omav_limits(PenaltyFactory& registry) {
 
 }  // namespace
 
-PenaltyFactory& penalties() {
-  static PenaltyFactory registry("penalty");
+PenaltyRegistry& penalties() {
+  // Filled with the built-ins on first use, so no caller can meet an empty registry.
+  static PenaltyRegistry registry("penalty");
+  static const bool filled = (register_builtin_penalties(registry), true);
+  (void)filled;
   return registry;
 }
 
-void register_builtin_penalties(PenaltyFactory& registry) {
+void register_builtin_penalties(PenaltyRegistry& registry) {
   auto norm_limit = [&registry](const char* name, StateVector which, double fallback,
                                 const char* what) {
     registry.add(

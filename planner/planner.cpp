@@ -1,6 +1,8 @@
 #include "planner/planner.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -8,7 +10,6 @@
 #include "core/error.hpp"
 #include "problem/constraint_problem.hpp"
 #include "problem/initial_guess.hpp"
-#include "plugins/plugin_loader.hpp"
 
 namespace omnitraj {
 namespace {
@@ -18,6 +19,16 @@ double limit_of(const ProblemModel& m, const char* type, double fallback) {
   for (const Term& t : m.terms)
     if (t.enabled && t.type == type && t.penalty->limit() > 0.0) return t.penalty->limit();
   return fallback;
+}
+
+// The union of the enabled terms' StateNeeds, closed under "implies".
+unsigned needs_of(const std::vector<Term>& terms) {
+  unsigned needs = 0;
+  for (const Term& t : terms)
+    if (t.enabled) needs |= t.penalty->needs();
+  if (needs & kNeedAngularAcceleration) needs |= kNeedAngularVelocity;
+  if (needs & kNeedAngularVelocity) needs |= kNeedAttitude;
+  return needs;
 }
 
 SolverOptions options_from(const Settings& S) {
@@ -37,41 +48,91 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
   ProblemModel& m = *model_;
   m.spec = std::move(spec);
   const std::string& file = m.spec.source;
-  load_plugins(m.spec.plugins, file, "plugins");  // no-op for files already loaded
-  if (m.spec.penalties.empty()) m.spec.penalties = default_penalties();
+  // A name a plugin would register is unknown until the caller loads the plugins.
+  const std::string plugin_hint =
+      m.spec.plugins.empty() ? ""
+                             : "; the problem lists plugins: load them first (load_plugins, "
+                               "plugins/plugin_loader.hpp; the command line does)";
 
   try {
     m.attitude = attitude_maps().create(m.spec.settings.attitude_map);
   } catch (const UnknownNameError& e) {
-    throw InputError(file, "settings.attitude_map", e.what());
+    throw InputError(file, "settings.attitude_map", e.what() + plugin_hint);
   }
   if (!solvers().contains(m.spec.settings.solver))
     throw InputError(file, "settings.solver",
-                     fmt::format("unknown solver '{}' (known: {})", m.spec.settings.solver,
-                                 solvers().known()));
+                     fmt::format("unknown solver '{}' (known: {}){}", m.spec.settings.solver,
+                                 solvers().known(), plugin_hint));
 
   m.corridor = build_corridor(m.spec);
   const PenaltyContext context{m.spec.vehicle, m.spec.gravity, m.corridor.given,
                                m.corridor.shrunk, m.corridor.margin};
-  for (const TermSpec& ts : m.spec.penalties) {
+  const std::vector<std::string> names = term_names(m.spec.penalties);
+  for (std::size_t k = 0; k < m.spec.penalties.size(); ++k) {
+    const TermSpec& ts = m.spec.penalties[k];
+    for (std::size_t j = 0; j < k; ++j)
+      if (names[j] == names[k])
+        throw InputError(file, ts.field + ".name",
+                         fmt::format("the name '{}' is taken by {}", names[k],
+                                     m.spec.penalties[j].field));
+    if (!(ts.weight > 0.0) || !std::isfinite(ts.weight))
+      throw InputError(file, ts.field + ".weight",
+                       fmt::format("must be a positive number (got {})", ts.weight));
     Term term;
+    term.name = names[k];
     term.type = ts.type;
     term.weight = ts.weight;
     term.enabled = ts.enabled;
-    try {
-      term.penalty = penalties().create(ts.type, Params(ts.params, file, ts.field), context);
-    } catch (const UnknownNameError& e) {
-      throw InputError(file, ts.field + ".type", e.what());
+    if (ts.object) {
+      term.penalty = ts.object;
+    } else if (ts.maker) {
+      term.penalty = ts.maker(context);
+      if (!term.penalty) throw InputError(file, ts.field, "the term's maker returned no term");
+    } else {
+      try {
+        term.penalty = penalties().create(ts.type, Params(ts.params, file, ts.field), context);
+      } catch (const UnknownNameError& e) {
+        throw InputError(file, ts.field + ".type", e.what() + plugin_hint);
+      }
     }
-    if (term.enabled) m.needs |= term.penalty->needs();
     m.terms.push_back(std::move(term));
   }
-  if (m.needs & kNeedAngularAcceleration) m.needs |= kNeedAngularVelocity;
-  if (m.needs & kNeedAngularVelocity) m.needs |= kNeedAttitude;
+  m.needs = needs_of(m.terms);
 
   x0_ = build_layout_and_initial_guess(m, limit_of(m, "velocity", 1.0),
                                        limit_of(m, "angular_velocity", 1.0));
   objective_ = std::make_unique<TrajectoryObjective>(m);
+}
+
+std::size_t Planner::index_of(const std::string& name) const {
+  const std::vector<Term>& terms = model_->terms;
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    if (terms[k].name == name) return k;
+  std::string list;
+  for (const Term& t : terms) list += (list.empty() ? "" : ", ") + t.name;
+  throw std::out_of_range(fmt::format("no term named '{}' (terms: {})", name,
+                                      list.empty() ? std::string("none") : list));
+}
+
+const Term& Planner::term(const std::string& name) const { return model_->terms[index_of(name)]; }
+
+void Planner::set_weight(const std::string& name, double weight) {
+  if (!(weight > 0.0) || !std::isfinite(weight))
+    throw std::invalid_argument(fmt::format("set_weight('{}', {}): weights are positive", name,
+                                            weight));
+  const std::size_t k = index_of(name);
+  // The model keeps its statement in step with the terms it evaluates.
+  model_->terms[k].weight = weight;
+  model_->spec.penalties[k].weight = weight;
+}
+
+void Planner::set_enabled(const std::string& name, bool on) {
+  const std::size_t k = index_of(name);
+  model_->terms[k].enabled = on;
+  model_->spec.penalties[k].enabled = on;
+  model_->needs = needs_of(model_->terms);
+  // The objective sizes its work by what the enabled terms read.
+  objective_ = std::make_unique<TrajectoryObjective>(*model_);
 }
 
 Trajectory Planner::trajectory_of(const VecX& x) {
@@ -106,12 +167,13 @@ PlanResult Planner::plan_with(Solver& solver,
   SolverOptions options = solver_options();
   options.callback = std::move(on_iteration);
   VecX x = x0_;
-  if (!solver.takes_constraints()) {
+  ConstrainedSolver* constrained = solver.as_constrained();
+  if (!constrained) {
     SolverSummary summary = solver.solve(*objective_, x, options);
     return result_at(x, std::move(summary), solver.name());
   }
   ConstraintProblem problem(*model_);
-  SolverSummary summary = solver.solve_constrained(problem, x, options);
+  SolverSummary summary = constrained->solve_constrained(problem, x, options);
   // Say which enabled terms this form left out (they have no residuals); the dense check
   // still judges them.
   const std::vector<std::string> absent = problem.absent_terms();

@@ -1,6 +1,7 @@
 // Planner: from a ProblemSpec to a verified trajectory. Construction validates the problem
 // (InputError on bad input) and builds the model, the decision-vector layout and the initial
-// guess; plan() runs the chosen solver and reports on dense samples.
+// guess; plan() runs the chosen solver and reports on dense samples. It loads nothing: the
+// plugins a problem lists are loaded by the caller (load_plugins) before the Planner is made.
 #pragma once
 
 #include <functional>
@@ -53,10 +54,20 @@ class Planner {
   // `solver` is the name the result reports.
   PlanResult result_at(const VecX& x, SolverSummary summary, std::string solver);
 
+  // Terms by name (TermSpec::name: by default their type). A new weight or switch holds from
+  // the next plan() on; the initial guess stays the one made at construction.
+  // std::out_of_range, listing the names, for a name the problem does not have.
+  const Term& term(const std::string& name) const;
+  const std::vector<Term>& terms() const { return model_->terms; }
+  void set_weight(const std::string& name, double weight);  // > 0
+  void set_enabled(const std::string& name, bool on);
+
   // Sample spacing of the dense check.
   double check_dt = 0.01;
 
  private:
+  std::size_t index_of(const std::string& name) const;
+
   std::unique_ptr<ProblemModel> model_;
   std::unique_ptr<TrajectoryObjective> objective_;
   VecX x0_;

@@ -1,5 +1,6 @@
-// Registers the built-in penalties, attitude maps and solvers, once per process. Every entry
-// point (the command line, the library's Planner, tests) calls it before using a registry.
+// The built-in penalties, attitude maps and solvers. The registries (penalties(),
+// attitude_maps(), solvers()) fill themselves on first use, so nothing has to call this; it
+// remains for code that wants them made at a point of its choosing (and for older callers).
 #pragma once
 
 namespace omnitraj {

@@ -51,7 +51,7 @@ namespace omnitraj {
 // What a plugin registers; the loader commits it to the registries after checking the names.
 class PluginHost {
  public:
-  void add_penalty(std::string name, PenaltyFactory::Factory factory, std::string description) {
+  void add_penalty(std::string name, PenaltyRegistry::Factory factory, std::string description) {
     penalties_.push_back({std::move(name), std::move(description), std::move(factory)});
   }
   void add_attitude_map(std::string name, AttitudeMapRegistry::Factory factory,
@@ -62,12 +62,12 @@ class PluginHost {
     solvers_.push_back({std::move(name), std::move(description), std::move(factory)});
   }
 
-  const std::vector<PenaltyFactory::Entry>& penalties() const { return penalties_; }
+  const std::vector<PenaltyRegistry::Entry>& penalties() const { return penalties_; }
   const std::vector<AttitudeMapRegistry::Entry>& attitude_maps() const { return attitude_maps_; }
   const std::vector<SolverRegistry::Entry>& solvers() const { return solvers_; }
 
  private:
-  std::vector<PenaltyFactory::Entry> penalties_;
+  std::vector<PenaltyRegistry::Entry> penalties_;
   std::vector<AttitudeMapRegistry::Entry> attitude_maps_;
   std::vector<SolverRegistry::Entry> solvers_;
 };
@@ -93,7 +93,7 @@ namespace plugin_detail {
       sizeof(SampleState), alignof(SampleState), sizeof(StateGradient), alignof(StateGradient),
       sizeof(PenaltyContext), sizeof(Vehicle), sizeof(AttitudeState), alignof(AttitudeState),
       sizeof(Params), sizeof(PluginHost), sizeof(std::string),
-      sizeof(PenaltyFactory::Factory), sizeof(nlohmann::json), EIGEN_WORLD_VERSION,
+      sizeof(PenaltyRegistry::Factory), sizeof(nlohmann::json), EIGEN_WORLD_VERSION,
       EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, static_cast<int>(EIGEN_MAX_STATIC_ALIGN_BYTES),
       NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR, cxx11_abi);
   return text;

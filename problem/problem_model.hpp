@@ -17,10 +17,11 @@ namespace omnitraj {
 
 // One named, weighted term; switched off terms stay listed (ablations) but cost nothing.
 struct Term {
+  std::string name;  // unique in the problem (TermSpec::name)
   std::string type;
   double weight = 1.0;
   bool enabled = true;
-  std::unique_ptr<Penalty> penalty;
+  std::shared_ptr<const Penalty> penalty;
 };
 
 // x = [xi_1 .. xi_{M-1} | sigma_1 .. sigma_{M-1} | tau_1 .. tau_M]: joint j's position is

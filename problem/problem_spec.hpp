@@ -2,13 +2,16 @@
 // Plain data: validation happens where it is read (io/problem_reader) and in Planner.
 #pragma once
 
+#include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "core/types.hpp"
+#include "penalties/penalty.hpp"
 #include "state/vehicle.hpp"
 
 namespace omnitraj {
@@ -28,15 +31,30 @@ struct PolytopeSpec {
   VecX b;
 };
 
-// One weighted term of the objective. `params` is the term's whole JSON object, so a term
-// (built-in or plugin) reads its own parameters from it.
+// Makes a term object once the problem's corridor is known (for terms added in code that need
+// the PenaltyContext).
+using TermMaker = std::function<std::unique_ptr<Penalty>(const PenaltyContext&)>;
+
+// One weighted term of the objective. Its name, type, weight and switch live here and only
+// here; `params` holds the term's own parameters (e.g. "max"), which the term reads.
 struct TermSpec {
+  // Unique per problem; "" means the default: the type, or type_2, type_3, ... for a second
+  // and third term of one type (term_names()).
+  std::string name;
   std::string type;
   double weight = 1.0;
   bool enabled = true;
   nlohmann::json params = nlohmann::json::object();
+  // A term made in code (add_term with an object or a maker) instead of by the registry's
+  // `type`. Copies of the spec share the object; terms are immutable during a solve.
+  std::shared_ptr<const Penalty> object;
+  TermMaker maker;
   std::string field;  // where it came from, e.g. "penalties[2]", for error messages
 };
+
+// The effective names of `terms`, in order (see TermSpec::name). Repeated explicit names are
+// not resolved here: Planner refuses them.
+std::vector<std::string> term_names(const std::vector<TermSpec>& terms);
 
 struct Settings {
   int order = 4;                         // MINCO s; polynomial degree 2s - 1
@@ -61,18 +79,39 @@ struct Settings {
   double check_limit_tolerance = 0.05;     // fraction of each limit
 };
 
+// The paper's four terms with its weights and limits.
+std::vector<TermSpec> default_penalties();
+
 struct ProblemSpec {
   std::string source;  // file name for messages ("" when built in code)
   Vehicle vehicle;
   double gravity = 9.81;
   BoundaryState start, goal;
   std::vector<PolytopeSpec> corridor;
-  std::vector<TermSpec> penalties;   // empty = the paper's four terms with their defaults
+  // The terms, by default the paper's four; an empty list is a problem without terms (the
+  // dense check still requires the body inside the corridor).
+  std::vector<TermSpec> penalties = default_penalties();
+  // Shared libraries that register the terms, maps or solvers this problem names. Reading a
+  // file only records them: whoever plans loads them (load_plugins, plugins/plugin_loader.hpp),
+  // as the command line does.
   std::vector<std::string> plugins;  // resolved paths
   Settings settings;
-};
 
-// The paper's four terms with its weights and limits.
-std::vector<TermSpec> default_penalties();
+  // Terms by name (see TermSpec::name). Each returns the new term, whose name it sets.
+  // A registered type with its own parameters (as in a problem file's "penalties" entry,
+  // without "type" and "weight"):
+  TermSpec& add_term(const std::string& type, double weight,
+                     nlohmann::json params = nlohmann::json::object());
+  // A term object made in code, or a maker for one that needs the corridor:
+  TermSpec& add_term(const std::string& name, std::unique_ptr<Penalty> term, double weight);
+  TermSpec& add_term(const std::string& name, TermMaker maker, double weight);
+  // The term of that name; std::out_of_range listing the names when there is none.
+  TermSpec& term(const std::string& name);
+  const TermSpec& term(const std::string& name) const;
+  bool has_term(const std::string& name) const;
+  void remove_term(const std::string& name);
+  void set_weight(const std::string& name, double weight) { term(name).weight = weight; }
+  void set_enabled(const std::string& name, bool on) { term(name).enabled = on; }
+};
 
 }  // namespace omnitraj

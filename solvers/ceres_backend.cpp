@@ -39,7 +39,8 @@ class TrackedCallback final : public ceres::IterationCallback {
     // Iteration 0 is the starting point, not an iteration.
     const bool go_on = s.iteration == 0 ? !tracked_.should_stop()
                                         : tracked_.end_iteration(parameters_, s.cost,
-                                                                 s.gradient_max_norm, true);
+                                                                 s.gradient_max_norm,
+                                                                 ConvergenceTests::ours);
     if (go_on) return ceres::SOLVER_CONTINUE;
     return tracked_.stop_reason() == StopReason::error ? ceres::SOLVER_ABORT
                                                        : ceres::SOLVER_TERMINATE_SUCCESSFULLY;

@@ -12,7 +12,8 @@
 //
 // Costs: Ipopt 3.11 with MUMPS spends about 2 ms of CPU per iteration on its own bookkeeping
 // (mostly MUMPS), whatever n, so it only pays off when evaluations are expensive. Solves are
-// serialised process-wide, because MUMPS' sequential build is not thread-safe.
+// serialised process-wide, together with ipopt_constrained's under one lock
+// (solvers/ipopt_common.hpp), because MUMPS' sequential build is not thread-safe.
 #pragma once
 
 #include <string>

@@ -9,7 +9,9 @@
 // infeasibility). The returned x is the best point by feasibility first, then cost; a run that
 // ends without a feasible point says so, and is `failed` when Ipopt claimed convergence.
 //
-// Handed a plain Objective (no constraints), it is exactly the `ipopt` backend.
+// Through solve(): a ConstrainedObjective is solved with its constraints; a plain Objective
+// (no constraints) is exactly the `ipopt` backend, with its message prefixed. Solves hold the
+// one Ipopt lock (solvers/ipopt_common.hpp), shared with `ipopt`.
 #pragma once
 
 #include <string>
@@ -18,13 +20,15 @@
 
 namespace omnitraj {
 
-class IpoptConstrainedSolver final : public Solver {
+class IpoptConstrainedSolver final : public ConstrainedSolver {
  public:
   std::string name() const override { return "ipopt_constrained"; }
-  bool takes_constraints() const override { return true; }
-  SolverSummary solve(Objective& f, VecX& x, const SolverOptions& options) override;
   SolverSummary solve_constrained(ConstrainedObjective& f, VecX& x,
                                   const SolverOptions& options) override;
+
+ protected:
+  SolverSummary solve_without_constraints(Objective& f, VecX& x,
+                                          const SolverOptions& options) override;
 };
 
 }  // namespace omnitraj

@@ -1,49 +1,43 @@
 #include "solvers/nlopt_constrained.hpp"
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
-#include <new>
-#include <stdexcept>
 #include <vector>
 
-#include <fmt/format.h>
 #include <nlopt.hpp>
 
-#include "solvers/nlopt_backend.hpp"
-#include "solvers/tracked_constrained.hpp"
+#include "solvers/nlopt_common.hpp"
+#include "solvers/tracked_objective.hpp"
 
 namespace omnitraj {
 
 namespace {
 
-double rejected_cost(double best) {
-  return (std::isfinite(best) ? best : 0.0) + 1e6 * std::max(1.0, std::abs(best));
-}
-
 struct Context {
-  ConstrainedTracker& tracked;
+  TrackedObjective& tracked;
   const ConstrainedObjective& f;
   nlopt::opt* opt;
   std::vector<double> jacobian;  // the sparse entries, scattered into NLopt's dense rows
 };
 
 void after_evaluation(Context& ctx, const double* x) {
-  ConstrainedTracker& t = ctx.tracked;
-  if (t.last_judged()) t.end_iteration(x, t.last_cost(), t.last_violation());
+  TrackedObjective& t = ctx.tracked;
+  // An iteration is an evaluation that completes a new point; convergence is NLopt's ftol.
+  if (t.last_judged())
+    t.end_iteration(x, t.last_cost(), t.last_violation(), ConvergenceTests::backends);
   if (!t.should_stop() && t.time_up()) t.request_stop(StopReason::time_limit);
   if (t.should_stop()) ctx.opt->force_stop();
 }
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
   Context& ctx = *static_cast<Context*>(data);
-  ConstrainedTracker& t = ctx.tracked;
+  TrackedObjective& t = ctx.tracked;
   if (t.should_stop()) {
     ctx.opt->force_stop();
     if (grad) std::fill(grad, grad + n, 0.0);
     return rejected_cost(t.best_cost());
   }
-  double f = t.cost(x, grad);
+  double f = t.evaluate(x, grad);
   if (!std::isfinite(f)) {
     f = rejected_cost(t.best_cost());
     if (grad) std::fill(grad, grad + n, 0.0);
@@ -55,7 +49,7 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
 void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
                  void* data) {
   Context& ctx = *static_cast<Context*>(data);
-  ConstrainedTracker& t = ctx.tracked;
+  TrackedObjective& t = ctx.tracked;
   bool ok = !t.should_stop() && t.constraints(x, result, grad ? ctx.jacobian.data() : nullptr);
   if (!ok) {
     std::fill(result, result + m, 1e6);
@@ -90,79 +84,42 @@ class WithoutConstraints final : public ConstrainedObjective {
   std::vector<int> start_, columns_;
 };
 
-SolverStatus status_of_result(nlopt::result code) {
-  switch (code) {
-    case nlopt::SUCCESS:
-    case nlopt::STOPVAL_REACHED:
-    case nlopt::FTOL_REACHED:
-    case nlopt::XTOL_REACHED: return SolverStatus::converged;
-    case nlopt::MAXEVAL_REACHED: return SolverStatus::max_iterations;
-    case nlopt::MAXTIME_REACHED: return SolverStatus::time_limit;
-    case nlopt::ROUNDOFF_LIMITED: return SolverStatus::line_search_failed;
-    default: return SolverStatus::failed;
-  }
-}
-
 }  // namespace
 
-SolverSummary NloptSlsqpSolver::solve(Objective& f, VecX& x, const SolverOptions& options) {
-  if (auto* constrained = dynamic_cast<ConstrainedObjective*>(&f))
-    return solve_constrained(*constrained, x, options);
+SolverSummary NloptSlsqpSolver::solve_without_constraints(Objective& f, VecX& x,
+                                                          const SolverOptions& options) {
   WithoutConstraints plain(f);
   return solve_constrained(plain, x, options);
 }
 
 SolverSummary NloptSlsqpSolver::solve_constrained(ConstrainedObjective& f, VecX& x,
-                                                        const SolverOptions& options) {
+                                                  const SolverOptions& options) {
   SolverSummary summary;
-  ConstrainedTracker tracked(f, options);
-  if (!prepare_constrained_run(name(), tracked, x, options, summary)) return summary;
+  TrackedObjective tracked(f, options);
+  if (!prepare_run(name(), tracked, x, options, summary)) return summary;
 
   const unsigned n = static_cast<unsigned>(tracked.dimension());
   const unsigned m = static_cast<unsigned>(tracked.constraint_count());
-  nlopt::result code = nlopt::FAILURE;
   std::string error;
-  try {
-    nlopt::opt opt(nlopt::LD_SLSQP, n);
-    Context context{tracked, f, &opt, std::vector<double>(f.jacobian_columns().size())};
-    opt.set_min_objective(&objective, &context);
-    if (m > 0)
-      opt.add_inequality_mconstraint(&constraints, &context,
-                                     std::vector<double>(m, f.constraint_tolerance()));
-    opt.set_ftol_rel(options.function_tolerance);
-    opt.set_ftol_abs(options.function_tolerance);
-    if (std::isfinite(options.time_limit)) opt.set_maxtime(options.time_limit);
-    const long long max_eval = static_cast<long long>(options.max_iterations) *
-                               (static_cast<long long>(options.max_line_search) + 1);
-    opt.set_maxeval(static_cast<int>(std::min<long long>(max_eval, INT_MAX)));
-    std::vector<double> xv(x.data(), x.data() + x.size());
-    double f_opt = 0.0;
-    code = opt.optimize(xv, f_opt);
-  } catch (const nlopt::roundoff_limited&) {
-    code = nlopt::ROUNDOFF_LIMITED;
-  } catch (const nlopt::forced_stop&) {
-    code = nlopt::FORCED_STOP;
-  } catch (const std::bad_alloc&) {
-    code = nlopt::OUT_OF_MEMORY;
-  } catch (const std::invalid_argument& e) {
-    code = nlopt::INVALID_ARGS;
-    error = e.what();
-  } catch (const std::runtime_error& e) {
-    code = nlopt::FAILURE;
-    error = e.what();
-  }
-  tracked.finish(summary, x);
-
-  const StopReason reason = tracked.stop_reason();
-  summary.status = reason != StopReason::none ? status_of(reason) : status_of_result(code);
-  summary.raw_code = static_cast<int>(code);
-  summary.message = fmt::format("{}: NLopt {} ({}), {} constraints", name(),
-                                nlopt_result_to_string(static_cast<nlopt_result>(code)),
-                                static_cast<int>(code), m);
-  if (reason != StopReason::none) summary.message += std::string(": ") + describe(reason);
-  if (!error.empty()) summary.message += ": " + error;
-  tracked.vet_progress(summary);
-  tracked.vet_feasibility(summary);
+  const nlopt::result code = run_guarded(
+      [&] {
+        nlopt::opt opt(nlopt::LD_SLSQP, n);
+        Context context{tracked, f, &opt, std::vector<double>(f.jacobian_columns().size())};
+        opt.set_min_objective(&objective, &context);
+        if (m > 0)
+          opt.add_inequality_mconstraint(&constraints, &context,
+                                         std::vector<double>(m, f.constraint_tolerance()));
+        opt.set_ftol_rel(options.function_tolerance);
+        opt.set_ftol_abs(options.function_tolerance);
+        if (std::isfinite(options.time_limit)) opt.set_maxtime(options.time_limit);
+        opt.set_maxeval(max_evaluations(options));
+        std::vector<double> xv(x.data(), x.data() + x.size());
+        double f_opt = 0.0;
+        return opt.optimize(xv, f_opt);
+      },
+      &error);
+  tracked.finish(summary, x);  // rethrows an exception from the objective or the constraints
+  fill_summary(summary, name(), tracked, code, error, /*failure_means_no_descent=*/false);
   return summary;
 }
 

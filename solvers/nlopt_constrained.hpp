@@ -18,7 +18,9 @@
 // zero gradient and violated constraints. The returned x is the best point by feasibility
 // first, then cost.
 //
-// Handed a plain Objective it solves that without constraints (SLSQP is then a BFGS method).
+// Through solve(): a ConstrainedObjective is solved with its constraints; a plain Objective
+// is solved without any (SLSQP is then a BFGS method), with the same tracker rules as a
+// constrained run (NLopt's ftol decides convergence).
 #pragma once
 
 #include <string>
@@ -27,13 +29,15 @@
 
 namespace omnitraj {
 
-class NloptSlsqpSolver final : public Solver {
+class NloptSlsqpSolver final : public ConstrainedSolver {
  public:
   std::string name() const override { return "nlopt_slsqp_constrained"; }
-  bool takes_constraints() const override { return true; }
-  SolverSummary solve(Objective& f, VecX& x, const SolverOptions& options) override;
   SolverSummary solve_constrained(ConstrainedObjective& f, VecX& x,
                                   const SolverOptions& options) override;
+
+ protected:
+  SolverSummary solve_without_constraints(Objective& f, VecX& x,
+                                          const SolverOptions& options) override;
 };
 
 }  // namespace omnitraj

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "solvers/external_solvers.hpp"
 #include "solvers/lbfgs.hpp"
 
 namespace omnitraj {
@@ -60,8 +61,19 @@ std::string SolverSummary::BriefReport() const {
   return report;
 }
 
+SolverSummary ConstrainedSolver::solve(Objective& f, VecX& x, const SolverOptions& options) {
+  // The one place that asks what f is, so that a Solver& caller gets the documented behaviour.
+  if (auto* constrained = dynamic_cast<ConstrainedObjective*>(&f))
+    return solve_constrained(*constrained, x, options);
+  return solve_without_constraints(f, x, options);
+}
+
 SolverRegistry& solvers() {
+  // Filled with the built-ins on first use, so no caller can meet an empty registry.
   static SolverRegistry registry("solver");
+  static const bool filled = (register_builtin_solvers(registry),
+                              register_external_solvers(registry), true);
+  (void)filled;
   return registry;
 }
 

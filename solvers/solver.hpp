@@ -24,7 +24,7 @@ class Objective {
 };
 
 // min f(x) subject to m inequality constraints c_k(x) <= 0, for the solvers that take
-// constraints (Solver::takes_constraints). The Jacobian dc/dx has a sparsity pattern that is
+// constraints (ConstrainedSolver). The Jacobian dc/dx has a sparsity pattern that is
 // fixed for a whole solve, in compressed-row form: row k's entries are at the columns
 // jacobian_columns()[jacobian_row_start()[k] .. jacobian_row_start()[k + 1]).
 class ConstrainedObjective : public Objective {
@@ -97,6 +97,8 @@ struct SolverSummary {
   std::string BriefReport() const;
 };
 
+class ConstrainedSolver;
+
 class Solver {
  public:
   virtual ~Solver() = default;
@@ -104,27 +106,45 @@ class Solver {
   // Minimises f from x (in/out). On return x holds the best iterate seen, whatever the status.
   virtual SolverSummary solve(Objective& f, VecX& x, const SolverOptions& options) = 0;
 
-  // Whether this solver wants the hard-constrained form of a problem: a caller that has one
-  // (problem/constraint_problem.hpp) then calls solve_constrained instead of solve.
-  virtual bool takes_constraints() const { return false; }
-  // Minimises f subject to its constraints; x (in/out) holds the best iterate on return
-  // (feasible ones first). The default, for solvers that do not take constraints, returns
-  // status `failed` without touching x.
-  virtual SolverSummary solve_constrained(ConstrainedObjective& /*f*/, VecX& /*x*/,
-                                          const SolverOptions& /*options*/) {
-    SolverSummary summary;
-    summary.status = SolverStatus::failed;
-    summary.message = name() + ": does not take constraints";
-    return summary;
-  }
+  // This solver's constrained interface, or null when it takes only the penalty form. A caller
+  // that has the hard-constrained form of a problem (problem/constraint_problem.hpp) hands it
+  // to a non-null result's solve_constrained; no flag to test, no dynamic_cast.
+  virtual ConstrainedSolver* as_constrained() { return nullptr; }
+  virtual const ConstrainedSolver* as_constrained() const { return nullptr; }
+};
+
+// A solver that takes the hard-constrained form (min f s.t. c(x) <= 0).
+//
+// Handed an Objective through solve() (as the conformance tests and any Solver& caller do):
+// when f is in fact a ConstrainedObjective it is solved with its constraints, exactly as
+// solve_constrained would; otherwise f is minimised without constraints, as each backend's
+// header says (ipopt_constrained runs the `ipopt` backend, nlopt_slsqp_constrained runs SLSQP
+// with no constraint). Either way the usual contract of solve holds (best iterate in x).
+class ConstrainedSolver : public Solver {
+ public:
+  SolverSummary solve(Objective& f, VecX& x, const SolverOptions& options) final;
+  // Minimises f subject to its constraints; x (in/out) holds the best iterate on return,
+  // feasible ones first (a feasible point beats an infeasible one, then the lower cost wins,
+  // among infeasible ones the smaller violation).
+  virtual SolverSummary solve_constrained(ConstrainedObjective& f, VecX& x,
+                                          const SolverOptions& options) = 0;
+
+  ConstrainedSolver* as_constrained() final { return this; }
+  const ConstrainedSolver* as_constrained() const final { return this; }
+
+ protected:
+  // solve() on an objective without constraints.
+  virtual SolverSummary solve_without_constraints(Objective& f, VecX& x,
+                                                  const SolverOptions& options) = 0;
 };
 
 using SolverRegistry = Registry<Solver>;
 
+// The process-wide registry, holding every built-in backend from its first use on.
 SolverRegistry& solvers();
 
-// Adds lbfgs; the external backends come from register_external_solvers
-// (solvers/external_solvers.hpp), called by register_builtins (plugins/builtins.hpp).
+// For a registry of one's own: register_builtin_solvers adds lbfgs, register_external_solvers
+// (solvers/external_solvers.hpp) the NLopt, Ipopt and Ceres backends.
 void register_builtin_solvers(SolverRegistry& registry);
 
 }  // namespace omnitraj

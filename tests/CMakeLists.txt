@@ -33,6 +33,8 @@ foreach(t map_test path_search_test corridor_generation_test pipeline_test
   omnitraj_test(${t} LIBS omnitraj)
 endforeach()
 omnitraj_test(solver_conformance_test LIBS omnitraj_solvers)
+omnitraj_test(objective_alloc_test LIBS omnitraj)
+omnitraj_test(ipopt_threads_test LIBS omnitraj)
 
 # These run the real program.
 foreach(t scenario_test cli_test pipeline_test bench_command_test plugin_test check_test
@@ -45,3 +47,24 @@ endforeach()
 # The layer check (tools/check_layers) on this tree, on planted faults, and its graph in the docs.
 add_test(NAME check_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh
          ${PROJECT_SOURCE_DIR})
+omnitraj_test(terms_api_test LIBS omnitraj)
+
+# The README's "library in 20 lines" is examples/library.cpp: built, run on the slot with
+# ipopt_constrained (it must plan a verified trajectory), and compared with the README's text.
+add_executable(library_example ${PROJECT_SOURCE_DIR}/examples/library.cpp)
+target_link_libraries(library_example PRIVATE omnitraj)
+add_test(NAME library_example
+         COMMAND library_example ${PROJECT_SOURCE_DIR}/examples/slot.json
+                 ${CMAKE_CURRENT_BINARY_DIR}/library_example.traj.json)
+add_test(NAME readme_library_is_the_example
+         COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+                 -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/library.cpp
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example_check.cmake)
+
+# Hostile input and failing writes, run through the real program under time and memory budgets.
+omnitraj_test(hostile_input_test LIBS omnitraj)
+add_dependencies(hostile_input_test omnitraj_cli)
+
+# The hard-but-feasible suite (bench/hard_suite, `omnitraj suite`); it runs the program.
+omnitraj_test(suite_test LIBS omnitraj)
+add_dependencies(suite_test omnitraj_cli)

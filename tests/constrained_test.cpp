@@ -351,11 +351,19 @@ class Disc final : public ConstrainedObjective {
 
 const char* const kConstrainedSolvers[] = {"ipopt_constrained", "nlopt_slsqp_constrained"};
 
-std::unique_ptr<Solver> constrained_solver(const std::string& name) {
+// The registry hands out Solvers; a constrained backend must offer its constrained interface.
+struct ConstrainedHandle {
+  std::unique_ptr<Solver> owner;
+  ConstrainedSolver* operator->() const { return owner->as_constrained(); }
+};
+
+ConstrainedHandle constrained_solver(const std::string& name) {
   register_builtins();
-  std::unique_ptr<Solver> s = solvers().create(name);
-  EXPECT_TRUE(s->takes_constraints()) << name;
-  return s;
+  ConstrainedHandle h{solvers().create(name)};
+  if (!h.owner->as_constrained()) throw std::logic_error(name + " is not a ConstrainedSolver");
+  EXPECT_EQ(h.owner->as_constrained(), static_cast<const Solver&>(*h.owner).as_constrained())
+      << name;
+  return h;
 }
 
 TEST(ConstrainedBackends, ReachTheConstrainedMinimum) {
@@ -432,6 +440,72 @@ TEST(ConstrainedBackends, ExceptionsPropagateAndNanStartIsReported) {
         constrained_solver(name)->solve_constrained(g, nan_start, SolverOptions());
     EXPECT_EQ(s.status, SolverStatus::non_finite) << name << ": " << s.BriefReport();
   }
+}
+
+// Which registered solvers take the constrained form: exactly the two *_constrained ones, and
+// their constrained interface is the solver itself.
+TEST(ConstrainedBackends, OnlyTheConstrainedBackendsOfferTheInterface) {
+  register_builtins();
+  int constrained = 0;
+  for (const auto& e : solvers().entries()) {
+    std::unique_ptr<Solver> s = e.factory();
+    const bool named = e.name.size() > 12 && e.name.rfind("_constrained") == e.name.size() - 12;
+    EXPECT_EQ(s->as_constrained() != nullptr, named) << e.name;
+    if (ConstrainedSolver* c = s->as_constrained()) {
+      EXPECT_EQ(static_cast<Solver*>(c), s.get()) << e.name;
+      ++constrained;
+    }
+  }
+  EXPECT_EQ(constrained, 2);
+}
+
+// A ConstrainedObjective handed to solve() is solved with its constraints (the same run as
+// solve_constrained); a plain Objective is solved without any (ipopt_constrained as ipopt).
+TEST(ConstrainedBackends, SolveOfAConstrainedObjectiveKeepsItsConstraints) {
+  for (const char* name : kConstrainedSolvers) {
+    Disc a, b;
+    VecX xa(2), xb(2);
+    xa << -0.5, 0.3;
+    xb = xa;
+    const SolverSummary sa = constrained_solver(name)->solve_constrained(a, xa, SolverOptions());
+    std::unique_ptr<Solver> plain = solvers().create(name);
+    Objective& as_objective = b;
+    const SolverSummary sb = plain->solve(as_objective, xb, SolverOptions());
+    EXPECT_EQ(xa, xb) << name;
+    EXPECT_EQ(sa.iterations, sb.iterations) << name;
+    EXPECT_EQ(sa.message, sb.message) << name;
+    EXPECT_NEAR(xb.norm(), 1.0, 1e-6) << name;  // on the disc's rim, not at (2, 2)
+  }
+}
+
+// The cost of Disc without its constraints: minimum at (2, 2).
+class DiscCostOnly final : public Objective {
+ public:
+  int dimension() const override { return 2; }
+  double evaluate(const VecX& x, VecX& g) override { return disc.evaluate(x, g); }
+  Disc disc;
+};
+
+TEST(ConstrainedBackends, SolveOfAPlainObjectiveIgnoresConstraints) {
+  register_builtins();
+  for (const char* name : kConstrainedSolvers) {
+    DiscCostOnly f;
+    VecX x(2);
+    x << -0.5, 0.3;
+    const SolverSummary s = solvers().create(name)->solve(f, x, SolverOptions());
+    EXPECT_EQ(s.status, SolverStatus::converged) << name << ": " << s.BriefReport();
+    EXPECT_LT((x - VecX::Constant(2, 2.0)).lpNorm<Eigen::Infinity>(), 1e-4) << name;
+  }
+  // ipopt_constrained on a plain objective is the ipopt backend, message prefixed.
+  DiscCostOnly f1, f2;
+  VecX x1(2), x2(2);
+  x1 << -0.5, 0.3;
+  x2 = x1;
+  const SolverSummary s1 = solvers().create("ipopt_constrained")->solve(f1, x1, SolverOptions());
+  const SolverSummary s2 = solvers().create("ipopt")->solve(f2, x2, SolverOptions());
+  EXPECT_EQ(x1, x2);
+  EXPECT_EQ(s1.iterations, s2.iterations);
+  EXPECT_EQ(s1.message, "ipopt_constrained (no constraints, as ipopt): " + s2.message);
 }
 
 // Every registered solver through Planner::plan on the slot at a coarse sampling and a

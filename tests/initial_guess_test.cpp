@@ -2,6 +2,8 @@
 // every joint where it can, and a warning where an overlap cannot hold the body.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
 
@@ -27,20 +29,26 @@ TEST(InitialGuess, PiecesFollowTheDocumentedRule) {
 }
 
 TEST(InitialGuess, BodyIsTurnedToFitTheSlotAtTheOverlapJoints) {
+  // The slot: polytope 0 is the free space, polytope 1 the slot, so the layout has a joint
+  // between a piece in 0 and the next one in 1 (asserted, so that the test cannot pass on a
+  // layout without one).
   Planner planner(slot_problem());
   TrajectoryObjective& f = planner.objective();
   Minco::RowMat points;
   VecX T;
   f.decode(planner.initial_guess(), points, T);
   const auto& m = planner.model();
+  std::vector<int> joints;
+  for (int j = 0; j + 1 < m.layout.pieces; ++j)
+    if (m.layout.piece_polytope[j] == 0 && m.layout.piece_polytope[j + 1] == 1) joints.push_back(j);
+  ASSERT_FALSE(joints.empty()) << "no joint between polytopes 0 and 1 in the slot's layout";
   AttitudeState a;
-  for (int j = 0; j + 1 < m.layout.pieces; ++j) {
-    if (m.layout.piece_polytope[j] != 0 || m.layout.piece_polytope[j + 1] != 1) continue;
+  for (int j : joints) {
     // The joint between the free space and the slot: the body must fit in the slot there.
     m.attitude->forward(points.row(j).tail<3>().transpose(), Vec3::Zero(), Vec3::Zero(), a);
     const Vec3 p = points.row(j).head<3>().transpose();
     for (const Vec3& v : m.spec.vehicle.shape)
-      EXPECT_LE(m.corridor.given[1].signed_distance(p + a.R * v), 1e-9);
+      EXPECT_LE(m.corridor.given[1].signed_distance(p + a.R * v), 1e-9) << "joint " << j;
   }
 }
 

@@ -569,9 +569,23 @@ TEST(SolverRegistry, CreatesLbfgsAndListsKnownNamesForUnknownOnes) {
   EXPECT_EQ(solver->solve(f, x, SolverOptions()).status, SolverStatus::converged);
 }
 
-TEST(SolverRegistry, ProcessWideRegistryIsOneObject) {
-  EXPECT_EQ(&solvers(), &solvers());
+// What one call to solvers() registers, every later call and every thread sees (a registry
+// made per call or per thread would lose plugins' and built-ins' entries).
+TEST(SolverRegistry, ProcessWideRegistryKeepsItsEntriesAcrossCallsAndThreads) {
   EXPECT_EQ(solvers().kind(), "solver");
+  if (!solvers().contains("lbfgs")) register_builtin_solvers(solvers());
+  ASSERT_TRUE(solvers().contains("lbfgs"));
+  // The entries persist: registering them again is refused.
+  EXPECT_THROW(register_builtin_solvers(solvers()), std::runtime_error);
+  bool seen_in_thread = false;
+  std::string created;
+  std::thread other([&] {
+    seen_in_thread = solvers().contains("lbfgs");
+    if (seen_in_thread) created = solvers().create("lbfgs")->name();
+  });
+  other.join();
+  EXPECT_TRUE(seen_in_thread);
+  EXPECT_EQ(created, "lbfgs");
 }
 
 }  // namespace

@@ -125,12 +125,8 @@ TEST_P(MincoTest, ExplicitEnergyGradientMatchesDifferencesInCoefficients) {
   // J(c + h e) for a coefficient of the highest power of the last piece.
   const int r = 2 * s * M - 1;
   const RowMat c0 = minco.coefficients();
+  // J(c) = sum_i integral of |c_i^(s)(t)|^2 over [0, T_i], written out in the monomials.
   auto energy_of = [&](const RowMat& c) {
-    Minco probe;
-    probe.configure(s, M, 6);
-    probe.set_boundary(head, tail);
-    probe.generate(points, T);
-    // Replace the coefficients through an equivalent direct formula: energy of row-perturbed c.
     double J = 0.0;
     for (int i = 0; i < M; ++i)
       for (int a = s; a < 2 * s; ++a)

@@ -57,6 +57,7 @@ double worst_gradient_error(const Case& c, int only, double noise_sd) {
   EXPECT_TRUE(std::isfinite(f0));
   f0 = f.evaluate(x, g);
   double worst = 0.0;
+  int resolved = 0;  // variables where the rounding allowance is below 1e-4 relative
   for (int i = 0; i < x.size(); ++i) {
     const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
     auto along = [&](double xi) {
@@ -64,32 +65,25 @@ double worst_gradient_error(const Case& c, int only, double noise_sd) {
       y[i] = xi;
       return f.evaluate(y, scratch);
     };
-    // Four estimates, the closest one judged: five-point with a moderate step (little
-    // rounding), its Richardson extrapolation (for small slopes that are differences of large
-    // contributions), and three-point with small steps (not fooled when a step straddles the
-    // kink of a cubic hinge max(g, 0)^3, whose third derivative jumps). A wrong gradient
-    // disagrees with all of them.
-    const double h3 = 1e-5 * std::max(1.0, std::abs(x[i]));
-    const double estimates[4] = {testing::five_point(along, x[i], h),
-                                 testing::extrapolated(along, x[i], h),
-                                 (along(x[i] + h3) - along(x[i] - h3)) / (2 * h3),
-                                 (along(x[i] + h3 / 10) - along(x[i] - h3 / 10)) / (h3 / 5)};
-    int best = 0;
-    for (int e = 1; e < 4; ++e)
-      if (std::abs(estimates[e] - g[i]) < std::abs(estimates[best] - g[i])) best = e;
-    const double fd = estimates[best];
-    // Differences of f cannot resolve a slope below about eps |f| / h (f is large where
-    // cubic penalties are active): that rounding floor is allowed on top of 1e-5 relative.
-    const double floor =
-        64 * std::numeric_limits<double>::epsilon() * std::abs(f0) /
-        (best == 3 ? h3 / 10 : best == 2 ? h3 : h / 2);
-    const double err = std::abs(fd - g[i]);
+    // One estimate: the five-point central difference (truncation O(h^4)) at h = 1e-4
+    // relative. Its rounding: each value of f is off by a few ulps of |f| (f is large where
+    // cubic penalties are active), and the stencil's weights sum to 18 / (12 h), so 4 ulps per
+    // value allow 6 eps |f| / h on top of 1e-5 relative.
+    const double fd = testing::five_point(along, x[i], h);
+    const double rounding = 6 * std::numeric_limits<double>::epsilon() * std::abs(f0) / h;
     const double scale = std::max({1.0, std::abs(fd), std::abs(g[i])});
-    EXPECT_LT(err, 1e-5 * scale + floor)
-        << "variable " << i << ": analytic " << g[i] << " vs " << fd << " (f = " << f0
-        << ", rounding floor " << floor << ")";
+    const double tolerance = 1e-5 * scale + rounding;
+    const double err = std::abs(fd - g[i]);
+    EXPECT_LT(err, tolerance) << "variable " << i << ": analytic " << g[i] << " vs " << fd
+                              << " (f = " << f0 << ", rounding allowance " << rounding << ")";
+    if (rounding < 1e-4 * scale) ++resolved;
     worst = std::max(worst, err / scale);
   }
+  // The rounding allowance must not swallow the check: for most entries a gradient error of
+  // 1e-4 relative fails it. (In open space, sped up until the limits bind, |f| is so large
+  // that a quarter of the slopes are below its rounding; DirectionalDerivativesMatch covers
+  // those.)
+  EXPECT_GE(resolved, 0.7 * x.size()) << resolved << " of " << x.size() << " resolved";
   return worst;
 }
 

@@ -202,12 +202,13 @@ TEST(PluginLoader, AProblemLoadsItsPluginsRelativeToItsFile) {
   put(dir.file("p.json"), j);
   const ProblemSpec spec = read_problem_file(dir.file("p.json"));
   EXPECT_EQ(spec.plugins[0], (dir.path() / "lib" / "libcamera_target.so").string());
+  load_problem_plugins(spec);  // reading loads nothing; this explicit call does
   EXPECT_TRUE(penalties().contains("camera_target"));
 
   j["plugins"] = {"lib/libcamera_target.so", "missing.so"};
   put(dir.file("p.json"), j);
   try {
-    read_problem_file(dir.file("p.json"));
+    load_problem_plugins(read_problem_file(dir.file("p.json")));
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), dir.file("p.json"));
@@ -220,7 +221,7 @@ TEST(PluginLoader, AProblemLoadsItsPluginsRelativeToItsFile) {
   j["penalties"].back()["type"] = "camera_targt";
   put(dir.file("p.json"), j);
   try {
-    read_problem_file(dir.file("p.json"));
+    load_problem_plugins(read_problem_file(dir.file("p.json")));
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "penalties[4].type");

@@ -199,7 +199,10 @@ TEST(ProblemReader, FullFileBecomesExactlyTheExpectedSpec) {
     EXPECT_EQ(s.penalties[i].type, types[i]);
     EXPECT_EQ(s.penalties[i].weight, weights[i]) << i;
     EXPECT_EQ(s.penalties[i].enabled, enabled[i]) << i;
-    EXPECT_EQ(s.penalties[i].params, given[i]) << i;  // the whole object, as given
+    // The term's own keys only: name, type, weight and enabled live in the TermSpec.
+    json own = given[i];
+    for (const char* key : {"type", "weight", "enabled", "name"}) own.erase(key);
+    EXPECT_EQ(s.penalties[i].params, own) << i;
     EXPECT_EQ(s.penalties[i].field, "penalties[" + std::to_string(i) + "]");
   }
   EXPECT_TRUE(s.plugins.empty());
@@ -290,7 +293,7 @@ TEST(ProblemReader, PenaltyWeightsDefaultToThePapersForBuiltinsAndToOneElse) {
   ASSERT_EQ(s.penalties.size(), 2u);
   EXPECT_EQ(s.penalties[0].weight, 1e4);
   EXPECT_EQ(s.penalties[1].weight, 1.0);
-  EXPECT_EQ(s.penalties[1].params, (json{{"type", "my_term"}, {"k", 3}}));
+  EXPECT_EQ(s.penalties[1].params, (json{{"k", 3}}));
 }
 
 // With plugins, a name may be one they register: the reader accepts it and
@@ -336,9 +339,11 @@ TEST(ProblemReader, PluginsAreResolvedAgainstTheFilesDirectory) {
                           dir.path().string())
                 .plugins[0],
             (dir.path() / "libs/liba.so").string());
-  // Reading the file also loads its plugins: a missing one is an error naming plugins[0].
+  // Reading the file loads nothing; loading its plugins (an explicit call) names plugins[0]
+  // when one is missing.
+  const ProblemSpec read = read_problem_file(dir.file("p.json"));
   try {
-    read_problem_file(dir.file("p.json"));
+    load_problem_plugins(read);
     FAIL() << "no error for a missing plugin";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "plugins[0]");
@@ -485,8 +490,6 @@ std::vector<BadInput> bad_inputs() {
        "must be a number (got string)"},
       {"b entry infinite", [](json& j) { j["corridor"][1]["b"][0] = kInf; }, "corridor[1].b[0]",
        "must be finite (got inf)"},
-      {"penalties empty", [](json& j) { j["penalties"] = json::array(); }, "penalties",
-       "must list at least one term (leave it out for the paper's four terms)"},
       {"penalty a string", [](json& j) { j["penalties"] = {"velocity"}; }, "penalties[0]",
        "must be an object (got string)"},
       {"penalty type missing", [](json& j) { j["penalties"] = {{{"weight", 1}}}; },

@@ -1,0 +1,169 @@
+// TrajectoryObjective::evaluate allocates nothing once warmed up (docs/architecture.md: the
+// workspace lives in the objective), for every attitude map, with every term active so that
+// the backward passes run too. This binary replaces the global operator new/delete with
+// counting versions, and on glibc also malloc (Eigen's dynamic matrices use std::malloc, not
+// operator new).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "attitude/attitude_map.hpp"
+#include "planner/planner.hpp"
+#include "plugins/builtins.hpp"
+#include "problem/scenarios.hpp"
+
+namespace {
+std::atomic<long> g_news{0};
+std::atomic<long> g_mallocs{0};
+}  // namespace
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
+#define OMNITRAJ_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define OMNITRAJ_SANITIZED 1
+#endif
+
+#if !defined(OMNITRAJ_SANITIZED)
+#define OMNITRAJ_COUNTS_NEW 1
+// Every replaceable allocating form is counted (the aligned ones too, for over-aligned types).
+void* operator new(std::size_t size) {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return operator new(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
+  return operator new(size, tag);
+}
+void* operator new(std::size_t size, std::align_val_t align) {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#if defined(__GLIBC__)
+#define OMNITRAJ_COUNTS_MALLOC 1
+// glibc lets the program's malloc replace the library's; these forward to its own.
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void __libc_free(void*);
+void* malloc(std::size_t size) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) {
+  g_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+void free(void* p) { __libc_free(p); }
+}
+#endif
+#endif
+
+namespace omnitraj {
+namespace {
+
+struct Counts {
+  long news, mallocs;
+};
+Counts now() { return {g_news.load(), g_mallocs.load()}; }
+
+// The counters see what they must: a new expression and an Eigen vector.
+TEST(ObjectiveAllocations, CountersSeeAllocations) {
+#ifndef OMNITRAJ_COUNTS_NEW
+  GTEST_SKIP() << "allocation counting needs a build without sanitizers";
+#endif
+  const Counts before = now();
+  auto* p = new std::vector<int>(100);
+  EXPECT_GT(now().news, before.news);
+  delete p;
+#ifdef OMNITRAJ_COUNTS_MALLOC
+  const long m = now().mallocs;
+  VecX v = VecX::Random(64);
+  EXPECT_GT(now().mallocs, m);
+  EXPECT_TRUE(v.allFinite());
+#endif
+}
+
+// A point of the slot where every term is active: the initial guess, perturbed and sped up
+// until each term has a positive cost (as tests/objective_test.cpp does).
+VecX active_point(Planner& planner, TrajectoryObjective& f, unsigned seed) {
+  const auto& L = planner.model().layout;
+  VecX g(L.dimension);
+  for (double speed_up = 0.0; speed_up <= 2.0; speed_up += 0.1) {
+    VecX x = planner.initial_guess();
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    for (int i = 0; i < x.size(); ++i) x[i] += noise(rng);
+    for (int i = 0; i < L.pieces; ++i) x[L.tau_offset + i] -= speed_up;
+    f.evaluate(x, g);
+    bool all = true;
+    for (double t : f.parts().terms) all = all && t > 0.0;
+    if (all) return x;
+  }
+  ADD_FAILURE() << "could not make every term active";
+  return planner.initial_guess();
+}
+
+TEST(ObjectiveAllocations, EvaluateAllocatesNothingAfterAWarmUp) {
+#ifndef OMNITRAJ_COUNTS_NEW
+  GTEST_SKIP() << "allocation counting needs a build without sanitizers";
+#endif
+  register_builtins();
+  std::vector<std::string> maps;
+  for (const auto& e : attitude_maps().entries()) maps.push_back(e.name);
+  ASSERT_GE(maps.size(), 3u);  // stereographic, lie_algebra, euler_zyx at least
+  for (const std::string& map : maps) {
+    SCOPED_TRACE(map);
+    ProblemSpec spec = slot_problem();
+    spec.settings.attitude_map = map;
+    Planner planner(spec);
+    TrajectoryObjective& f = planner.objective();
+    // Three different points (so that the samples that are active differ), all made first.
+    const std::vector<VecX> points = {active_point(planner, f, 11), active_point(planner, f, 12),
+                                      planner.initial_guess()};
+    VecX g(f.dimension());
+    f.evaluate(points[0], g);  // the warm-up
+    double sum = 0.0;
+    const Counts before = now();
+    for (int repeat = 0; repeat < 2; ++repeat)
+      for (const VecX& x : points) sum += f.evaluate(x, g);
+    const Counts after = now();
+    EXPECT_TRUE(std::isfinite(sum));
+    EXPECT_EQ(after.news - before.news, 0) << "operator new calls in 6 evaluations";
+    EXPECT_EQ(after.mallocs - before.mallocs, 0) << "malloc calls in 6 evaluations";
+  }
+}
+
+}  // namespace
+}  // namespace omnitraj
