@@ -16,42 +16,7 @@
 #include "solvers/lbfgs.hpp"
 #include "solvers/solver.hpp"
 
-// Counts heap allocations so a test can check that iterations allocate nothing. Eigen
-// allocates with std::malloc (not operator new), so malloc itself is wrapped; on glibc the
-// program's definitions replace the library's and forward to its internal entry points.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
-#define OMNITRAJ_SANITIZED 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define OMNITRAJ_SANITIZED 1
-#endif
-#if defined(__GLIBC__) && !defined(OMNITRAJ_SANITIZED)
-#define OMNITRAJ_COUNTS_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void free(void* p) { __libc_free(p); }
-}
-#endif
+#include "support/allocation_counter.hpp"
 
 namespace omnitraj {
 namespace {
@@ -513,9 +478,9 @@ TEST(Lbfgs, IterationsDoNotAllocate) {
   GTEST_SKIP() << "allocation counting needs glibc and no sanitizer";
 #endif
   {  // the counter sees Eigen's allocations
-    const long before = g_allocations.load();
+    const long before = g_mallocs.load();
     VecX probe = VecX::Random(64);
-    EXPECT_GT(g_allocations.load(), before);
+    EXPECT_GT(g_mallocs.load(), before);
     EXPECT_TRUE(probe.allFinite());
   }
   Rosenbrock f(50);
@@ -524,7 +489,7 @@ TEST(Lbfgs, IterationsDoNotAllocate) {
   std::vector<long> count;
   count.reserve(10000);
   o.callback = [&count](const IterationInfo&) {
-    count.push_back(g_allocations.load());
+    count.push_back(g_mallocs.load());
     return true;
   };
   const SolverSummary s = LbfgsSolver().solve(f, x, o);
