@@ -78,7 +78,8 @@ TEST_F(SuiteTest, EveryWitnessPassesTheCheckAgain) {
     const WitnessCheck again = check_witness(s.problem, s.witness);
     EXPECT_TRUE(again.ok) << s.name << ": " << again.message;
     EXPECT_GT(again.points, 100) << s.name;
-    EXPECT_GE(again.turns, 1) << s.name;
+    // A passage needs a turn into its attitude; a random map's path may need none.
+    if (s.family != "map") EXPECT_GE(again.turns, 1) << s.name;
     EXPECT_GE(again.min_spare, 0.0) << s.name;
     EXPECT_NEAR(again.margin, s.problem.settings.safety_margin + 0.005, 1e-12);
   }

@@ -18,7 +18,7 @@ start=$(date +%s)
 
 if [ ! -f "$build/CMakeCache.txt" ] || ! grep -q "OMNITRAJ_FUZZ:BOOL=ON" "$build/CMakeCache.txt"; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DOMNITRAJ_FUZZ=ON -DOMNITRAJ_BUILD_BENCH=OFF \
+    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" -DOMNITRAJ_FUZZ=ON -DOMNITRAJ_BUILD_BENCH=OFF \
     -DOMNITRAJ_BUILD_TESTS=OFF >/dev/null
 fi
 cmake --build "$build" --target omnitraj_fuzzers -j"$jobs"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer: configures a
-# separate build folder with clang (-O1 -g, assertions on, every finding fatal), builds every
+# separate build folder with clang (-O1 with line tables for the reports' file:line, assertions
+# on, every finding fatal), builds every
 # target (the libFuzzer targets too, so tools/ci-fuzz.sh can reuse the build) and runs ctest,
 # which also replays every fuzz seed and regression input once (fuzz_*_corpus tests).
 # Usage: bash tools/ci-sanitizers.sh [BUILD_DIR]   (default build-sanitize)
@@ -12,7 +13,7 @@ jobs=${JOBS:-$(nproc)}
 start=$(date +%s)
 
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug \
-  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DOMNITRAJ_FUZZ=ON -DOMNITRAJ_BUILD_BENCH=OFF \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" -DOMNITRAJ_FUZZ=ON -DOMNITRAJ_BUILD_BENCH=OFF \
   -DOMNITRAJ_BUILD_TESTS=ON >/dev/null
 cmake --build "$build" -j"$jobs"
 built=$(date +%s)
