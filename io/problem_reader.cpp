@@ -59,6 +59,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 class Reader {
  public:
   explicit Reader(const std::string& file) : file_(file) {}
+  const std::string& file() const { return file_; }
 
   [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
     throw InputError(file_, field, problem);
@@ -356,12 +357,7 @@ std::vector<TermSpec> read_penalties(const Reader& r, const json& doc) {
     term.field = fi;
     terms.push_back(std::move(term));
   }
-  const std::vector<std::string> names = term_names(terms);
-  for (std::size_t k = 0; k < names.size(); ++k)
-    for (std::size_t j = 0; j < k; ++j)
-      if (names[j] == names[k])
-        r.fail(join(terms[k].field, "name"),
-               "the name '" + names[k] + "' is taken by " + terms[j].field);
+  check_term_names(terms, r.file());
   return terms;
 }
 

@@ -67,14 +67,10 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
   m.corridor = build_corridor(m.spec);
   const PenaltyContext context{m.spec.vehicle, m.spec.gravity, m.corridor.given,
                                m.corridor.shrunk, m.corridor.margin};
+  check_term_names(m.spec.penalties, file);
   const std::vector<std::string> names = term_names(m.spec.penalties);
   for (std::size_t k = 0; k < m.spec.penalties.size(); ++k) {
     const TermSpec& ts = m.spec.penalties[k];
-    for (std::size_t j = 0; j < k; ++j)
-      if (names[j] == names[k])
-        throw InputError(file, ts.field + ".name",
-                         fmt::format("the name '{}' is taken by {}", names[k],
-                                     m.spec.penalties[j].field));
     if (!(ts.weight > 0.0) || !std::isfinite(ts.weight))
       throw InputError(file, ts.field + ".weight",
                        fmt::format("must be a positive number (got {})", ts.weight));

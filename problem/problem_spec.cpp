@@ -1,7 +1,10 @@
 #include "problem/problem_spec.hpp"
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace omnitraj {
 
@@ -39,6 +42,17 @@ std::vector<std::string> term_names(const std::vector<TermSpec>& terms) {
     names.push_back(n);
   }
   return names;
+}
+
+void check_term_names(const std::vector<TermSpec>& terms, const std::string& file) {
+  const std::vector<std::string> names = term_names(terms);
+  std::map<std::string, std::size_t> first;  // name -> the term that has it
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const auto [at, fresh] = first.emplace(names[k], k);
+    if (!fresh)
+      throw InputError(file, terms[k].field + ".name",
+                       "the name '" + names[k] + "' is taken by " + terms[at->second].field);
+  }
 }
 
 namespace {

@@ -53,8 +53,12 @@ struct TermSpec {
 };
 
 // The effective names of `terms`, in order (see TermSpec::name). Repeated explicit names are
-// not resolved here: Planner refuses them.
+// not resolved here: check_term_names refuses them.
 std::vector<std::string> term_names(const std::vector<TermSpec>& terms);
+
+// InputError(file, "<field>.name", "the name 'x' is taken by <field>") at the first term whose
+// name repeats an earlier one's (the reader and the Planner both ask).
+void check_term_names(const std::vector<TermSpec>& terms, const std::string& file);
 
 struct Settings {
   int order = 4;                         // MINCO s; polynomial degree 2s - 1
