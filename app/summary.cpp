@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -112,6 +113,31 @@ void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& m
     out << fmt::format("  ... and {} more warnings (listed in the trajectory file)\n",
                        model.warnings.size() - kSummaryWarnings);
   if (!r.check.warning.empty()) out << "  warning: " << r.check.warning << "\n";
+  const FeasibilityReport& F = r.feasibility;
+  if (F.rounds.size() > 1 || F.exhausted || F.stopped) {
+    out << fmt::format("  feasibility loop: {} rounds, returned round {}{}\n", F.rounds.size(),
+                       F.returned_round + 1,
+                       F.exhausted ? fmt::format(", budget ({}) exhausted", F.budget)
+                       : F.stopped ? ", stopped"
+                                   : "");
+    for (std::size_t n = 0; n < F.rounds.size(); ++n) {
+      const FeasibilityRound& fr = F.rounds[n];
+      // The term furthest beyond its tolerance this round, relative to it.
+      std::string worst = "none";
+      double ratio = -HUGE_VAL;
+      for (std::size_t k = 0; k < fr.violation.size() && k < r.check.terms.size(); ++k) {
+        const TermReport& t = r.check.terms[k];
+        if (!t.enabled || !(t.allowed > 0.0)) continue;
+        if (fr.violation[k] / t.allowed > ratio) {
+          ratio = fr.violation[k] / t.allowed;
+          worst = fmt::format("{} {:+.4f} {}", model.terms[k].name, fr.violation[k], t.unit);
+        }
+      }
+      out << fmt::format("    round {}: {:5} iterations, {:8.1f} ms, {} pairs raised, worst {}{}\n",
+                         n + 1, fr.iterations, fr.time_ms, fr.raised, worst,
+                         fr.verified ? "  verified" : "");
+    }
+  }
   if (r.usable())
     out << "  verified: the body is inside the corridor and every enabled term within its "
            "tolerance on the dense samples\n";

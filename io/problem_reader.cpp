@@ -421,6 +421,10 @@ const SettingRule kSettingRules[] = {
     real_rule("constraint_tolerance", Kind::positive, &Settings::constraint_tolerance),
     real_rule("check_corridor_tolerance", Kind::positive, &Settings::check_corridor_tolerance),
     real_rule("check_limit_tolerance", Kind::positive, &Settings::check_limit_tolerance),
+    int_rule("feasibility_rounds", &Settings::feasibility_rounds, 0, 1000),
+    // "> 1" is checked by Planner (the rules know positive and non-negative only).
+    real_rule("feasibility_growth", Kind::positive, &Settings::feasibility_growth),
+    real_rule("feasibility_time", Kind::positive, &Settings::feasibility_time),
 };
 
 Settings read_settings(const Reader& r, const json& doc) {

@@ -13,6 +13,36 @@ namespace {
 
 nlohmann::json vec(const Eigen::Ref<const VecX>& v) { return json_array(v); }
 
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+// The feasibility loop's rounds, by term name (names are unique; types need not be).
+nlohmann::json feasibility_json(const FeasibilityReport& f, const ProblemModel& model) {
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const FeasibilityRound& r : f.rounds) {
+    nlohmann::json viol = nlohmann::json::object();
+    for (std::size_t k = 0; k < model.terms.size() && k < r.violation.size(); ++k)
+      if (model.terms[k].enabled) viol[model.terms[k].name] = number_or_null(r.violation[k]);
+    rounds.push_back({{"max_violation", viol},
+                      {"body_outside_m", number_or_null(r.body_outside)},
+                      {"iterations", r.iterations},
+                      {"raised", r.raised},
+                      {"verified", r.verified},
+                      {"time_ms", r.time_ms}});
+  }
+  nlohmann::json mult = nlohmann::json::object();
+  for (std::size_t k = 0; k < model.terms.size() && k < f.max_multiplier.size(); ++k)
+    mult[model.terms[k].name] = f.max_multiplier[k];
+  return {{"rounds", f.rounds.size()},
+          {"returned_round", f.returned_round + 1},
+          {"per_round", rounds},
+          {"max_multiplier", mult},
+          {"budget_exhausted", f.exhausted},
+          {"budget", f.budget.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.budget)},
+          {"stopped", f.stopped}};
+}
+
 
 }  // namespace
 
@@ -75,6 +105,10 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   }
   j["sample_dt"] = n >= 0 ? nlohmann::json(dt) : nlohmann::json(nullptr);
   if (!warnings.empty()) j["warnings"] = warnings;
+  // Only when the loop re-solved or its budget or a stop ended it: a file verified by the
+  // first solve stays as it was.
+  const FeasibilityReport& F = r.feasibility;
+  if (F.rounds.size() > 1 || F.exhausted || F.stopped) j["feasibility"] = feasibility_json(r.feasibility, model);
 
   const int s = traj.order();
   nlohmann::json pieces = nlohmann::json::array();

@@ -222,6 +222,17 @@ Diagnosis diagnose(const PlanResult& r, const ProblemModel& model) {
                                       to_string(r.summary.status), r.summary.message));
     else if (r.summary.status == SolverStatus::stopped)
       d.details.push_back("the run was stopped before it converged (interrupt or callback)");
+    const FeasibilityReport& F = r.feasibility;
+    if (F.exhausted)
+      d.details.push_back(fmt::format(
+          "the feasibility loop spent its budget ({}: {} rounds, settings.feasibility_rounds "
+          "{}, feasibility_time {} s) without passing the check; the round closest to passing "
+          "(round {}) is returned",
+          F.budget, F.rounds.size(), model.spec.settings.feasibility_rounds,
+          model.spec.settings.feasibility_time, F.returned_round + 1));
+    else if (F.stopped)
+      d.details.push_back(fmt::format("the feasibility loop was stopped in round {}",
+                                      F.rounds.size()));
   }
   for (std::string& fact : geometric_infeasibility(model)) d.details.push_back(std::move(fact));
   return d;

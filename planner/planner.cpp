@@ -1,5 +1,6 @@
 #include "planner/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -30,6 +31,10 @@ unsigned needs_of(const std::vector<Term>& terms) {
   if (needs & kNeedAngularVelocity) needs |= kNeedAttitude;
   return needs;
 }
+
+// check_badness beyond which a round starts again from the initial guess (5: e.g. the body
+// 5 cm outside the corridor with its 1 cm tolerance).
+constexpr double kRestartBadness = 5.0;
 
 SolverOptions options_from(const Settings& S) {
   SolverOptions o;
@@ -94,6 +99,17 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
     m.terms.push_back(std::move(term));
   }
   m.needs = needs_of(m.terms);
+  // Code-built problems skip the reader, and the reader's rules know no "> 1".
+  const Settings& S = m.spec.settings;
+  if (S.feasibility_rounds < 0)
+    throw InputError(file, "settings.feasibility_rounds",
+                     fmt::format("must be >= 0 (got {})", S.feasibility_rounds));
+  if (!(S.feasibility_growth > 1.0) || !std::isfinite(S.feasibility_growth))
+    throw InputError(file, "settings.feasibility_growth",
+                     fmt::format("must be a number > 1 (got {})", S.feasibility_growth));
+  if (!(S.feasibility_time > 0.0))
+    throw InputError(file, "settings.feasibility_time",
+                     fmt::format("must be > 0 s (got {})", S.feasibility_time));
 
   x0_ = build_layout_and_initial_guess(m, limit_of(m, "velocity", 1.0),
                                        limit_of(m, "angular_velocity", 1.0));
@@ -140,7 +156,8 @@ Trajectory Planner::trajectory_of(const VecX& x) {
 
 SolverOptions Planner::solver_options() const { return options_from(model_->spec.settings); }
 
-PlanResult Planner::result_at(const VecX& x, SolverSummary summary, std::string solver) {
+PlanResult Planner::result_at(const VecX& x, SolverSummary summary, std::string solver,
+                              std::vector<double>* piece_worst) {
   PlanResult result;
   result.summary = std::move(summary);
   result.solver = std::move(solver);
@@ -149,7 +166,7 @@ PlanResult Planner::result_at(const VecX& x, SolverSummary summary, std::string 
   objective_->evaluate(x, g);
   result.cost = objective_->parts();
   result.trajectory = trajectory_of(x);
-  result.check = check_trajectory(*model_, result.trajectory, check_dt);
+  result.check = check_trajectory(*model_, result.trajectory, check_dt, piece_worst);
   return result;
 }
 
@@ -164,10 +181,7 @@ PlanResult Planner::plan_with(Solver& solver,
   options.callback = std::move(on_iteration);
   VecX x = x0_;
   ConstrainedSolver* constrained = solver.as_constrained();
-  if (!constrained) {
-    SolverSummary summary = solver.solve(*objective_, x, options);
-    return result_at(x, std::move(summary), solver.name());
-  }
+  if (!constrained) return solve_penalty_form(solver, options, x);
   ConstraintProblem problem(*model_);
   SolverSummary summary = constrained->solve_constrained(problem, x, options);
   // Say which enabled terms this form left out (they have no residuals); the dense check
@@ -179,6 +193,114 @@ PlanResult Planner::plan_with(Solver& solver,
     summary.message += "; left out, no residuals: " + names;
   }
   return result_at(x, std::move(summary), solver.name());
+}
+
+PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, VecX& x) {
+  using Clock = std::chrono::steady_clock;
+  const Settings& S = model_->spec.settings;
+  const auto start = Clock::now();
+  const auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
+  objective_->reset_multipliers();
+  if (S.feasibility_rounds == 0) {  // the loop off: one solve, as before it existed
+    SolverSummary summary = solver.solve(*objective_, x, options);
+    return result_at(x, std::move(summary), solver.name());
+  }
+  // A stop by the caller's callback ends the loop as well as the round.
+  bool stopped = false;
+  if (options.callback) {
+    options.callback = [inner = std::move(options.callback), &stopped](const IterationInfo& i) {
+      if (inner(i)) return true;
+      stopped = true;
+      return false;
+    };
+  }
+  const std::size_t terms = model_->terms.size();
+  const int pieces = model_->layout.pieces;
+  std::vector<double> multipliers(terms * static_cast<std::size_t>(pieces), 1.0);
+  std::vector<double> piece_worst;
+  FeasibilityReport report;
+  PlanResult best;
+  double best_badness = 0.0;
+  SolverSummary total;  // work summed over the rounds
+  CheckReport last_check;
+  double last_badness = 0.0;
+  for (int round = 0;; ++round) {
+    const auto round_start = Clock::now();
+    int raised = 0;
+    if (round > 0) {
+      raised = raise_multipliers(*model_, last_check, piece_worst,
+                                 S.feasibility_growth, multipliers);
+      for (std::size_t k = 0; k < terms; ++k)
+        for (int i = 0; i < pieces; ++i)
+          objective_->set_multiplier(k, i, multipliers[k * pieces + i]);
+    }
+    const VecX x_before = x;
+    // Far from passing (the body never turned, say), the warm start holds the optimiser in
+    // that basin: start again from the initial guess, under the raised weights.
+    // (Measured on the suite: restarting every such round verifies more than restarting once.)
+    if (round > 0 && last_badness > kRestartBadness) x = x0_;
+    SolverSummary summary = solver.solve(*objective_, x, options);
+    total.iterations += summary.iterations;
+    total.evaluations += summary.evaluations;
+    total.time_ms += summary.time_ms;
+    if (round > 0 && !summary.usable()) x = x_before;  // keep the last usable point
+    // Cost parts at unit multipliers: the objective as the problem states it.
+    objective_->reset_multipliers();
+    PlanResult r = result_at(x, summary, solver.name(), &piece_worst);
+    last_check = r.check;
+    last_badness = check_badness(r.check, S.check_corridor_tolerance);
+    FeasibilityRound fr;
+    for (const TermReport& t : r.check.terms) fr.violation.push_back(t.max_violation);
+    fr.body_outside = r.check.body_outside;
+    fr.iterations = summary.iterations;
+    fr.raised = raised;
+    fr.verified = r.usable();
+    fr.time_ms = ms_since(round_start);
+    report.rounds.push_back(fr);
+    if (round == 0 || (r.summary.usable() && (last_badness < best_badness || r.usable()))) {
+      best = std::move(r);
+      best_badness = last_badness;
+      report.returned_round = round;
+    }
+    if (stopped) {
+      report.stopped = true;
+      break;
+    }
+    // A first solve cut short by max_iterations or time_limit keeps the user's limit (each
+    // round would get it afresh); a later round that spends max_iterations under its raised
+    // weights is the loop's business, and the next round may fix it (measured on the suite).
+    const bool finished = summary.status == SolverStatus::converged ||
+                          summary.status == SolverStatus::line_search_failed ||
+                          (round > 0 && summary.status == SolverStatus::max_iterations);
+    if (best.usable() || !finished || piece_worst.empty()) break;
+    if (round >= S.feasibility_rounds) {
+      report.budget = "rounds";
+      break;
+    }
+    if (ms_since(start) >= 1e3 * S.feasibility_time) {
+      report.budget = "time";
+      break;
+    }
+  }
+  report.exhausted = !report.budget.empty() && !best.usable();
+  report.max_multiplier.assign(terms, 1.0);
+  for (std::size_t k = 0; k < terms; ++k)
+    for (int i = 0; i < pieces; ++i)
+      report.max_multiplier[k] = std::max(report.max_multiplier[k], multipliers[k * pieces + i]);
+  if (report.rounds.size() > 1) {
+    best.summary.iterations = total.iterations;
+    best.summary.evaluations = total.evaluations;
+    best.summary.time_ms = total.time_ms;
+    best.summary.message += fmt::format(
+        "; feasibility loop: {} rounds, returned round {}{}", report.rounds.size(),
+        report.returned_round + 1,
+        report.exhausted ? fmt::format(", budget ({}) exhausted", report.budget) : "");
+  }
+  best.feasibility = std::move(report);
+  objective_->reset_multipliers();
+  return best;
 }
 
 }  // namespace omnitraj

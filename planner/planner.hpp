@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "planner/feasibility.hpp"
 #include "problem/plan_check.hpp"
 #include "problem/problem_model.hpp"
 #include "problem/trajectory.hpp"
@@ -23,6 +24,10 @@ struct PlanResult {
   CostParts cost;          // at the returned trajectory
   Trajectory trajectory;
   CheckReport check;       // dense samples, settings' tolerances
+  // The feasibility loop's rounds (empty when it is off). With more than one round, summary
+  // is the returned round's status and message with iterations, evaluations and time_ms
+  // summed over all rounds.
+  FeasibilityReport feasibility;
   // True when the solver returned a point and the dense check accepts it (exit status 0).
   bool usable() const { return summary.usable() && check.ok; }
 };
@@ -40,6 +45,9 @@ class Planner {
   // constraints. Both are judged alike (cost parts of the penalty objective at the returned
   // point, trajectory, dense check); result.solver names the solver that ran. `on_iteration`
   // (optional) sees every iteration and may stop the run by returning false.
+  // On the penalty form, when the dense check fails, the feasibility loop re-solves with
+  // raised weights where it fails (settings.feasibility_*; planner/feasibility.hpp) and
+  // returns the round closest to passing; a stop by `on_iteration` ends the loop too.
   PlanResult plan(std::function<bool(const IterationInfo&)> on_iteration = {});
   // The same with a solver the caller made.
   PlanResult plan_with(Solver& solver, std::function<bool(const IterationInfo&)> on_iteration = {});
@@ -52,7 +60,9 @@ class Planner {
   // The result of a run that ended at x: the penalty cost parts there, the trajectory and its
   // dense check (so that every solver and form is judged alike).
   // `solver` is the name the result reports.
-  PlanResult result_at(const VecX& x, SolverSummary summary, std::string solver);
+  // `piece_worst` as for check_trajectory.
+  PlanResult result_at(const VecX& x, SolverSummary summary, std::string solver,
+                       std::vector<double>* piece_worst = nullptr);
 
   // Terms by name (TermSpec::name: by default their type). A new weight or switch holds from
   // the next plan() on; the initial guess stays the one made at construction.
@@ -66,6 +76,8 @@ class Planner {
   double check_dt = 0.01;
 
  private:
+  // The penalty form with the feasibility loop; x starts at the initial guess.
+  PlanResult solve_penalty_form(Solver& solver, SolverOptions options, VecX& x);
   std::size_t index_of(const std::string& name) const;
 
   std::unique_ptr<ProblemModel> model_;

@@ -9,9 +9,10 @@
 namespace omnitraj {
 
 CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajectory,
-                             double dt) {
+                             double dt, std::vector<double>* piece_worst) {
   const Settings& S = model.spec.settings;
   CheckReport report;
+  if (piece_worst) piece_worst->clear();
   for (const Term& term : model.terms) {
     TermReport r;
     r.type = term.type;
@@ -38,6 +39,9 @@ CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajec
   }
   const int n = std::max(1, static_cast<int>(steps));
   report.samples = n + 1;
+  const std::size_t pieces = static_cast<std::size_t>(trajectory.pieces());
+  if (piece_worst)
+    piece_worst->assign(model.terms.size() * pieces, -std::numeric_limits<double>::infinity());
   report.min_singularity_margin = std::numeric_limits<double>::infinity();
   report.body_outside = -std::numeric_limits<double>::infinity();
   for (int k = 0; k <= n; ++k) {
@@ -52,7 +56,10 @@ CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajec
     for (size_t i = 0; i < model.terms.size(); ++i) {
       double v = model.terms[i].penalty->violation(s);
       if (std::isnan(v)) v = std::numeric_limits<double>::infinity();  // never "satisfied"
-
+      if (piece_worst) {
+        double& w = (*piece_worst)[i * pieces + static_cast<std::size_t>(s.piece)];
+        w = std::max(w, v);
+      }
       if (v > report.terms[i].max_violation) {
         report.terms[i].max_violation = v;
         report.terms[i].at_time = t;

@@ -43,7 +43,10 @@ struct CheckReport {
 // verified: its enabled terms report an infinite violation and `warning` says why.
 inline constexpr double kMaxCheckSamples = 1e7;
 
+// `piece_worst` (optional): also the worst violation of each term on each piece, terms x
+// pieces row-major (-inf where a piece has no sample), for the feasibility loop; left empty
+// when the trajectory is not checked.
 CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajectory,
-                             double dt);
+                             double dt, std::vector<double>* piece_worst = nullptr);
 
 }  // namespace omnitraj

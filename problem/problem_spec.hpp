@@ -81,6 +81,13 @@ struct Settings {
   // Tolerances of the dense-sample check behind exit status 0.
   double check_corridor_tolerance = 0.01;  // m
   double check_limit_tolerance = 0.05;     // fraction of each limit
+  // The feasibility loop (planner/feasibility.hpp, docs/method.md): when the dense check
+  // fails, re-solve up to feasibility_rounds more times (0 = off), each time multiplying the
+  // weight of every violated (term, piece) by feasibility_growth (> 1, checked by Planner),
+  // starting no new round after feasibility_time s.
+  int feasibility_rounds = 6;
+  double feasibility_growth = 10.0;
+  double feasibility_time = 30.0;
 };
 
 // The paper's four terms with its weights and limits.

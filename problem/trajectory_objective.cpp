@@ -1,6 +1,9 @@
 #include "problem/trajectory_objective.hpp"
 
 #include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace omnitraj {
 namespace {
@@ -22,6 +25,20 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model) : model_(mod
   gT_.resize(M);
   parts_.terms.assign(model.terms.size(), 0.0);
   deriv_ = (model.needs & kNeedJerk) ? 3 : 2;
+  reset_multipliers();
+}
+
+void TrajectoryObjective::set_multiplier(std::size_t term, int piece, double factor) {
+  if (term >= model_.terms.size() || piece < 0 || piece >= model_.layout.pieces ||
+      !(factor > 0.0) || !std::isfinite(factor))
+    throw std::invalid_argument(fmt::format(
+        "set_multiplier({}, {}, {}): needs a term < {}, a piece < {} and a positive factor", term,
+        piece, factor, model_.terms.size(), model_.layout.pieces));
+  multipliers_[term * static_cast<std::size_t>(model_.layout.pieces) + piece] = factor;
+}
+
+void TrajectoryObjective::reset_multipliers() {
+  multipliers_.assign(model_.terms.size() * static_cast<std::size_t>(model_.layout.pieces), 1.0);
 }
 
 void TrajectoryObjective::decode(const VecX& x, Minco::RowMat& points, VecX& durations) const {
@@ -76,7 +93,7 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
 
 // Trapezoidal quadrature of every term over every piece at kappa + 1 samples
 // t_ij = (j / kappa) T_i, with the chain rule into c_i and T_i:
-//   cost_ij = W f(state(c_i, t_ij)) w_j T_i / kappa,
+//   cost_ij = W f(state(c_i, t_ij)) w_j T_i / kappa   (W = weight * multiplier(term, i)),
 //   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
 //   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
 void TrajectoryObjective::add_penalties(bool with_gradient) {
@@ -105,6 +122,8 @@ void TrajectoryObjective::add_penalties(bool with_gradient) {
     double* gc = gc_.data() + static_cast<size_t>(n) * 6 * i;
     st.piece = i;
     st.polytope = m.layout.piece_polytope[i];
+    const double* mult = multipliers_.data() + i;  // mult[k * pieces]: term k on this piece
+    const std::size_t stride = static_cast<std::size_t>(m.layout.pieces);
     double gTi = 0.0;
     for (int j = 0; j <= kappa; ++j) {
       const double alpha = static_cast<double>(j) / kappa;
@@ -141,10 +160,12 @@ void TrajectoryObjective::add_penalties(bool with_gradient) {
       for (size_t k = 0; k < m.terms.size(); ++k) {
         const Term& term = m.terms[k];
         if (!term.enabled) continue;
-        const double f = term.penalty->evaluate(st, term.weight * w, grad);
+        // weight * 1.0 == weight exactly: unit multipliers leave every bit as it was.
+        const double W = term.weight * mult[k * stride];
+        const double f = term.penalty->evaluate(st, W * w, grad);
         if (f == 0.0) continue;
-        F += term.weight * f;
-        parts_.terms[k] += term.weight * w * f;
+        F += W * f;
+        parts_.terms[k] += W * w * f;
       }
       if (F == 0.0 || !with_gradient) continue;
 

@@ -33,6 +33,16 @@ class TrajectoryObjective final : public Objective {
   const Minco& trajectory_of(const VecX& x);
 
   const CostParts& parts() const { return parts_; }  // of the last evaluate()
+
+  // Per-(term, piece) factors on the terms' weights, for the feasibility loop
+  // (planner/feasibility.hpp) to press harder where the dense check fails. All exactly 1.0
+  // unless set, so that the objective is then bit-identical to the unweighted one.
+  // multiplier(k, i): term k (ProblemModel::terms order), piece i.
+  double multiplier(std::size_t term, int piece) const {
+    return multipliers_[term * static_cast<std::size_t>(model_.layout.pieces) + piece];
+  }
+  void set_multiplier(std::size_t term, int piece, double factor);  // > 0, finite
+  void reset_multipliers();
   const ProblemModel& model() const { return model_; }
 
  private:
@@ -43,6 +53,7 @@ class TrajectoryObjective final : public Objective {
   Minco::RowMat points_, gc_, gq_;
   VecX T_, gT_;
   CostParts parts_;
+  std::vector<double> multipliers_;  // terms x pieces, row-major by term
   int deriv_ = 2;  // highest state derivative the terms read (3 when one reads jerk)
 };
 

@@ -68,3 +68,5 @@ add_dependencies(hostile_input_test omnitraj_cli)
 # The hard-but-feasible suite (bench/hard_suite, `omnitraj suite`); it runs the program.
 omnitraj_test(suite_test LIBS omnitraj)
 add_dependencies(suite_test omnitraj_cli)
+omnitraj_test(feasibility_test LIBS omnitraj)
+add_dependencies(feasibility_test omnitraj_cli)

@@ -366,6 +366,7 @@ std::string known_top = "corridor, description, format, goal, gravity, name, pen
 std::string known_boundary = "acceleration, angular_velocity, attitude, jerk, position, velocity";
 std::string known_settings =
     "attitude_map, check_corridor_tolerance, check_limit_tolerance, constraint_tolerance, "
+    "feasibility_growth, feasibility_rounds, feasibility_time, "
     "function_tolerance, gradient_tolerance, max_iterations, memory, "
     "min_pieces_per_polytope, order, piece_length, safety_margin, samples_per_piece, solver, "
     "time_limit, time_weight, waypoint_norm_weight";

@@ -173,6 +173,9 @@ TEST(Scenario, TightLimitIsHeldByTheNormalisedPenalty) {
   expect_binary_present();
   for (const bool normalised : {false, true}) {
     ProblemSpec spec = slot_problem();
+    // The single solve: the feasibility loop raises the pressure until the paper's form holds
+    // the limit too (tests/feasibility_test.cpp); here the two forms are compared as they are.
+    spec.settings.feasibility_rounds = 0;
     bool found = false;
     for (TermSpec& t : spec.penalties)
       if (t.type == "angular_velocity") {

@@ -1,0 +1,41 @@
+#include "planner/feasibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace omnitraj {
+
+int raise_multipliers(const ProblemModel& model, const CheckReport& check,
+                      const std::vector<double>& piece_worst, double growth,
+                      std::vector<double>& multipliers) {
+  const std::size_t terms = model.terms.size();
+  if (terms == 0 || piece_worst.size() != multipliers.size()) return 0;
+  const std::size_t pieces = multipliers.size() / terms;
+  const double half_growth = std::sqrt(growth);
+  int raised = 0;
+  for (std::size_t k = 0; k < terms; ++k) {
+    if (!model.terms[k].enabled || k >= check.terms.size()) continue;
+    const double allowed = check.terms[k].allowed;
+    for (std::size_t i = 0; i < pieces; ++i) {
+      const double v = piece_worst[k * pieces + i];
+      double& m = multipliers[k * pieces + i];
+      double factor = 1.0;
+      if (v > allowed) factor = growth, ++raised;  // also +inf (a broken sample)
+      else if (v > 0.5 * allowed) factor = half_growth;
+      m = std::min(kMaxFeasibilityMultiplier, m * factor);
+    }
+  }
+  return raised;
+}
+
+double check_badness(const CheckReport& check, double corridor_tolerance) {
+  double worst = check.body_outside / corridor_tolerance;
+  for (const TermReport& t : check.terms)
+    if (t.enabled)
+      worst = std::max(worst, t.allowed > 0.0 ? t.max_violation / t.allowed
+                                              : std::numeric_limits<double>::infinity());
+  return std::isnan(worst) ? std::numeric_limits<double>::infinity() : worst;
+}
+
+}  // namespace omnitraj

@@ -1,0 +1,265 @@
+// The feasibility loop (planner/feasibility.hpp): the objective's per-(term, piece) weight
+// multipliers (their gradient against finite differences, and that they do scale the terms),
+// hard suite problems that fail with the loop off and pass with it on (judged by the
+// independent check on the written file), the budget-exhausted path, a stop by the callback,
+// bad settings (exit 2, nothing written) and determinism.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "bench/hard_suite.hpp"
+#include "io/problem_reader.hpp"
+#include "io/problem_writer.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
+#include "support/run_binary.hpp"
+#include "support/temp_dir.hpp"
+#include "verify/finite_difference.hpp"
+#include "verify/independent_check.hpp"
+
+namespace omnitraj {
+namespace {
+
+using nlohmann::json;
+using testing::read_json;
+using testing::run_omnitraj;
+using testing::shell_quote;
+using testing::TempDir;
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// A perturbed, sped-up initial guess of the slot scenario, where every term is active.
+struct ActivePoint {
+  Planner planner;
+  VecX x;
+};
+
+ActivePoint active_slot_point() {
+  ProblemSpec spec = scenario("slot");
+  spec.settings.samples_per_piece = 8;
+  ActivePoint a{Planner(spec), {}};
+  TrajectoryObjective& f = a.planner.objective();
+  const auto& L = a.planner.model().layout;
+  VecX g(L.dimension);
+  for (double speed_up = 0.0; speed_up <= 2.0; speed_up += 0.1) {
+    a.x = a.planner.initial_guess();
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    for (int i = 0; i < a.x.size(); ++i) a.x[i] += noise(rng);
+    for (int i = 0; i < L.pieces; ++i) a.x[L.tau_offset + i] -= speed_up;
+    f.evaluate(a.x, g);
+    bool all = true;
+    for (double t : f.parts().terms) all = all && t > 0.0;
+    if (all) break;
+  }
+  return a;
+}
+
+TEST(FeasibilityObjective, MultipliersScaleTheTermsPerPiece) {
+  ActivePoint a = active_slot_point();
+  TrajectoryObjective& f = a.planner.objective();
+  const int pieces = a.planner.model().layout.pieces;
+  VecX g(a.x.size());
+  f.evaluate(a.x, g);
+  const CostParts unit = f.parts();
+  for (double t : unit.terms) ASSERT_GT(t, 0.0) << "the point leaves a term inactive";
+  // Term 0 times 3 on every piece: its part triples, the others stay.
+  for (int i = 0; i < pieces; ++i) f.set_multiplier(0, i, 3.0);
+  f.evaluate(a.x, g);
+  EXPECT_NEAR(f.parts().terms[0], 3.0 * unit.terms[0], 1e-12 * unit.terms[0]);
+  for (std::size_t k = 1; k < unit.terms.size(); ++k)
+    EXPECT_EQ(f.parts().terms[k], unit.terms[k]);
+  // Back to 1: bit-identical to the start.
+  f.reset_multipliers();
+  EXPECT_EQ(f.evaluate(a.x, g), unit.total);
+  EXPECT_THROW(f.set_multiplier(0, pieces, 2.0), std::invalid_argument);
+  EXPECT_THROW(f.set_multiplier(0, 0, 0.0), std::invalid_argument);
+}
+
+TEST(FeasibilityObjective, GradientWithNonUnitMultipliersMatchesFiniteDifferences) {
+  ActivePoint a = active_slot_point();
+  TrajectoryObjective& f = a.planner.objective();
+  const std::size_t terms = a.planner.model().terms.size();
+  const int pieces = a.planner.model().layout.pieces;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> factor(0.0, 2.0);
+  for (std::size_t k = 0; k < terms; ++k)
+    for (int i = 0; i < pieces; ++i) f.set_multiplier(k, i, std::pow(10.0, factor(rng)));
+  VecX g(a.x.size()), scratch(a.x.size());
+  const double f0 = f.evaluate(a.x, g);
+  for (double t : f.parts().terms) ASSERT_GT(t, 0.0);
+  for (int i = 0; i < a.x.size(); ++i) {
+    const double h = 1e-4 * std::max(1.0, std::abs(a.x[i]));
+    auto along = [&](double xi) {
+      VecX y = a.x;
+      y[i] = xi;
+      return f.evaluate(y, scratch);
+    };
+    // As in objective_test: five-point difference, 1e-5 relative plus rounding of |f|.
+    const double fd = testing::five_point(along, a.x[i], h);
+    const double rounding = 6 * std::numeric_limits<double>::epsilon() * std::abs(f0) / h;
+    const double scale = std::max({1.0, std::abs(fd), std::abs(g[i])});
+    EXPECT_LT(std::abs(fd - g[i]), 1e-5 * scale + rounding)
+        << "variable " << i << ": analytic " << g[i] << " vs " << fd;
+  }
+}
+
+// A suite problem with settings changed, written to `dir`.
+std::string write_case(const TempDir& dir, const std::string& family, int index,
+                       const json& settings = json::object(), const std::string& tag = "") {
+  SuiteProblem p = make_suite_problem(family, 1, index);
+  json doc = problem_to_json(p.problem);
+  for (auto it = settings.begin(); it != settings.end(); ++it) doc["settings"][it.key()] = *it;
+  const std::string path = dir.file(p.name + tag + ".json");
+  std::ofstream(path) << doc.dump(1);
+  return path;
+}
+
+struct HardCase {
+  const char* family;
+  int index;
+  const char* map;
+};
+
+// Measured: these fail with the loop off (the body crosses the corridor) and pass with it.
+class FeasibilityHard : public ::testing::TestWithParam<HardCase> {};
+
+TEST_P(FeasibilityHard, FailsWithTheLoopOffAndVerifiesWithItOn) {
+  const HardCase c = GetParam();
+  TempDir dir;
+  const std::string off = write_case(dir, c.family, c.index, {{"feasibility_rounds", 0}}, "-off");
+  const std::string on = write_case(dir, c.family, c.index, {{"time_limit", 1e6}});
+  const std::string map = std::string(" --attitude-map ") + c.map;
+  const auto r_off = run_omnitraj(dir, "plan " + shell_quote(off) + " -o " +
+                                           shell_quote(dir.file("off.json")) + map);
+  EXPECT_EQ(r_off.exit_code, 1) << r_off.out << r_off.err;
+  EXPECT_FALSE(read_json(dir.file("off.json")).contains("feasibility"));
+  const auto r_on = run_omnitraj(dir, "plan " + shell_quote(on) + " -o " +
+                                          shell_quote(dir.file("on.json")) + map);
+  ASSERT_EQ(r_on.exit_code, 0) << r_on.out << r_on.err;
+  EXPECT_TRUE(contains(r_on.out, "feasibility loop:")) << r_on.out;
+  EXPECT_TRUE(contains(r_on.out, "round 2:")) << r_on.out;
+  const json t = read_json(dir.file("on.json"));
+  ASSERT_TRUE(t.contains("feasibility"));
+  const json& F = t["feasibility"];
+  EXPECT_GE(F["rounds"].get<int>(), 2);
+  EXPECT_EQ(F["per_round"].size(), F["rounds"].get<std::size_t>());
+  EXPECT_FALSE(F["budget_exhausted"].get<bool>());
+  EXPECT_TRUE(F["per_round"].back()["verified"].get<bool>());
+  EXPECT_FALSE(F["per_round"][0]["verified"].get<bool>());
+  EXPECT_GT(F["max_multiplier"]["corridor"].get<double>(), 1.0);
+  // The independent implementation agrees with the planner's own check.
+  const testing::IndependentReport rep = testing::independent_check_files(dir.file("on.json"), on);
+  EXPECT_TRUE(rep.ok()) << (rep.failures.empty() ? "" : rep.failures.front());
+}
+
+INSTANTIATE_TEST_SUITE_P(Suite, FeasibilityHard,
+                         ::testing::Values(HardCase{"slot", 5, "stereographic"},
+                                           HardCase{"tilted_window", 3, "stereographic"},
+                                           HardCase{"floor_hole", 3, "lie_algebra"}));
+
+TEST(FeasibilityBudget, ExhaustedBudgetExitsOneAndReportsTheRounds) {
+  TempDir dir;
+  // Measured: no round of the loop verifies this one (a local minimum of the floor hole).
+  const std::string p = write_case(dir, "floor_hole", 1, {{"feasibility_rounds", 1}});
+  const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " +
+                                       shell_quote(dir.file("t.json")));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "budget (rounds) exhausted")) << r.out;
+  EXPECT_TRUE(contains(r.out, "is the binding term")) << r.out;
+  EXPECT_TRUE(contains(r.out, "the feasibility loop spent its budget")) << r.out;
+  const json t = read_json(dir.file("t.json"));
+  EXPECT_FALSE(t["verified"].get<bool>());
+  ASSERT_TRUE(t.contains("feasibility"));
+  EXPECT_EQ(t["feasibility"]["rounds"].get<int>(), 2);
+  EXPECT_TRUE(t["feasibility"]["budget_exhausted"].get<bool>());
+  EXPECT_EQ(t["feasibility"]["budget"], "rounds");
+}
+
+TEST(FeasibilityBudget, TimeBudgetEndsTheLoopAfterTheFirstSolve) {
+  TempDir dir;
+  const std::string p = write_case(dir, "floor_hole", 1, {{"feasibility_time", 1e-9}});
+  const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " +
+                                       shell_quote(dir.file("t.json")));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  const json t = read_json(dir.file("t.json"));
+  ASSERT_TRUE(t.contains("feasibility"));
+  EXPECT_EQ(t["feasibility"]["rounds"].get<int>(), 1);
+  EXPECT_EQ(t["feasibility"]["budget"], "time");
+}
+
+TEST(FeasibilityBudget, CallbackStopEndsTheLoop) {
+  // With the loop on, this problem takes several rounds (see above); a stop in the first
+  // solve must end the loop there and still return that solve's point.
+  Planner planner(make_suite_problem("floor_hole", 1, 1).problem);
+  int calls = 0;
+  PlanResult r = planner.plan([&](const IterationInfo&) { return ++calls < 20; });
+  EXPECT_EQ(r.summary.status, SolverStatus::stopped);
+  EXPECT_TRUE(r.summary.usable());
+  EXPECT_TRUE(r.feasibility.stopped);
+  EXPECT_EQ(r.feasibility.rounds.size(), 1u);
+  EXPECT_EQ(calls, 20);
+}
+
+TEST(FeasibilitySettings, BadValuesExitTwoNamingTheField) {
+  const struct {
+    const char* key;
+    json value;
+  } bad[] = {{"feasibility_rounds", -1},   {"feasibility_rounds", 1.5},
+             {"feasibility_growth", 1.0},  {"feasibility_growth", 0.5},
+             {"feasibility_time", "soon"}, {"feasibility_time", 0.0}};
+  for (const auto& b : bad) {
+    TempDir dir;
+    const std::string p = write_case(dir, "slot", 0, {{b.key, b.value}});
+    const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " +
+                                         shell_quote(dir.file("t.json")));
+    EXPECT_EQ(r.exit_code, 2) << b.key << " = " << b.value.dump() << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, std::string("settings.") + b.key)) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("t.json"))) << b.key;
+  }
+}
+
+TEST(FeasibilitySettings, NonDefaultValuesRoundTripAndDefaultsAreNotWritten) {
+  ProblemSpec spec = scenario("slot");
+  EXPECT_FALSE(problem_to_json(spec)["settings"].contains("feasibility_rounds"));
+  spec.settings.feasibility_rounds = 3;
+  spec.settings.feasibility_growth = 4.5;
+  spec.settings.feasibility_time = 7.0;
+  const ProblemSpec back = parse_problem(problem_to_json(spec), "mem", "");
+  EXPECT_EQ(back.settings.feasibility_rounds, 3);
+  EXPECT_EQ(back.settings.feasibility_growth, 4.5);
+  EXPECT_EQ(back.settings.feasibility_time, 7.0);
+}
+
+// The file without its timings.
+json without_times(json j) {
+  j.erase("solve_time_ms");
+  if (j.contains("feasibility"))
+    for (json& r : j["feasibility"]["per_round"]) r.erase("time_ms");
+  return j;
+}
+
+TEST(FeasibilityDeterminism, SameFileTwiceGivesTheSameRoundsAndTrajectory) {
+  TempDir dir;
+  const std::string p =
+      write_case(dir, "tilted_window", 3, {{"time_limit", 1e6}, {"feasibility_time", 1e6}});
+  for (const char* out : {"a.json", "b.json"}) {
+    const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " + shell_quote(dir.file(out)) + " -q");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  const json a = read_json(dir.file("a.json")), b = read_json(dir.file("b.json"));
+  ASSERT_TRUE(a.contains("feasibility"));
+  EXPECT_GE(a["feasibility"]["rounds"].get<int>(), 2);
+  EXPECT_EQ(without_times(a), without_times(b));
+}
+
+}  // namespace
+}  // namespace omnitraj
