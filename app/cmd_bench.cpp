@@ -93,12 +93,17 @@ Sweep parse_sweep(const std::string& arg) {
 void apply_setting(json& doc, const std::string& key, const json& value) {
   const auto parts = split(key, '.');
   json& settings = doc["settings"];
-  if (parts.size() == 1 && settings.contains(key)) {
+  // Known keys, not the file's: a writer may leave a setting at its default out.
+  const auto& known = setting_keys();
+  const auto is_setting = [&](const std::string& k) {
+    return std::find(known.begin(), known.end(), k) != known.end();
+  };
+  if (parts.size() == 1 && is_setting(key)) {
     settings[key] = value;
     return;
   }
   if (parts.size() == 2 && parts[0] == "settings") {
-    if (!settings.contains(parts[1]))
+    if (!is_setting(parts[1]))
       throw InputError("", "--set", fmt::format("unknown setting '{}'", parts[1]));
     settings[parts[1]] = value;
     return;

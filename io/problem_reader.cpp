@@ -427,15 +427,26 @@ const SettingRule kSettingRules[] = {
     real_rule("feasibility_time", Kind::positive, &Settings::feasibility_time),
 };
 
+}  // namespace
+
+const std::vector<std::string>& setting_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const auto& rule : kSettingRules) k.push_back(rule.key);
+    return k;
+  }();
+  return keys;
+}
+
+namespace {
+
 Settings read_settings(const Reader& r, const json& doc) {
   Settings s;
   const json* v = Reader::find(doc, "settings");
   if (!v) return s;
   const std::string f = "settings";
   r.expect_object(*v, f);
-  std::vector<std::string> known;
-  for (const auto& rule : kSettingRules) known.push_back(rule.key);
-  r.only_known_keys(*v, f, known);
+  r.only_known_keys(*v, f, setting_keys());
   for (const auto& rule : kSettingRules) {
     const json* x = Reader::find(*v, rule.key);
     if (!x) continue;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -41,6 +42,9 @@ void load_problem_plugins(const ProblemSpec& spec);
 // name, type, weight and enabled, which TermSpec holds).
 ProblemSpec parse_problem(const nlohmann::json& document, const std::string& source_name,
                           const std::string& base_dir);
+
+// The keys "settings" may hold (docs/method.md lists them with their defaults).
+const std::vector<std::string>& setting_keys();
 
 // Checks that every penalty type, the attitude map and the solver are registered, throwing
 // InputError(spec.source, "penalties[i].type" | "settings.attitude_map" | "settings.solver",

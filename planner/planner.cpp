@@ -268,12 +268,13 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
       report.stopped = true;
       break;
     }
-    // A first solve cut short by max_iterations or time_limit keeps the user's limit (each
-    // round would get it afresh); a later round that spends max_iterations under its raised
-    // weights is the loop's business, and the next round may fix it (measured on the suite).
+    // max_iterations bounds each solve and the loop's budget bounds the rounds, so a solve
+    // that spent its iterations is re-solved like one that converged (measured on the suite:
+    // such runs are near-feasible, 2 cm out). time_limit is the user's bound on solver time:
+    // a solve it cut short ends the loop.
     const bool finished = summary.status == SolverStatus::converged ||
                           summary.status == SolverStatus::line_search_failed ||
-                          (round > 0 && summary.status == SolverStatus::max_iterations);
+                          summary.status == SolverStatus::max_iterations;
     if (best.usable() || !finished || piece_worst.empty()) break;
     if (round >= S.feasibility_rounds) {
       report.budget = "rounds";

@@ -60,27 +60,61 @@ double protrusion(const ConvexPolytope& P, const std::vector<Vec3>& shape, const
   return worst;
 }
 
-// An attitude near `guess` with which the body fits in P at p, from turns about the body axes
-// in 15 degree steps up to 90 degrees. Without it a level body in a narrow slot sits on a
-// saddle: by symmetry the gradient with respect to roll vanishes and the solver cannot start
-// rolling.
+// q turned by angle a about body axis `axis`.
+Vec4 turned(const Vec4& q, int axis, double a) {
+  const Vec3 u = Vec3::Unit(axis) * std::sin(a / 2);
+  return times(q, Vec4(std::cos(a / 2), u.x(), u.y(), u.z()));
+}
+
+// An attitude near `guess` with which the body fits in P at p. Without it a level body in a
+// narrow slot sits on a saddle: by symmetry the gradient with respect to roll vanishes and the
+// solver cannot start rolling; and a body that starts the wrong way round in a tight opening
+// stays in that basin however the weights are raised (measured on `omnitraj suite`). Tried in
+// order of cost, the first stage with a fit wins:
+//  1. the previous joint's attitude, and turns about one body axis, 15 degree steps up to 90;
+//  2. a turn about one body axis then about another, the same steps (a climb through a floor
+//     hole whose long side is at an angle to the heading needs a pitch and a yaw);
+//  3. from the least protruding of those, a pattern search of small turns about the three body
+//     axes (7.5 degrees halved down to 0.25) that lowers the protrusion: the opening may be
+//     narrower than the 15 degree grid resolves.
+// Among fits the least turn from the guess wins, then the least from the previous joint.
 Vec4 fitting_attitude(const ConvexPolytope& P, const std::vector<Vec3>& shape, const Vec3& p,
                       const Vec4& guess, const Vec4& previous) {
-  Vec4 best = guess;
-  double best_score = 1e300;
+  constexpr double kStep = M_PI / 12.0;
+  Vec4 best = guess, least = guess;
+  double best_score = 1e300, least_out = 1e300;
+  const auto consider = [&](const Vec4& q) {
+    const double out = protrusion(P, shape, p, q);
+    if (out < least_out) least_out = out, least = q;
+    const double score = (out > 0.0 ? 1e3 + out : 0.0) + angle_between(q, guess) +
+                         0.5 * angle_between(q, previous);
+    if (score < best_score) best_score = score, best = q;
+  };
+  consider(previous);
   for (int axis = 0; axis < 3; ++axis)
-    for (int k = -6; k <= 6; ++k) {
-      if (k == 0 && axis > 0) continue;
-      const double a = k * M_PI / 12.0;
-      const Vec3 u = Vec3::Unit(axis) * std::sin(a / 2);
-      const Vec4 q = times(guess, Vec4(std::cos(a / 2), u.x(), u.y(), u.z()));
-      const double out = protrusion(P, shape, p, q);
-      // Fitting wins; among fits prefer the least turn from the guess, then from the previous.
-      const double score = (out > 0.0 ? 1e3 + out : 0.0) + angle_between(q, guess) +
-                           0.5 * angle_between(q, previous);
-      if (score < best_score) best_score = score, best = q;
-    }
-  return best;
+    for (int k = -6; k <= 6; ++k)
+      if (k != 0 || axis == 0) consider(turned(guess, axis, k * kStep));
+  if (least_out <= 0.0) return best;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (a != b)
+        for (int i = -6; i <= 6; ++i)
+          for (int j = -6; j <= 6; ++j)
+            if (i != 0 && j != 0) consider(turned(turned(guess, a, i * kStep), b, j * kStep));
+  if (least_out <= 0.0) return best;
+  Vec4 q = least;
+  double out = least_out;
+  for (double step = kStep / 2; step > 0.25 * M_PI / 180 && out > 0.0;) {
+    bool improved = false;
+    for (int axis = 0; axis < 3; ++axis)
+      for (const double sign : {1.0, -1.0}) {
+        const Vec4 t = turned(q, axis, sign * step);
+        const double o = protrusion(P, shape, p, t);
+        if (o < out) out = o, q = t, improved = true;
+      }
+    if (!improved) step /= 2;
+  }
+  return out <= 0.0 ? q : best;
 }
 
 }  // namespace

@@ -5,10 +5,10 @@
 // polytope; polytope k gets max(min_pieces_per_polytope, ceil(segment length / piece_length))
 // pieces. Joints inside polytope k start evenly along its segment; the joint that ends it lies
 // in its overlap with polytope k+1. Attitudes start on the slerp from the start to the goal
-// attitude (by path length), turned about a body axis (15 degree steps, up to 90) where the
-// body would not fit at that joint, each turned into sigma on the branch nearest the previous
-// one; durations from the segment length at the speed limit and the rotation at the
-// angular-speed limit.
+// attitude (by path length), turned where the body would not fit at that joint (about one
+// body axis, then two, in 15 degree steps up to 90, then by a finer search: initial_guess.cpp),
+// each turned into sigma on the branch nearest the previous one; durations from the segment
+// length at the speed limit and the rotation at the angular-speed limit.
 #pragma once
 
 #include "problem/problem_model.hpp"

@@ -70,3 +70,7 @@ omnitraj_test(suite_test LIBS omnitraj)
 add_dependencies(suite_test omnitraj_cli)
 omnitraj_test(feasibility_test LIBS omnitraj)
 add_dependencies(feasibility_test omnitraj_cli)
+# The feasibility target: >= 99 % of the default hard suite verified with every attitude map,
+# by the planner and by the independent check (in process: no program, no files).
+omnitraj_test(suite_verified_test LIBS omnitraj)
+omnitraj_test(independent_check_test LIBS omnitraj_verify)

@@ -216,12 +216,14 @@ TEST_F(BenchCommand, RepeatsGiveTheMedianAndPenaltySweepsWork) {
 
 TEST_F(BenchCommand, FailuresBecomeRows) {
   // A problem the planner rejects (its start lies outside the corridor) and runs cut short
-  // after one iteration: every case still has its row, and the bench exits 0.
+  // after one iteration (the feasibility loop off: each round would get its iteration anew):
+  // every case still has its row, and the bench exits 0.
   json doc = json::parse(slurp(file("open_space.json")));
   doc["start"]["position"] = {100.0, 100.0, 100.0};
   std::ofstream(file("outside.json")) << doc.dump(1);
   const Result r = run("bench " + quote(file("outside.json")) + " " + quote(file("slot.json")) +
                        " --solvers lbfgs,ipopt_constrained --set max_iterations=1 --set samples_per_piece=3"
+                       " --set feasibility_rounds=0"
                        " --jsonl " + quote(file("rows.jsonl")));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto js = rows(file("rows.jsonl"));

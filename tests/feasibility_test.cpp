@@ -112,10 +112,12 @@ TEST(FeasibilityObjective, GradientWithNonUnitMultipliersMatchesFiniteDifference
   }
 }
 
-// A suite problem with settings changed, written to `dir`.
+// A suite problem with settings changed and the body scaled by `body_scale`, written to `dir`.
 std::string write_case(const TempDir& dir, const std::string& family, int index,
-                       const json& settings = json::object(), const std::string& tag = "") {
+                       const json& settings = json::object(), const std::string& tag = "",
+                       double body_scale = 1.0) {
   SuiteProblem p = make_suite_problem(family, 1, index);
+  for (Vec3& v : p.problem.vehicle.shape) v *= body_scale;
   json doc = problem_to_json(p.problem);
   for (auto it = settings.begin(); it != settings.end(); ++it) doc["settings"][it.key()] = *it;
   const std::string path = dir.file(p.name + tag + ".json");
@@ -164,12 +166,25 @@ TEST_P(FeasibilityHard, FailsWithTheLoopOffAndVerifiesWithItOn) {
 INSTANTIATE_TEST_SUITE_P(Suite, FeasibilityHard,
                          ::testing::Values(HardCase{"slot", 5, "stereographic"},
                                            HardCase{"tilted_window", 3, "stereographic"},
-                                           HardCase{"floor_hole", 3, "lie_algebra"}));
+                                           HardCase{"floor_hole", 3, "lie_algebra"},
+                                           HardCase{"floor_hole", 11, "euler_zyx"},
+                                           // its first solve spends max_iterations
+                                           HardCase{"walls", 10, "stereographic"}),
+                         [](const ::testing::TestParamInfo<HardCase>& i) {
+                           return std::string(i.param.family) + "_" +
+                                  std::to_string(i.param.index) + "_" + i.param.map;
+                         });
+
+// floor_hole 1 (a 0.476 x 1.352 m hole; the 1 x 1 x 0.35 m body needs 0.41 x 1.06 m with the
+// 3 cm margins) with the body 1.15 times larger and 8 cm margins: it needs 0.56 m, so the
+// corridor term is violated by 4 cm or more (tolerance 1 cm) whatever the weights.
+constexpr double kTooBig = 1.15;
+const json kTooBigMargin = {"safety_margin", 0.08};
 
 TEST(FeasibilityBudget, ExhaustedBudgetExitsOneAndReportsTheRounds) {
   TempDir dir;
-  // Measured: no round of the loop verifies this one (a local minimum of the floor hole).
-  const std::string p = write_case(dir, "floor_hole", 1, {{"feasibility_rounds", 1}});
+  const std::string p =
+      write_case(dir, "floor_hole", 1, {{"feasibility_rounds", 1}, kTooBigMargin}, "", kTooBig);
   const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " +
                                        shell_quote(dir.file("t.json")));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
@@ -186,7 +201,8 @@ TEST(FeasibilityBudget, ExhaustedBudgetExitsOneAndReportsTheRounds) {
 
 TEST(FeasibilityBudget, TimeBudgetEndsTheLoopAfterTheFirstSolve) {
   TempDir dir;
-  const std::string p = write_case(dir, "floor_hole", 1, {{"feasibility_time", 1e-9}});
+  const std::string p =
+      write_case(dir, "floor_hole", 1, {{"feasibility_time", 1e-9}, kTooBigMargin}, "", kTooBig);
   const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " +
                                        shell_quote(dir.file("t.json")));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
@@ -199,7 +215,10 @@ TEST(FeasibilityBudget, TimeBudgetEndsTheLoopAfterTheFirstSolve) {
 TEST(FeasibilityBudget, CallbackStopEndsTheLoop) {
   // With the loop on, this problem takes several rounds (see above); a stop in the first
   // solve must end the loop there and still return that solve's point.
-  Planner planner(make_suite_problem("floor_hole", 1, 1).problem);
+  ProblemSpec spec = make_suite_problem("floor_hole", 1, 1).problem;
+  for (Vec3& v : spec.vehicle.shape) v *= kTooBig;
+  spec.settings.safety_margin = kTooBigMargin[1].get<double>();
+  Planner planner(spec);
   int calls = 0;
   PlanResult r = planner.plan([&](const IterationInfo&) { return ++calls < 20; });
   EXPECT_EQ(r.summary.status, SolverStatus::stopped);

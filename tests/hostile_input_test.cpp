@@ -409,6 +409,7 @@ json with_terms(int copies) {
   }
   doc["penalties"] = terms;
   doc["settings"]["max_iterations"] = 2;
+  doc["settings"]["feasibility_rounds"] = 0;  // one solve: the summary without round lines
   return doc;
 }
 

@@ -115,11 +115,49 @@ inline double attitude_angle(const V4& a, const V4& b) {
   return 2.0 * std::acos(std::min(1.0, d));
 }
 
-// 3-point central difference at x0 from (x-1, x0, x+1) at spacings h1 (behind) and h2
-// (ahead); exact for quadratics, so also right where the last interval is short.
-template <class T>
-T central(const T& fm, const T& f0, const T& fp, double h1, double h2) {
-  return (h1 * h1 * (fp - f0) + h2 * h2 * (f0 - fm)) / (h1 * h2 * (h1 + h2));
+// Weights of the first derivative at sample k from the (up to) five samples nearest it,
+// [k-2, k+2] moved inside [0, n): exact for quartics at any spacing (the short last interval,
+// the first and last samples too), so the truncation error is ~h^4 |f^(5)|. Three points
+// (error ~h^2/6 |f'''|) are not enough: a 0.2 s first piece leaving rest has a jerk whose
+// 3-point estimate from the accelerations is off by 3 times the tolerance below.
+struct Stencil {
+  int first = 0, size = 0;
+  double w[5] = {0, 0, 0, 0, 0};
+};
+
+inline Stencil derivative_stencil(const std::vector<double>& t, int k) {
+  const int n = static_cast<int>(t.size());
+  Stencil st;
+  st.size = std::min(5, n);
+  st.first = std::clamp(k - 2, 0, n - st.size);
+  // Solve sum_j w_j s_j^m = [m == 1] for m < size, s_j = (t_j - t_k) / h (scaled for
+  // conditioning), by Gaussian elimination with partial pivoting.
+  const double h = std::max(std::abs(t[st.first + st.size - 1] - t[st.first]), 1e-300);
+  double A[5][6];
+  for (int m = 0; m < st.size; ++m) {
+    for (int j = 0; j < st.size; ++j) A[m][j] = std::pow((t[st.first + j] - t[k]) / h, m);
+    A[m][st.size] = m == 1 ? 1.0 : 0.0;
+  }
+  for (int c = 0; c < st.size; ++c) {
+    int piv = c;
+    for (int r = c + 1; r < st.size; ++r)
+      if (std::abs(A[r][c]) > std::abs(A[piv][c])) piv = r;
+    for (int x = 0; x <= st.size; ++x) std::swap(A[c][x], A[piv][x]);
+    for (int r = 0; r < st.size; ++r)
+      if (r != c) {
+        const double f = A[r][c] / A[c][c];
+        for (int x = c; x <= st.size; ++x) A[r][x] -= f * A[c][x];
+      }
+  }
+  for (int j = 0; j < st.size; ++j) st.w[j] = A[j][st.size] / A[j][j] / h;
+  return st;
+}
+
+template <class T, class F>
+T derivative(const Stencil& st, F value_at) {
+  T d = st.w[0] * value_at(st.first);
+  for (int j = 1; j < st.size; ++j) d += st.w[j] * value_at(st.first + j);
+  return d;
 }
 
 inline bool read_vec(const nlohmann::json& j, const char* key, int n, double* out) {
@@ -320,24 +358,29 @@ inline IndependentReport independent_check(const nlohmann::json& traj, const Pro
       peak_dw = std::max(peak_dw, s.dw.norm());
     }
     Worst ev, ea, ej, ew, edw;
+    std::vector<double> times(n);
+    for (int k = 0; k < n; ++k) times[k] = S[k].t;
     for (int k = 1; k + 1 < n; ++k) {
-      const Sample &m = S[k - 1], &c = S[k], &p = S[k + 1];
-      const double h1 = c.t - m.t, h2 = p.t - c.t;
-      ev.see((c.v - central<V3>(m.p, c.p, p.p, h1, h2)).norm(), c.t);
-      ea.see((c.a - central<V3>(m.v, c.v, p.v, h1, h2)).norm(), c.t);
-      ej.see((c.j - central<V3>(m.a, c.a, p.a, h1, h2)).norm(), c.t);
+      const Sample& c = S[k];
+      const Stencil st = derivative_stencil(times, k);
+      const auto d = [&](V3 Sample::*member) {
+        return derivative<V3>(st, [&](int i) { return S[i].*member; });
+      };
+      ev.see((c.v - d(&Sample::p)).norm(), c.t);
+      ea.see((c.a - d(&Sample::v)).norm(), c.t);
+      ej.see((c.j - d(&Sample::a)).norm(), c.t);
       // Neighbours on the same sheet as q_k, so the difference is of one smooth curve.
       const V4 qc = c.q.normalized();
-      V4 qm = m.q.normalized(), qp = p.q.normalized();
-      if (qm.dot(qc) < 0) qm = -qm;
-      if (qp.dot(qc) < 0) qp = -qp;
-      const V4 dq = central<V4>(qm, qc, qp, h1, h2);
+      const V4 dq = derivative<V4>(st, [&](int i) {
+        const V4 q = S[i].q.normalized();
+        return q.dot(qc) < 0 ? V4(-q) : q;
+      });
       const V3 w = 2.0 * qmul(dq, conj(qc)).tail<3>();
       ew.see((c.w - w).norm(), c.t);
-      edw.see((c.dw - central<V3>(m.w, c.w, p.w, h1, h2)).norm(), c.t);
+      edw.see((c.dw - d(&Sample::w)).norm(), c.t);
     }
-    // 3-point truncation error ~ h^2/6 |f'''|: 1e-3 of the peak at h = 0.01 s leaves a margin
-    // of >= 3 on the scenarios (time scales of a second); it grows with h^2.
+    // 1e-3 of the peak at h = 0.01 s, growing with h^2 (kept from a 3-point stencil): far
+    // above the 5-point truncation error, far below what a wrong derivative gives.
     const double rel = 1e-3 * std::max(1.0, std::pow(expected_dt / 0.01, 2)), floor = 1e-6;
     add("velocity_vs_dp_dt", ev, rel * peak_v + floor);
     add("acceleration_vs_dv_dt", ea, rel * peak_a + floor);
