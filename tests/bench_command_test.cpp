@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -287,6 +288,43 @@ TEST_F(BenchCommand, PlotsFromTheJsonLines) {
     const fs::path p = dir_ / "plots" / png;
     ASSERT_TRUE(fs::exists(p)) << png;
     EXPECT_EQ(slurp(p).substr(1, 3), "PNG") << png;
+  }
+}
+
+// bench feasibility: the loop off and on on suite problems. slot 0 (generous) verifies with
+// the first solve, slot 2 (very tight) only with the loop (measured; tests/feasibility_test
+// checks such cases one by one), so both summary lines count a run.
+TEST_F(BenchCommand, FeasibilityCountsOffAndOnAndTheirTimeRatios) {
+  const Result r = run("bench feasibility --family slot --count 3 --maps stereographic -q"
+                       " --jsonl " + quote(file("rows.jsonl")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto js = rows(file("rows.jsonl"));
+  ASSERT_EQ(js.size(), 3u);
+  int rescued = 0, first = 0;
+  for (const json& j : js) {
+    EXPECT_EQ(j["attitude_map"], "stereographic");
+    EXPECT_EQ(j["family"], "slot");
+    EXPECT_TRUE(j["verified_on"].get<bool>()) << j.dump();
+    EXPECT_TRUE(j["independent_ok_on"].get<bool>()) << j.dump();
+    EXPECT_GT(j["ms_on"].get<double>(), 0.0);
+    rescued += !j["verified_off"].get<bool>() && j["rounds"].get<int>() >= 2;
+    first += j["verified_off"].get<bool>() && j["rounds"].get<int>() == 1;
+  }
+  EXPECT_GE(rescued, 1) << r.out;
+  EXPECT_GE(first, 1) << r.out;
+  EXPECT_NE(r.out.find("all            stereographic"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(fmt::format("verified by the first solve: {} runs", first)),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(fmt::format("rescued by the loop: {} runs", rescued)), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("rejected by the independent check: 0"), std::string::npos) << r.out;
+  for (const char* bad : {"--count 0", "--family nope", "--maps nope", "--repeats 0"}) {
+    const Result b = run(std::string("bench feasibility ") + bad + " --jsonl " +
+                         quote(file("bad.jsonl")));
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.err;
+    EXPECT_NE(b.err.find(std::string(bad).substr(0, std::string(bad).find(' '))),
+              std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(file("bad.jsonl"))) << bad;
   }
 }
 
