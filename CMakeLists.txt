@@ -94,6 +94,13 @@ if(OMNITRAJ_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The Python module (python/, docs/python.md). Not with the sanitizers: the interpreter would
+# need their runtime preloaded.
+option(OMNITRAJ_PYTHON "Build the Python module when pybind11 and numpy are found" ON)
+if(OMNITRAJ_PYTHON AND NOT OMNITRAJ_SANITIZE AND NOT OMNITRAJ_FUZZ)
+  add_subdirectory(python)
+endif()
+
 # Installation and the CMake package for plugins and outside projects.
 include(${PROJECT_SOURCE_DIR}/cmake/omnitrajInstall.cmake)
 # The plugin and check tests load the plugins built in plugins/.

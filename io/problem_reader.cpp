@@ -427,7 +427,13 @@ const SettingRule kSettingRules[] = {
     real_rule("feasibility_time", Kind::positive, &Settings::feasibility_time),
 };
 
+Settings read_settings(const Reader& r, const json& doc);
+
 }  // namespace
+
+Settings parse_settings(const json& settings, const std::string& source_name) {
+  return read_settings(Reader(source_name), json{{"settings", settings}});
+}
 
 const std::vector<std::string>& setting_keys() {
   static const std::vector<std::string> keys = [] {

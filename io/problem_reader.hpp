@@ -43,6 +43,10 @@ void load_problem_plugins(const ProblemSpec& spec);
 ProblemSpec parse_problem(const nlohmann::json& document, const std::string& source_name,
                           const std::string& base_dir);
 
+// A "settings" object alone, by the rules a problem file's obeys (InputError(source_name,
+// "settings.<key>", ...)); absent keys keep their defaults.
+Settings parse_settings(const nlohmann::json& settings, const std::string& source_name);
+
 // The keys "settings" may hold (docs/method.md lists them with their defaults).
 const std::vector<std::string>& setting_keys();
 

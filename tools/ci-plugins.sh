@@ -48,4 +48,17 @@ for dir in plugins/*/; do
   count=$((count + 1))
 done
 [ "$count" -gt 0 ] || { echo "ci-plugins: no plugin examples found" >&2; exit 1; }
+# The Python module, where it was built: importable from the installed prefix alone.
+if [ -d "$build/python/omnitraj" ]; then
+  step "the Python module from the installed prefix"
+  site="$work/prefix/lib/python3/dist-packages"
+  slot="$(pwd)/examples/slot.json"
+  (cd "$work" && PYTHONPATH="$site" /usr/bin/python3 -c "
+import omnitraj, sys
+assert omnitraj.__file__.startswith('$site'), omnitraj.__file__
+r = omnitraj.plan(omnitraj.Problem.from_file(sys.argv[1]))
+assert r.verified, r.message
+print('ci-plugins: omnitraj', omnitraj.__file__, 'plans', sys.argv[1], r.status)
+" "$slot")
+fi
 step "all $count plugin examples build, plan and pass the check"

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs what is missing (matplotlib too, so that the figure scripts are tested), builds,
-# runs every test (ctest), then builds the example plugins as an outside project would,
+# Installs what is missing (matplotlib too, so that the figure scripts are tested, and pybind11,
+# numpy and pytest for the Python module), builds, runs every test (ctest, the module's pytest
+# suite among them), then builds the example plugins as an outside project would,
 # against the installed package, and plans and checks their problems (tools/ci-plugins.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
-bash tools/build.sh --figures
+bash tools/build.sh --figures --python
 built=$(date +%s)
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 tested=$(date +%s)

@@ -1,0 +1,81 @@
+"""omnitraj: collision-free 6-DoF trajectory generation for omnidirectional multirotor aerial
+vehicles, from Python (docs/python.md).
+
+    import omnitraj
+    problem = omnitraj.Problem.from_file("examples/slot.json")
+    result = omnitraj.plan(problem, attitude_map="lie_algebra")
+    samples = result.trajectory.sample(numpy.linspace(0, result.trajectory.duration, 200))
+"""
+import json as _json
+
+from ._omnitraj import (  # noqa: F401  (the extension module)
+    BoundaryState,
+    InputError,
+    PlanResult,
+    Problem,
+    SampleState,
+    Trajectory,
+    _register_penalty,
+    attitude_maps,
+    check,
+    load_plugin,
+    penalties,
+    plan,
+    solvers,
+)
+
+__all__ = ["BoundaryState", "InputError", "Penalty", "PlanResult", "Problem", "SampleState",
+           "Trajectory", "attitude_maps", "check", "load_plugin", "penalties", "plan",
+           "problem_from_dict", "problem_to_dict", "register_penalty", "solvers"]
+
+
+class Penalty:
+    """Base of a penalty term written in Python (docs/python.md, "Terms in Python").
+
+    The planner makes one instance per use in a problem: ``cls(params, context)``, params the
+    term's own keys from the problem (a dict), context what a term may know of the problem
+    (shape N x 3, mass, inertia, gravity, corridor and shrunk as lists of (A, b), safety_margin).
+
+    needs      which state fields beyond p, v, a it reads: any of "attitude" (q, R),
+               "angular_velocity", "angular_acceleration", "jerk"
+    evaluate(state) -> (f, {field: df/dfield})  the integrand f >= 0, 0 where the constraint
+               holds, and its gradient for the fields it reads: "p", "v", "a", "j" (3),
+               "R" (3 x 3), "omega", "omega_dot" (3)
+    violation(state) -> float  the worst violation in `unit` (<= 0 when satisfied)
+    unit, limit  the violation's unit, and the limit it is judged against as a fraction (0:
+               absolute, like the corridor's metres)
+    """
+    needs = ()
+    unit = ""
+    limit = 0.0
+
+    def __init__(self, params, context):
+        self.params = params
+        self.context = context
+
+    def evaluate(self, state):
+        raise NotImplementedError(f"{type(self).__name__}.evaluate")
+
+    def violation(self, state):
+        raise NotImplementedError(f"{type(self).__name__}.violation")
+
+
+def register_penalty(name, cls, description=None):
+    """Registers a Penalty subclass under `name`, for problems ("type": name) and add_term."""
+    if not (isinstance(cls, type) and issubclass(cls, Penalty)):
+        raise TypeError(f"register_penalty: {cls!r} is not a subclass of omnitraj.Penalty")
+    if description is None:
+        description = (cls.__doc__ or f"Python term {cls.__name__}").strip().splitlines()[0]
+    _register_penalty(name, cls, description)
+
+
+def problem_from_dict(document, name="<dict>", base_dir=""):
+    """A Problem from a dict shaped like an omnitraj-problem/1 file (numpy arrays allowed)."""
+    def plain(value):
+        return value.tolist() if hasattr(value, "tolist") else value
+    return Problem.from_json(_json.dumps(document, default=plain), name, base_dir)
+
+
+def problem_to_dict(problem):
+    """The problem as a dict shaped like its file (terms made in code are left out)."""
+    return _json.loads(problem.to_json())

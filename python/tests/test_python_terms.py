@@ -1,0 +1,145 @@
+"""Penalty terms written in Python: one that binds (a ceiling over every body vertex) is held
+on dense samples of the planned trajectory and passes the gradient checker; a wrong gradient
+fails it; a term that raises, returns NaN or asks for an unknown field stops with an
+InputError naming it, never a crash.
+"""
+import os
+
+import numpy as np
+import pytest
+
+import omnitraj
+
+SOURCE = os.environ.get("OMNITRAJ_SOURCE_DIR",
+                        os.path.join(os.path.dirname(__file__), "..", ".."))
+EXAMPLES = os.path.join(SOURCE, "examples")
+
+
+class Ceiling(omnitraj.Penalty):
+    """Every body vertex below z = max (the cube of the excess, summed over the vertices)"""
+    needs = ("attitude",)
+    unit = "m"
+
+    def __init__(self, params, context):
+        super().__init__(params, context)
+        self.top = params["max"]
+        self.shape = context.shape  # N x 3, body frame
+
+    def heights(self, s):
+        return s.p[2] + self.shape @ s.R[2, :]
+
+    def evaluate(self, s):
+        over = np.maximum(self.heights(s) - self.top, 0.0)
+        f = float(np.sum(over ** 3))
+        if f == 0.0:
+            return 0.0, {}
+        w = 3.0 * over ** 2
+        d_r = np.zeros((3, 3))
+        d_r[2, :] = w @ self.shape
+        return f, {"p": np.array([0.0, 0.0, w.sum()]), "R": d_r}
+
+    def violation(self, s):
+        return float(np.max(self.heights(s)) - self.top)
+
+
+class WrongCeiling(Ceiling):
+    """The ceiling with its position gradient doubled"""
+
+    def evaluate(self, s):
+        f, g = super().evaluate(s)
+        if "p" in g:
+            g["p"] = 2.0 * g["p"]
+        return f, g
+
+
+class Raises(Ceiling):
+    """A term that fails part way"""
+
+    def evaluate(self, s):
+        if s.t > 1.0:
+            raise ValueError("no ceiling above t = 1")
+        return super().evaluate(s)
+
+
+class NotANumber(Ceiling):
+    """A term whose value is NaN"""
+
+    def evaluate(self, s):
+        return float("nan"), {}
+
+
+class UnknownNeed(Ceiling):
+    """A term that asks for a field nobody computes"""
+    needs = ("attitude", "temperature")
+
+
+for name, cls in [("ceiling", Ceiling), ("wrong_ceiling", WrongCeiling),
+                  ("raising_ceiling", Raises), ("nan_term", NotANumber),
+                  ("unknown_need", UnknownNeed)]:
+    if name not in {e["name"] for e in omnitraj.penalties()}:
+        omnitraj.register_penalty(name, cls)
+
+
+def highest_vertex(problem, result, samples=2000):
+    """max over dense samples of every vertex's z: our own check, not the planner's"""
+    traj = result.trajectory
+    s = traj.sample(np.linspace(0.0, traj.duration, samples))
+    top = -np.inf
+    for p, q in zip(s["position"], s["attitude"]):
+        w, x, y, z = q
+        row = np.array([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
+        top = max(top, float(np.max(p[2] + problem.shape @ row)))
+    return top
+
+
+def test_a_python_term_is_held_and_passes_the_checker():
+    # Held out: tilted_slot was not used to write the term.
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "tilted_slot.json"))
+    free = omnitraj.plan(problem)
+    ceiling = highest_vertex(problem, free) - 0.05  # 5 cm below where the body went
+    problem.add_term("ceiling", 1e4, max=ceiling)
+    result = omnitraj.plan(problem)
+    assert result.verified, result.message
+    assert result.violations["ceiling"]["ok"]
+    assert result.cost["ceiling"] >= 0.0
+    assert highest_vertex(problem, result) <= ceiling + 0.01  # within the check's 1 cm
+    report = omnitraj.check(problem, along=16, random=16)
+    assert report["ok"], report
+    assert report["terms"]["ceiling"]["exercised"]
+
+
+def test_a_wrong_gradient_fails_the_checker():
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
+    problem.add_term("wrong_ceiling", 1e4, max=1.5)
+    report = omnitraj.check(problem, along=16, random=16)
+    assert not report["ok"]
+    assert not report["terms"]["wrong_ceiling"]["ok"]
+    assert report["terms"]["corridor"]["ok"]
+
+
+@pytest.mark.parametrize("term,words", [("raising_ceiling", "raised ValueError"),
+                                        ("nan_term", "returned the value nan")])
+def test_a_failing_term_stops_the_solve_with_its_error(term, words):
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
+    problem.add_term(term, 1.0, max=1.0)
+    with pytest.raises(omnitraj.InputError) as e:
+        omnitraj.plan(problem)
+    assert e.value.field == "penalty " + term
+    assert words in str(e.value), str(e.value)
+
+
+def test_bad_terms_and_registrations_are_input_errors():
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
+    problem.add_term("unknown_need", 1.0, max=1.0)
+    with pytest.raises(omnitraj.InputError) as e:
+        omnitraj.plan(problem)
+    assert "temperature" in str(e.value)
+    with pytest.raises(omnitraj.InputError):
+        omnitraj.register_penalty("ceiling", Ceiling)  # taken
+    with pytest.raises(TypeError):
+        omnitraj.register_penalty("not_a_term", dict)
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
+    problem.add_term("ceiling", 1.0)  # "max" missing: the constructor's KeyError
+    with pytest.raises(omnitraj.InputError) as e:
+        omnitraj.plan(problem)
+    assert "could not be made" in str(e.value) and "max" in str(e.value)
