@@ -10,7 +10,10 @@ import json as _json
 
 from ._omnitraj import (  # noqa: F401  (the extension module)
     BoundaryState,
+    CorridorError,
     InputError,
+    Map,
+    PathNotFound,
     PlanResult,
     Problem,
     SampleState,
@@ -18,15 +21,31 @@ from ._omnitraj import (  # noqa: F401  (the extension module)
     _register_penalty,
     attitude_maps,
     check,
+    corridor,
     load_plugin,
     penalties,
     plan,
+    random_map,
     solvers,
 )
 
-__all__ = ["BoundaryState", "InputError", "Penalty", "PlanResult", "Problem", "SampleState",
-           "Trajectory", "attitude_maps", "check", "load_plugin", "penalties", "plan",
-           "problem_from_dict", "problem_to_dict", "register_penalty", "solvers"]
+__all__ = ["BoundaryState", "CorridorError", "InputError", "Map", "PathNotFound", "Penalty",
+           "PlanResult", "Problem", "SampleState", "Trajectory", "attitude_maps", "check",
+           "corridor", "load_plugin", "penalties", "plan", "problem_from_dict",
+           "problem_to_dict", "random_map", "read_rows", "register_penalty", "solvers"]
+
+
+def read_rows(path):
+    """The rows of `omnitraj bench ... --jsonl FILE` (or bench paper / feasibility /
+    robustness) as a pandas DataFrame, nested objects flattened ("max_violation.velocity").
+    Needs pandas (Debian: python3-pandas)."""
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError("omnitraj.read_rows needs pandas (Debian: python3-pandas)") from e
+    with open(path) as f:
+        rows = [_json.loads(line) for line in f if line.strip()]
+    return pandas.json_normalize(rows)
 
 
 class Penalty:
@@ -44,6 +63,9 @@ class Penalty:
     violation(state) -> float  the worst violation in `unit` (<= 0 when satisfied)
     unit, limit  the violation's unit, and the limit it is judged against as a fraction (0:
                absolute, like the corridor's metres)
+    residual_count(polytope), residuals(state) -> (r, [gradient dict of r[k]])  optional: the
+               term as constraints r_k <= 0 for the hard-constrained solvers; without them
+               those solvers leave the term out
     """
     needs = ()
     unit = ""
@@ -58,6 +80,12 @@ class Penalty:
 
     def violation(self, state):
         raise NotImplementedError(f"{type(self).__name__}.violation")
+
+    def residual_count(self, polytope):
+        return 0
+
+    def residuals(self, state):
+        return (), []
 
 
 def register_penalty(name, cls, description=None):

@@ -11,5 +11,6 @@ void add_trajectory(pybind11::module_& m);  // Trajectory: state(t), sample(ts),
 void add_plan(pybind11::module_& m);        // plan() and PlanResult
 void add_registry(pybind11::module_& m);    // the registries and load_plugin
 void add_penalty(pybind11::module_& m);     // terms written in Python, and check()
+void add_frontend(pybind11::module_& m);    // maps and corridors
 
 }  // namespace omnitraj::python

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_omnitraj, m) {
   omnitraj::python::add_trajectory(m);
   omnitraj::python::add_plan(m);
   omnitraj::python::add_penalty(m);
+  omnitraj::python::add_frontend(m);
 }

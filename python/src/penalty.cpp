@@ -110,23 +110,7 @@ class PythonTerm final : public Penalty {
       const py::tuple pair = r.cast<py::tuple>();
       if (pair.size() != 2) fail(s, "evaluate must return (value, gradient dict)");
       f = pair[0].cast<double>();
-      const py::dict g = pair[1].cast<py::dict>();
-      for (const auto& [key, value] : g) {
-        const std::string k = py::str(key);
-        int field = -1;
-        for (int i = 0; i < 7; ++i)
-          if (k == kFields[i].key) field = i;
-        if (field < 0) fail(s, fmt::format("unknown gradient field '{}' (known: p, v, a, j, R, omega, omega_dot)", k));
-        if (kFields[field].cols == 3) {
-          const Mat3 d = value.cast<Mat3>();
-          if (!d.allFinite()) fail(s, fmt::format("the gradient '{}' is not finite", k));
-          grad.R += scale * d;
-        } else {
-          const Vec3 d = value.cast<Vec3>();
-          if (!d.allFinite()) fail(s, fmt::format("the gradient '{}' is not finite", k));
-          Eigen::Map<Vec3>(field_data(grad, field)) += scale * d;
-        }
-      }
+      add_gradient(s, pair[1].cast<py::dict>(), scale, grad);
     } catch (const py::error_already_set& e) {
       fail(s, std::string("raised ") + e.what());
     } catch (const py::cast_error& e) {
@@ -134,6 +118,42 @@ class PythonTerm final : public Penalty {
     }
     if (!std::isfinite(f)) fail(s, fmt::format("returned the value {}", f));
     return f;
+  }
+
+  // The hard-constrained form: residual_count(polytope) and residuals(state) -> (r, rows)
+  // with rows[k] a gradient dict of r[k] (the base class has none).
+  int residual_count(int polytope) const override {
+    py::gil_scoped_acquire gil;
+    try {
+      return instance_.attr("residual_count")(polytope).cast<int>();
+    } catch (const py::error_already_set& e) {
+      throw InputError("", "penalty " + name_, std::string("residual_count raised ") + e.what());
+    }
+  }
+
+  void residuals(const SampleState& s, double* r, StateGradient* rows) const override {
+    py::gil_scoped_acquire gil;
+    try {
+      const int n = instance_.attr("residual_count")(s.polytope).cast<int>();
+      const py::tuple out = instance_.attr("residuals")(py::cast(s)).cast<py::tuple>();
+      if (out.size() != 2) fail(s, "residuals must return (values, [gradient dict per value])");
+      const VecX values = out[0].cast<VecX>();
+      if (values.size() != n)
+        fail(s, fmt::format("residuals returned {} values, residual_count says {}",
+                            values.size(), n));
+      if (!values.allFinite()) fail(s, "returned a residual that is not finite");
+      for (int k = 0; k < n; ++k) r[k] = values[k];
+      if (!rows) return;
+      const py::list grads = out[1].cast<py::list>();
+      if (static_cast<int>(grads.size()) != n)
+        fail(s, fmt::format("residuals returned {} gradients for {} values", grads.size(), n));
+      for (int k = 0; k < n; ++k) add_gradient(s, grads[k].cast<py::dict>(), 1.0, rows[k]);
+    } catch (const py::error_already_set& e) {
+      fail(s, std::string("residuals raised ") + e.what());
+    } catch (const py::cast_error& e) {
+      fail(s, std::string("residuals returned something else than (values, [{field: array}]): ") +
+                  e.what());
+    }
   }
 
   double violation(const SampleState& s) const override {
@@ -148,6 +168,29 @@ class PythonTerm final : public Penalty {
   }
 
  private:
+  // grad += scale * the dict's fields.
+  void add_gradient(const SampleState& s, const py::dict& g, double scale,
+                    StateGradient& grad) const {
+    for (const auto& [key, value] : g) {
+      const std::string k = py::str(key);
+      int field = -1;
+      for (int i = 0; i < 7; ++i)
+        if (k == kFields[i].key) field = i;
+      if (field < 0)
+        fail(s, fmt::format("returned an unknown gradient field '{}' (known: p, v, a, j, R, "
+                            "omega, omega_dot)", k));
+      if (kFields[field].cols == 3) {
+        const Mat3 d = value.cast<Mat3>();
+        if (!d.allFinite()) fail(s, fmt::format("returned a gradient '{}' that is not finite", k));
+        grad.R += scale * d;
+      } else {
+        const Vec3 d = value.cast<Vec3>();
+        if (!d.allFinite()) fail(s, fmt::format("returned a gradient '{}' that is not finite", k));
+        Eigen::Map<Vec3>(field_data(grad, field)) += scale * d;
+      }
+    }
+  }
+
   [[noreturn]] void fail(const SampleState& s, const std::string& what) const {
     throw InputError("", "penalty " + name_,
                      fmt::format("the Python term {} at t = {:.3f} s (piece {})", what, s.t,

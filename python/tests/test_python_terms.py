@@ -42,6 +42,29 @@ class Ceiling(omnitraj.Penalty):
         return float(np.max(self.heights(s)) - self.top)
 
 
+class CeilingConstraints(Ceiling):
+    """The ceiling with residuals: one per vertex, its height above the ceiling"""
+
+    def residual_count(self, polytope):
+        return len(self.shape)
+
+    def residuals(self, s):
+        rows = []
+        for v in self.shape:
+            d_r = np.zeros((3, 3))
+            d_r[2, :] = v
+            rows.append({"p": np.array([0.0, 0.0, 1.0]), "R": d_r})
+        return self.heights(s) - self.top, rows
+
+
+class WrongConstraints(CeilingConstraints):
+    """Residual rows with the rotation part left out"""
+
+    def residuals(self, s):
+        r, rows = super().residuals(s)
+        return r, [{"p": row["p"]} for row in rows]
+
+
 class WrongCeiling(Ceiling):
     """The ceiling with its position gradient doubled"""
 
@@ -74,6 +97,8 @@ class UnknownNeed(Ceiling):
 
 
 for name, cls in [("ceiling", Ceiling), ("wrong_ceiling", WrongCeiling),
+                  ("ceiling_constraints", CeilingConstraints),
+                  ("wrong_constraints", WrongConstraints),
                   ("raising_ceiling", Raises), ("nan_term", NotANumber),
                   ("unknown_need", UnknownNeed)]:
     if name not in {e["name"] for e in omnitraj.penalties()}:
@@ -143,3 +168,27 @@ def test_bad_terms_and_registrations_are_input_errors():
     with pytest.raises(omnitraj.InputError) as e:
         omnitraj.plan(problem)
     assert "could not be made" in str(e.value) and "max" in str(e.value)
+
+
+def test_residuals_are_checked_and_used_by_the_constrained_form():
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
+    problem.add_term("ceiling_constraints", 1e4, max=1.9)
+    report = omnitraj.check(problem, along=8, random=8)
+    assert report["ok"], report
+    problem.remove_term("ceiling_constraints")
+    problem.add_term("wrong_constraints", 1e4, max=1.9)
+    report = omnitraj.check(problem, along=8, random=8)
+    assert not report["terms"]["wrong_constraints"]["ok"]
+    # The hard-constrained form takes the term as constraints: a ceiling held by SLSQP (two
+    # pieces per polytope and 4 samples per piece keep the dense solve to a second or two).
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
+    problem.set(min_pieces_per_polytope=2, piece_length=5.0)
+    free = omnitraj.plan(problem)
+    ceiling = highest_vertex(problem, free) - 0.05
+    problem.add_term("ceiling_constraints", 1e4, max=ceiling)
+    problem.set(samples_per_piece=4, time_limit=60)
+    result = omnitraj.plan(problem, solver="nlopt_slsqp_constrained")
+    assert result.solver == "nlopt_slsqp_constrained"
+    assert result.verified, result.message
+    assert result.violations["ceiling_constraints"]["max_violation"] <= 0.01, result.message
+    assert highest_vertex(problem, result) <= ceiling + 0.01

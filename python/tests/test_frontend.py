@@ -1,0 +1,92 @@
+"""Maps and corridors from Python against `omnitraj map` and `omnitraj corridor`; a point
+cloud as an array; a planned flight that keeps clear of the map's obstacles; bench rows as a
+DataFrame."""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import omnitraj
+
+SOURCE = os.environ.get("OMNITRAJ_SOURCE_DIR",
+                        os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY = os.environ.get("OMNITRAJ_BINARY", os.path.join(SOURCE, "build", "bin", "omnitraj"))
+
+
+def test_map_and_corridor_are_the_programs(tmp_path):
+    size = np.array([14.0, 14.0, 4.0])
+    subprocess.run([BINARY, "map", "-o", str(tmp_path / "m.json"), "--seed", "3", "--size",
+                    "14,14,4", "--cylinders", "25", "--rings", "3", "-q"], check=True)
+    subprocess.run([BINARY, "corridor", str(tmp_path / "m.json"), "-o", str(tmp_path / "p.json"),
+                    "-q"], check=True)
+    made = omnitraj.random_map(seed=3, size=size, cylinders=25, rings=3)
+    assert json.loads(made.to_json()) == json.load(open(tmp_path / "m.json"))
+    problem, info = omnitraj.corridor(omnitraj.Map.from_file(str(tmp_path / "m.json")))
+    assert json.loads(problem.to_json()) == json.load(open(tmp_path / "p.json"))
+    assert info["polytopes"] == len(problem.corridor) and info["expanded"] > 0
+    assert info["path"].shape[1] == 3
+    result = omnitraj.plan(problem)
+    assert result.verified, result.message
+    s = result.trajectory.sample(np.linspace(0.0, result.trajectory.duration, 500))
+    # The centre keeps more than the body's half-width (0.5 m) from every obstacle.
+    assert made.distance(s["position"]).min() > 0.5
+
+
+def test_point_cloud_and_errors():
+    # A wall of points at x = 5 with a gap: the path goes through the gap.
+    ys, zs = np.meshgrid(np.arange(0.0, 10.01, 0.1), np.arange(0.0, 4.01, 0.1))
+    wall = np.column_stack([np.full(ys.size, 5.0), ys.ravel(), zs.ravel()])
+    gap = (np.abs(wall[:, 1] - 5.0) < 1.2) & (np.abs(wall[:, 2] - 2.0) < 1.2)
+    lo, hi = np.array([0.0, 0.0, 0.0]), np.array([10.0, 10.0, 4.0])
+    cloud = omnitraj.Map.from_points(wall[~gap], voxel=0.2, lo=lo, hi=hi)
+    assert cloud.obstacle_count > 0
+    start, goal = np.array([2.0, 5.0, 2.0]), np.array([8.0, 5.0, 2.0])
+    problem, info = omnitraj.corridor(cloud, start=start, goal=goal)
+    assert len(problem.corridor) >= 1
+    assert np.all(np.abs(info["path"][:, 1] - 5.0) < 1.2)  # through the gap
+    result = omnitraj.plan(problem)
+    assert result.verified, result.message
+    with pytest.raises(omnitraj.PathNotFound):  # the wall closes the whole box
+        omnitraj.corridor(omnitraj.Map.from_points(wall, voxel=0.2, lo=lo, hi=hi),
+                          start=start, goal=goal)
+    with pytest.raises(omnitraj.InputError) as e:
+        omnitraj.corridor(cloud)
+    assert e.value.field == "start"
+    with pytest.raises(omnitraj.InputError):
+        omnitraj.random_map(size=np.array([2.0, 2.0, 2.0]))
+    with pytest.raises(omnitraj.InputError):
+        omnitraj.Map.from_file("/nonexistent/map.json")
+
+
+def test_bench_rows_as_a_dataframe(tmp_path):
+    pandas = pytest.importorskip("pandas")
+    rows = tmp_path / "rows.jsonl"
+    subprocess.run([BINARY, "bench", os.path.join(SOURCE, "examples", "slot.json"),
+                    "--attitude-maps", "stereographic,euler_zyx", "-q", "--jsonl", str(rows)],
+                   check=True, capture_output=True)
+    df = omnitraj.read_rows(str(rows))
+    assert isinstance(df, pandas.DataFrame)
+    assert len(df) == 2 and set(df["attitude_map"]) == {"stereographic", "euler_zyx"}
+    assert "max_violation.velocity" in df.columns
+    assert df["verified"].all()
+
+
+def test_the_ablation_example_runs(tmp_path):
+    script = os.path.join(SOURCE, "examples", "python", "ablation.py")
+    r = subprocess.run([sys.executable, script, "--out", str(tmp_path), "--suite", "2",
+                        "--binary", BINARY], capture_output=True, text=True, env=os.environ)
+    assert r.returncode == 0, r.stderr
+    assert "6 problems x 3 attitude maps" in r.stdout, r.stdout
+    for m in ("stereographic", "euler_zyx", "lie_algebra"):
+        assert m in r.stdout
+    rows = [json.loads(line) for line in open(tmp_path / "rows.jsonl")]
+    assert len(rows) == 18 and all("solve_time_ms" in row for row in rows)
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        return
+    png = tmp_path / "ablation.png"
+    assert png.exists() and png.read_bytes()[1:4] == b"PNG"
