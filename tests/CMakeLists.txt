@@ -73,4 +73,7 @@ add_dependencies(feasibility_test omnitraj_cli)
 # The feasibility target: >= 99 % of the default hard suite verified with every attitude map,
 # by the planner and by the independent check (in process: no program, no files).
 omnitraj_test(suite_verified_test LIBS omnitraj)
+if(OMNITRAJ_SANITIZE OR OMNITRAJ_FUZZ)  # about 10 times slower: a share of the suite
+  target_compile_definitions(suite_verified_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
+endif()
 omnitraj_test(independent_check_test LIBS omnitraj_verify)

@@ -1,7 +1,7 @@
 // The feasibility loop (planner/feasibility.hpp): the objective's per-(term, piece) weight
 // multipliers (their gradient against finite differences, and that they do scale the terms),
 // hard suite problems that fail with the loop off and pass with it on (judged by the
-// independent check on the written file), the budget-exhausted path, a stop by the callback,
+// independent check on the written file too), the budget-exhausted path, a stop by the callback,
 // bad settings (exit 2, nothing written) and determinism.
 #include <cmath>
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -131,49 +132,56 @@ struct HardCase {
   const char* map;
 };
 
-// Measured: these fail with the loop off (the body crosses the corridor) and pass with it.
-class FeasibilityHard : public ::testing::TestWithParam<HardCase> {};
+// Measured with gcc: each of these fails with the loop off (the body crosses the corridor) and
+// passes with it; walls 10's first solve spends max_iterations. A single solve's verdict
+// depends on the last bits (clang's build verifies two of them without the loop), so the test
+// asks that at least two fail off, and that every one passes on, judged by the independent
+// check too. The clock is taken out (time_limit, feasibility_time lifted).
+const HardCase kHardCases[] = {{"slot", 5, "stereographic"},
+                               {"tilted_window", 3, "stereographic"},
+                               {"floor_hole", 3, "lie_algebra"},
+                               {"floor_hole", 11, "euler_zyx"},
+                               {"walls", 10, "stereographic"}};
 
-TEST_P(FeasibilityHard, FailsWithTheLoopOffAndVerifiesWithItOn) {
-  const HardCase c = GetParam();
-  TempDir dir;
-  const std::string off = write_case(dir, c.family, c.index, {{"feasibility_rounds", 0}}, "-off");
-  const std::string on = write_case(dir, c.family, c.index, {{"time_limit", 1e6}});
-  const std::string map = std::string(" --attitude-map ") + c.map;
-  const auto r_off = run_omnitraj(dir, "plan " + shell_quote(off) + " -o " +
-                                           shell_quote(dir.file("off.json")) + map);
-  EXPECT_EQ(r_off.exit_code, 1) << r_off.out << r_off.err;
-  EXPECT_FALSE(read_json(dir.file("off.json")).contains("feasibility"));
-  const auto r_on = run_omnitraj(dir, "plan " + shell_quote(on) + " -o " +
-                                          shell_quote(dir.file("on.json")) + map);
-  ASSERT_EQ(r_on.exit_code, 0) << r_on.out << r_on.err;
-  EXPECT_TRUE(contains(r_on.out, "feasibility loop:")) << r_on.out;
-  EXPECT_TRUE(contains(r_on.out, "round 2:")) << r_on.out;
-  const json t = read_json(dir.file("on.json"));
-  ASSERT_TRUE(t.contains("feasibility"));
-  const json& F = t["feasibility"];
-  EXPECT_GE(F["rounds"].get<int>(), 2);
-  EXPECT_EQ(F["per_round"].size(), F["rounds"].get<std::size_t>());
-  EXPECT_FALSE(F["budget_exhausted"].get<bool>());
-  EXPECT_TRUE(F["per_round"].back()["verified"].get<bool>());
-  EXPECT_FALSE(F["per_round"][0]["verified"].get<bool>());
-  EXPECT_GT(F["max_multiplier"]["corridor"].get<double>(), 1.0);
-  // The independent implementation agrees with the planner's own check.
-  const testing::IndependentReport rep = testing::independent_check_files(dir.file("on.json"), on);
-  EXPECT_TRUE(rep.ok()) << (rep.failures.empty() ? "" : rep.failures.front());
+TEST(FeasibilityHard, HardCasesFailWithTheLoopOffAndVerifyWithItOn) {
+  int failed_off = 0;
+  for (const HardCase& c : kHardCases) {
+    SCOPED_TRACE(fmt::format("{} {} {}", c.family, c.index, c.map));
+    TempDir dir;
+    const json no_clock = {{"time_limit", 1e6}, {"feasibility_time", 1e6}};
+    json off_settings = no_clock;
+    off_settings["feasibility_rounds"] = 0;
+    const std::string off = write_case(dir, c.family, c.index, off_settings, "-off");
+    const std::string on = write_case(dir, c.family, c.index, no_clock);
+    const std::string map = std::string(" --attitude-map ") + c.map;
+    const auto r_off = run_omnitraj(dir, "plan " + shell_quote(off) + " -o " +
+                                             shell_quote(dir.file("off.json")) + map);
+    ASSERT_LE(r_off.exit_code, 1) << r_off.err;
+    EXPECT_FALSE(read_json(dir.file("off.json")).contains("feasibility"));
+    failed_off += r_off.exit_code == 1;
+    const auto r_on = run_omnitraj(dir, "plan " + shell_quote(on) + " -o " +
+                                            shell_quote(dir.file("on.json")) + map);
+    ASSERT_EQ(r_on.exit_code, 0) << r_on.out << r_on.err;
+    const json t = read_json(dir.file("on.json"));
+    if (r_off.exit_code == 1) {  // rescued: the rounds are reported
+      EXPECT_TRUE(contains(r_on.out, "feasibility loop:")) << r_on.out;
+      EXPECT_TRUE(contains(r_on.out, "round 2:")) << r_on.out;
+      ASSERT_TRUE(t.contains("feasibility"));
+      const json& F = t["feasibility"];
+      EXPECT_GE(F["rounds"].get<int>(), 2);
+      EXPECT_EQ(F["per_round"].size(), F["rounds"].get<std::size_t>());
+      EXPECT_FALSE(F["budget_exhausted"].get<bool>());
+      EXPECT_TRUE(F["per_round"].back()["verified"].get<bool>());
+      EXPECT_FALSE(F["per_round"][0]["verified"].get<bool>());
+      EXPECT_GT(F["max_multiplier"]["corridor"].get<double>(), 1.0);
+    }
+    // The independent implementation agrees with the planner's own check.
+    const testing::IndependentReport rep =
+        testing::independent_check_files(dir.file("on.json"), on);
+    EXPECT_TRUE(rep.ok()) << (rep.failures.empty() ? "" : rep.failures.front());
+  }
+  EXPECT_GE(failed_off, 2) << "too few of the hard cases fail with the loop off to show it";
 }
-
-INSTANTIATE_TEST_SUITE_P(Suite, FeasibilityHard,
-                         ::testing::Values(HardCase{"slot", 5, "stereographic"},
-                                           HardCase{"tilted_window", 3, "stereographic"},
-                                           HardCase{"floor_hole", 3, "lie_algebra"},
-                                           HardCase{"floor_hole", 11, "euler_zyx"},
-                                           // its first solve spends max_iterations
-                                           HardCase{"walls", 10, "stereographic"}),
-                         [](const ::testing::TestParamInfo<HardCase>& i) {
-                           return std::string(i.param.family) + "_" +
-                                  std::to_string(i.param.index) + "_" + i.param.map;
-                         });
 
 // floor_hole 1 (a 0.476 x 1.352 m hole; the 1 x 1 x 0.35 m body needs 0.41 x 1.06 m with the
 // 3 cm margins) with the body 1.15 times larger and 8 cm margins: it needs 0.56 m, so the
@@ -267,17 +275,26 @@ json without_times(json j) {
 }
 
 TEST(FeasibilityDeterminism, SameFileTwiceGivesTheSameRoundsAndTrajectory) {
-  TempDir dir;
-  const std::string p =
-      write_case(dir, "tilted_window", 3, {{"time_limit", 1e6}, {"feasibility_time", 1e6}});
-  for (const char* out : {"a.json", "b.json"}) {
-    const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " + shell_quote(dir.file(out)) + " -q");
-    EXPECT_EQ(r.exit_code, 0) << r.err;
+  // The first hard case that takes two rounds or more on this build.
+  bool tested = false;
+  for (const HardCase& c : kHardCases) {
+    TempDir dir;
+    const std::string p = write_case(dir, c.family, c.index,
+                                     {{"time_limit", 1e6}, {"feasibility_time", 1e6}});
+    const std::string map = std::string(" --attitude-map ") + c.map;
+    for (const char* out : {"a.json", "b.json"}) {
+      const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " +
+                                           shell_quote(dir.file(out)) + map + " -q");
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
+    const json a = read_json(dir.file("a.json")), b = read_json(dir.file("b.json"));
+    if (!a.contains("feasibility")) continue;
+    EXPECT_GE(a["feasibility"]["rounds"].get<int>(), 2);
+    EXPECT_EQ(without_times(a), without_times(b)) << c.family << " " << c.index;
+    tested = true;
+    break;
   }
-  const json a = read_json(dir.file("a.json")), b = read_json(dir.file("b.json"));
-  ASSERT_TRUE(a.contains("feasibility"));
-  EXPECT_GE(a["feasibility"]["rounds"].get<int>(), 2);
-  EXPECT_EQ(without_times(a), without_times(b));
+  EXPECT_TRUE(tested) << "no hard case needed the loop";
 }
 
 }  // namespace

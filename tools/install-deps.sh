@@ -2,7 +2,7 @@
 # Installs the Debian packages omnitraj builds with, when any is missing. Needs root (or sudo).
 # Usage: bash tools/install-deps.sh [--figures] [--python] [--sanitizers]
 #   --figures     also python3-matplotlib (the demo's and the benches' PNG charts)
-#   --python      also pybind11, numpy and pytest (the Python module and its tests, python/)
+#   --python      also pybind11, numpy, pytest and pandas (the Python module and its tests, python/)
 #   --sanitizers  also clang and its runtimes (the ASan/UBSan build and the libFuzzer targets)
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
@@ -11,7 +11,7 @@ packages=(build-essential cmake pkg-config libeigen3-dev libfmt-dev nlohmann-jso
 for arg in "$@"; do
   case "$arg" in
     --figures) packages+=(python3-matplotlib) ;;
-    --python) packages+=(pybind11-dev python3-dev python3-numpy python3-pytest) ;;
+    --python) packages+=(pybind11-dev python3-dev python3-numpy python3-pytest python3-pandas) ;;
     --sanitizers) packages+=(clang libclang-rt-dev) ;;
     *) echo "install-deps: unknown option '$arg' (known: --figures, --python, --sanitizers)" >&2; exit 2 ;;
   esac
