@@ -17,12 +17,6 @@
 namespace omnitraj::cli {
 
 
-// Checks made before any work, so that bad input never costs a solve.
-void check_sample_dt(double dt) {
-  if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 10.0))
-    throw InputError("", "--sample-dt", fmt::format("must be in [1e-4, 10] s (got {})", dt));
-}
-
 Run add_plan_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("plan", "Plan a trajectory for a problem file and write it");
   struct Args {
@@ -41,7 +35,7 @@ Run add_plan_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing but errors");
   return [args]() {
-    check_sample_dt(args->sample_dt);
+    check_sample_dt(args->sample_dt, "--sample-dt");  // before any work
     check_output_path(args->output);
     // Read first: the problem's own plugins may register the names given on the command line.
     ProblemSpec spec = read_problem_file(args->problem);

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
 #include "io/json_file.hpp"
 #include "io/json_vector.hpp"
 
@@ -45,6 +46,11 @@ nlohmann::json feasibility_json(const FeasibilityReport& f, const ProblemModel& 
 
 
 }  // namespace
+
+void check_sample_dt(double dt, const std::string& field) {
+  if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 10.0))
+    throw InputError("", field, fmt::format("must be in [1e-4, 10] s (got {})", dt));
+}
 
 nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model,
                                   double sample_dt) {

@@ -17,6 +17,11 @@ inline constexpr const char* kTrajectoryFormat = "omnitraj-trajectory/1";
 // hours) is sampled more coarsely; "sample_dt" and a warning in the file say so.
 inline constexpr int kMaxWrittenSamples = 200'000;
 
+// The spacing a trajectory file's samples may have: [1e-4, 10] s, else
+// InputError("", field, "must be in [1e-4, 10] s (got ...)") (`omnitraj plan --sample-dt`, the
+// Python module's sample_dt).
+void check_sample_dt(double sample_dt, const std::string& field);
+
 // samples every sample_dt seconds, both end points included.
 nlohmann::json trajectory_to_json(const PlanResult& result, const ProblemModel& model,
                                   double sample_dt);

@@ -1,6 +1,10 @@
 // minco/<order>/<pieces>: one MINCO round trip with 6 columns, as the objective does it per
 // evaluation: generate (fill, factorise, solve), energy, add_energy_gradient and propagate
 // (the transposed solve and the duration gradient). Counter: ns_per_piece.
+//
+// yardstick/minco_s4_3col/100: the same round trip with s = 4 and 3 columns, GCOPTER's MINCO
+// problem, 100 pieces: the reference workload "G" every other row is read against (a ratio
+// measured in one run means something on any machine; bench/micro/ratios.py prints them).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -12,9 +16,7 @@
 namespace omnitraj::bench {
 namespace {
 
-constexpr int kColumns = 6;
-
-void minco_bench(benchmark::State& state, int order) {
+void minco_bench(benchmark::State& state, int order, int kColumns) {
   const int pieces = static_cast<int>(state.range(0));
   std::mt19937 rng(7u + 31u * order + pieces);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), duration(0.5, 1.5);
@@ -50,8 +52,11 @@ void minco_bench(benchmark::State& state, int order) {
 }
 
 const bool registered = [] {
+  benchmark::RegisterBenchmark("yardstick/minco_s4_3col", minco_bench, 4, 3)
+      ->Arg(100)
+      ->Unit(benchmark::kMicrosecond);
   for (int order : {2, 3, 4})
-    benchmark::RegisterBenchmark(fmt::format("minco/{}", order).c_str(), minco_bench, order)
+    benchmark::RegisterBenchmark(fmt::format("minco/{}", order).c_str(), minco_bench, order, 6)
         ->Arg(10)
         ->Arg(100)
         ->Arg(1000)

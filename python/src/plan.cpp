@@ -101,11 +101,6 @@ PyPlanResult plan(ProblemSpec spec, const std::string& solver, const std::string
   return out;
 }
 
-void check_sample_dt(double dt) {
-  if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 10.0))
-    throw InputError("", "sample_dt", fmt::format("must be in [1e-4, 10] s (got {})", dt));
-}
-
 }  // namespace
 
 void add_plan(py::module_& m) {
@@ -185,14 +180,14 @@ void add_plan(py::module_& m) {
       .def(
           "to_json",
           [](const PyPlanResult& r, double sample_dt) {
-            check_sample_dt(sample_dt);
+            check_sample_dt(sample_dt, "sample_dt");
             return trajectory_to_json(r.result, r.planner->model(), sample_dt).dump(1) + "\n";
           },
           py::arg("sample_dt") = 0.01, "The trajectory file's text (omnitraj-trajectory/1)")
       .def(
           "write",
           [](const PyPlanResult& r, const std::string& path, double sample_dt) {
-            check_sample_dt(sample_dt);
+            check_sample_dt(sample_dt, "sample_dt");
             write_trajectory(path, r.result, r.planner->model(), sample_dt);
           },
           py::arg("path"), py::arg("sample_dt") = 0.01,
