@@ -15,6 +15,14 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(OMNITRAJ_BUILD_TESTS "Build the GoogleTest suite" ON)
+# The build machine's own instruction set (-march=native: AVX2/FMA where it has them). Off by
+# default so that builds and packages run on any x86-64; a plugin built with other flags than
+# the library is refused by the loader's layout check (plugins/plugin_api.hpp). Measured in
+# bench/README.md ("Vector width").
+option(OMNITRAJ_NATIVE "Compile for this machine's instruction set (-march=native)" OFF)
+if(OMNITRAJ_NATIVE)
+  add_compile_options(-march=native)
+endif()
 option(OMNITRAJ_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 # Reliability builds (see docs/reliability.md, tools/ci-sanitizers.sh, tools/ci-fuzz.sh):
 # every module, test and program with ASan + UBSan (any finding aborts), and with clang also
