@@ -40,15 +40,8 @@ Run add_plan_command(CLI::App& app) {
     // Read first: the problem's own plugins may register the names given on the command line.
     ProblemSpec spec = read_problem_file(args->problem);
     load_problem_plugins(spec);  // the problem's "plugins", loaded explicitly
-    if (!args->solver.empty() && !solvers().contains(args->solver))
-      throw InputError("", "--solver", fmt::format("unknown solver '{}' (known: {})",
-                                                   args->solver, solvers().known()));
-    if (!args->attitude_map.empty() && !attitude_maps().contains(args->attitude_map))
-      throw InputError("", "--attitude-map",
-                       fmt::format("unknown attitude map '{}' (known: {})", args->attitude_map,
-                                   attitude_maps().known()));
-    if (!args->solver.empty()) spec.settings.solver = args->solver;
-    if (!args->attitude_map.empty()) spec.settings.attitude_map = args->attitude_map;
+    override_solver_and_map(spec, args->solver, args->attitude_map, "--solver",
+                            "--attitude-map");
     Planner planner(std::move(spec));
     if (!args->quiet) std::cout << "omnitraj plan: " << args->problem << "\n";
     // Ctrl-C stops after the current iteration; the best trajectory so far is still written.

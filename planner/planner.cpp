@@ -304,4 +304,17 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
   return best;
 }
 
+void override_solver_and_map(ProblemSpec& spec, const std::string& solver,
+                             const std::string& attitude_map, const std::string& solver_field,
+                             const std::string& map_field) {
+  if (!solver.empty() && !solvers().contains(solver))
+    throw InputError("", solver_field,
+                     fmt::format("unknown solver '{}' (known: {})", solver, solvers().known()));
+  if (!attitude_map.empty() && !attitude_maps().contains(attitude_map))
+    throw InputError("", map_field, fmt::format("unknown attitude map '{}' (known: {})",
+                                                attitude_map, attitude_maps().known()));
+  if (!solver.empty()) spec.settings.solver = solver;
+  if (!attitude_map.empty()) spec.settings.attitude_map = attitude_map;
+}
+
 }  // namespace omnitraj

@@ -85,4 +85,12 @@ class Planner {
   VecX x0_;
 };
 
+// Sets spec.settings.solver / attitude_map to `solver` / `attitude_map` where these are not
+// empty, after checking that they are registered: InputError("", solver_field or map_field,
+// "unknown solver 'x' (known: ...)"). The command line's --solver and --attitude-map, the
+// Python module's plan(solver=, attitude_map=).
+void override_solver_and_map(ProblemSpec& spec, const std::string& solver,
+                             const std::string& attitude_map, const std::string& solver_field,
+                             const std::string& map_field);
+
 }  // namespace omnitraj

@@ -81,14 +81,7 @@ class InterruptGuard {
 
 PyPlanResult plan(ProblemSpec spec, const std::string& solver, const std::string& attitude_map) {
   load_problem_plugins(spec);
-  if (!solver.empty() && !solvers().contains(solver))
-    throw InputError("", "solver",
-                     fmt::format("unknown solver '{}' (known: {})", solver, solvers().known()));
-  if (!attitude_map.empty() && !attitude_maps().contains(attitude_map))
-    throw InputError("", "attitude_map", fmt::format("unknown attitude map '{}' (known: {})",
-                                                     attitude_map, attitude_maps().known()));
-  if (!solver.empty()) spec.settings.solver = solver;
-  if (!attitude_map.empty()) spec.settings.attitude_map = attitude_map;
+  override_solver_and_map(spec, solver, attitude_map, "solver", "attitude_map");
   PyPlanResult out;
   out.planner = std::make_shared<Planner>(std::move(spec));
   {
