@@ -39,6 +39,23 @@ TEST(IndependentStencil, ExactForQuarticsAtUnevenSpacingAndAtTheEnds) {
   EXPECT_NEAR(derivative<double>(st, [&](int i) { return three[i] * three[i]; }), 0.02, 1e-12);
 }
 
+TEST(IndependentStencil, ANearlyRepeatedLastSampleIsSkipped) {
+  // The writer's last interval can be as short as 1e-11 s: with both near-equal samples as
+  // nodes the weights would be ~1e9 and the estimate noise.
+  std::vector<double> t;
+  for (int k = 0; k <= 20; ++k) t.push_back(0.01 * k);
+  t.push_back(0.2 + 1e-11);
+  const int n = static_cast<int>(t.size());
+  for (int k : {n - 1, n - 2, n - 3}) {
+    const Stencil st = derivative_stencil(t, k);
+    EXPECT_EQ(st.size, 5);
+    for (int j = 0; j < st.size; ++j)
+      EXPECT_LT(std::abs(st.w[j]), 1e3) << "sample " << k << ", node " << st.node[j];
+    const double d = derivative<double>(st, [&](int i) { return std::exp(3 * t[i]); });
+    EXPECT_NEAR(d, 3 * std::exp(3 * t[k]), 1e-6) << "sample " << k;
+  }
+}
+
 TEST(IndependentStencil, ErrorFallsAsTheFourthPower) {
   // f = exp(3t): every derivative is nonzero.
   double previous = 0.0;

@@ -115,27 +115,47 @@ inline double attitude_angle(const V4& a, const V4& b) {
   return 2.0 * std::acos(std::min(1.0, d));
 }
 
-// Weights of the first derivative at sample k from the (up to) five samples nearest it,
-// [k-2, k+2] moved inside [0, n): exact for quartics at any spacing (the short last interval,
-// the first and last samples too), so the truncation error is ~h^4 |f^(5)|. Three points
-// (error ~h^2/6 |f'''|) are not enough: a 0.2 s first piece leaving rest has a jerk whose
-// 3-point estimate from the accelerations is off by 3 times the tolerance below.
+// Weights of the first derivative at sample k from the (up to) five samples nearest it, two
+// on each side where there are (else more on the other): exact for quartics at any spacing
+// (the short last interval, the first and last samples too), so the truncation error is
+// ~h^4 |f^(5)|. Three points (error ~h^2/6 |f'''|) are not enough: a 0.2 s first piece
+// leaving rest has a jerk whose 3-point estimate from the accelerations is off by 3 times the
+// tolerance below.
 struct Stencil {
-  int first = 0, size = 0;
+  int size = 0;
+  int node[5] = {0, 0, 0, 0, 0};  // sample indices
   double w[5] = {0, 0, 0, 0, 0};
 };
 
 inline Stencil derivative_stencil(const std::vector<double>& t, int k) {
   const int n = static_cast<int>(t.size());
   Stencil st;
-  st.size = std::min(5, n);
-  st.first = std::clamp(k - 2, 0, n - st.size);
+  // The nearest samples on both sides, skipping one closer than `tiny` to a node already
+  // taken: the file's last interval can be 1e-11 s, and two nearly equal nodes would make the
+  // weights huge and the estimate noise.
+  const double typical = n > 1 ? std::abs(t[n - 1] - t[0]) / (n - 1) : 1.0;
+  const double tiny = 1e-3 * typical;
+  st.node[st.size++] = k;
+  int left = k - 1, right = k + 1, on_left = 0, on_right = 0;
+  double left_t = t[k], right_t = t[k];
+  while (st.size < std::min(5, n) && (left >= 0 || right < n)) {
+    const bool take_left = left >= 0 && (right >= n || on_left <= on_right);
+    if (take_left) {
+      if (left_t - t[left] >= tiny) st.node[st.size++] = left, left_t = t[left], ++on_left;
+      --left;
+    } else {
+      if (t[right] - right_t >= tiny) st.node[st.size++] = right, right_t = t[right], ++on_right;
+      ++right;
+    }
+  }
   // Solve sum_j w_j s_j^m = [m == 1] for m < size, s_j = (t_j - t_k) / h (scaled for
   // conditioning), by Gaussian elimination with partial pivoting.
-  const double h = std::max(std::abs(t[st.first + st.size - 1] - t[st.first]), 1e-300);
+  double h = 0.0;
+  for (int j = 0; j < st.size; ++j) h = std::max(h, std::abs(t[st.node[j]] - t[k]));
+  h = std::max(h, 1e-300);
   double A[5][6];
   for (int m = 0; m < st.size; ++m) {
-    for (int j = 0; j < st.size; ++j) A[m][j] = std::pow((t[st.first + j] - t[k]) / h, m);
+    for (int j = 0; j < st.size; ++j) A[m][j] = std::pow((t[st.node[j]] - t[k]) / h, m);
     A[m][st.size] = m == 1 ? 1.0 : 0.0;
   }
   for (int c = 0; c < st.size; ++c) {
@@ -155,8 +175,8 @@ inline Stencil derivative_stencil(const std::vector<double>& t, int k) {
 
 template <class T, class F>
 T derivative(const Stencil& st, F value_at) {
-  T d = st.w[0] * value_at(st.first);
-  for (int j = 1; j < st.size; ++j) d += st.w[j] * value_at(st.first + j);
+  T d = st.w[0] * value_at(st.node[0]);
+  for (int j = 1; j < st.size; ++j) d += st.w[j] * value_at(st.node[j]);
   return d;
 }
 
