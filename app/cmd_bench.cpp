@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/name_list.hpp"
 #include "app/output_path.hpp"
 #include "attitude/attitude_map.hpp"
 #include "bench/bench_runner.hpp"
@@ -31,41 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::string item;
-  for (char c : text) {
-    if (c == sep) {
-      out.push_back(item);
-      item.clear();
-    } else {
-      item += c;
-    }
-  }
-  out.push_back(item);
-  return out;
-}
-
-// "a,b" or repeated flags -> names; "all" -> every registered one.
-template <class Registry>
-std::vector<std::string> names_from(const std::vector<std::string>& args, const Registry& known,
-                                    const char* flag, const char* what) {
-  std::vector<std::string> out;
-  for (const std::string& arg : args)
-    for (const std::string& name : split(arg, ',')) {
-      if (name == "all") {
-        for (const auto& e : known.entries())
-          if (std::find(out.begin(), out.end(), e.name) == out.end()) out.push_back(e.name);
-        continue;
-      }
-      if (!known.contains(name))
-        throw InputError("", flag,
-                         fmt::format("unknown {} '{}' (known: {})", what, name, known.known()));
-      if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
-    }
-  return out;
-}
 
 struct Sweep {
   std::string key;

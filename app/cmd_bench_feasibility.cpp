@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/name_list.hpp"
 #include "app/output_path.hpp"
 #include "attitude/attitude_map.hpp"
 #include "bench/hard_suite.hpp"
@@ -119,20 +120,8 @@ Run add_bench_feasibility_command(CLI::App& bench) {
     } catch (const SuiteError& e) {
       throw InputError("", "--family", e.what());
     }
-    std::vector<std::string> maps;
-    if (a->maps == "all") {
-      for (const auto& e : attitude_maps().entries()) maps.push_back(e.name);
-    } else {
-      for (std::size_t at = 0; at <= a->maps.size();) {
-        const std::size_t comma = std::min(a->maps.find(',', at), a->maps.size());
-        const std::string m = a->maps.substr(at, comma - at);
-        if (!attitude_maps().contains(m))
-          throw InputError("", "--maps", fmt::format("unknown attitude map '{}' (known: {})", m,
-                                                     attitude_maps().known()));
-        maps.push_back(m);
-        at = comma + 1;
-      }
-    }
+    const std::vector<std::string> maps =
+        names_from({a->maps}, attitude_maps(), "--maps", "attitude map");
     if (!a->jsonl.empty()) check_output_path(a->jsonl, "--jsonl");
 
     std::vector<SuiteProblem> suite;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -18,8 +19,13 @@ nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+}  // namespace
+
 // The feasibility loop's rounds, by term name (names are unique; types need not be).
-nlohmann::json feasibility_json(const FeasibilityReport& f, const ProblemModel& model) {
+nlohmann::json feasibility_to_json(const FeasibilityReport& f, const ProblemModel& model) {
+  // Only when the loop re-solved or its budget or a stop ended it: a file verified by the
+  // first solve stays as it was.
+  if (f.rounds.size() <= 1 && !f.exhausted && !f.stopped) return nullptr;
   nlohmann::json rounds = nlohmann::json::array();
   for (const FeasibilityRound& r : f.rounds) {
     nlohmann::json viol = nlohmann::json::object();
@@ -45,7 +51,6 @@ nlohmann::json feasibility_json(const FeasibilityReport& f, const ProblemModel& 
 }
 
 
-}  // namespace
 
 void check_sample_dt(double dt, const std::string& field) {
   if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 10.0))
@@ -111,10 +116,8 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   }
   j["sample_dt"] = n >= 0 ? nlohmann::json(dt) : nlohmann::json(nullptr);
   if (!warnings.empty()) j["warnings"] = warnings;
-  // Only when the loop re-solved or its budget or a stop ended it: a file verified by the
-  // first solve stays as it was.
-  const FeasibilityReport& F = r.feasibility;
-  if (F.rounds.size() > 1 || F.exhausted || F.stopped) j["feasibility"] = feasibility_json(r.feasibility, model);
+  if (nlohmann::json f = feasibility_to_json(r.feasibility, model); !f.is_null())
+    j["feasibility"] = std::move(f);
 
   const int s = traj.order();
   nlohmann::json pieces = nlohmann::json::array();

@@ -6,6 +6,8 @@ vehicles, from Python (docs/python.md).
     result = omnitraj.plan(problem, attitude_map="lie_algebra")
     samples = result.trajectory.sample(numpy.linspace(0, result.trajectory.duration, 200))
 """
+import abc as _abc
+import inspect as _inspect
 import json as _json
 
 from ._omnitraj import (  # noqa: F401  (the extension module)
@@ -48,7 +50,7 @@ def read_rows(path):
     return pandas.json_normalize(rows)
 
 
-class Penalty:
+class Penalty(_abc.ABC):
     """Base of a penalty term written in Python (docs/python.md, "Terms in Python").
 
     The planner makes one instance per use in a problem: ``cls(params, context)``, params the
@@ -75,11 +77,13 @@ class Penalty:
         self.params = params
         self.context = context
 
+    @_abc.abstractmethod
     def evaluate(self, state):
-        raise NotImplementedError(f"{type(self).__name__}.evaluate")
+        """(f, {field: df/dfield}) at one sampled state"""
 
+    @_abc.abstractmethod
     def violation(self, state):
-        raise NotImplementedError(f"{type(self).__name__}.violation")
+        """the worst violation at one sampled state, in `unit` (<= 0 when satisfied)"""
 
     def residual_count(self, polytope):
         return 0
@@ -92,6 +96,9 @@ def register_penalty(name, cls, description=None):
     """Registers a Penalty subclass under `name`, for problems ("type": name) and add_term."""
     if not (isinstance(cls, type) and issubclass(cls, Penalty)):
         raise TypeError(f"register_penalty: {cls!r} is not a subclass of omnitraj.Penalty")
+    if _inspect.isabstract(cls):
+        missing = ", ".join(sorted(cls.__abstractmethods__))
+        raise TypeError(f"register_penalty: {cls.__name__} does not define {missing}")
     if description is None:
         description = (cls.__doc__ or f"Python term {cls.__name__}").strip().splitlines()[0]
     _register_penalty(name, cls, description)

@@ -161,10 +161,8 @@ void add_plan(py::module_& m) {
       .def_property_readonly(
           "feasibility",
           [](const PyPlanResult& r) -> py::object {
-            // The file's "feasibility" object; few samples are enough to get it.
-            const double dt = std::max(r.result.trajectory.duration(), 1e-3);
-            const json j = trajectory_to_json(r.result, r.planner->model(), dt);
-            return j.contains("feasibility") ? to_python(j["feasibility"]) : py::none();
+            const json f = feasibility_to_json(r.result.feasibility, r.planner->model());
+            return f.is_null() ? py::none() : to_python(f);
           },
           "the feasibility loop's rounds as in the trajectory file, or None when the first "
           "solve passed")

@@ -163,6 +163,14 @@ def test_bad_terms_and_registrations_are_input_errors():
         omnitraj.register_penalty("ceiling", Ceiling)  # taken
     with pytest.raises(TypeError):
         omnitraj.register_penalty("not_a_term", dict)
+
+    class Unfinished(omnitraj.Penalty):
+        def evaluate(self, s):
+            return 0.0, {}
+
+    with pytest.raises(TypeError) as e:
+        omnitraj.register_penalty("unfinished", Unfinished)  # no violation()
+    assert "violation" in str(e.value)
     problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
     problem.add_term("ceiling", 1.0)  # "max" missing: the constructor's KeyError
     with pytest.raises(omnitraj.InputError) as e:
