@@ -100,14 +100,16 @@ std::string ObstacleMap::obstacle_name(int i) const {
 double distance(const Cylinder& c, const Vec3& p) {
   const double radial = std::max(0.0, (p.head<2>() - c.center).norm() - c.radius);
   const double axial = std::max({0.0, c.z0 - p.z(), p.z() - c.z1});
-  return std::hypot(radial, axial);
+  // Map coordinates cannot overflow a square; std::hypot's care costs a third of the grid.
+  return std::sqrt(radial * radial + axial * axial);
 }
 
 double distance(const Ring& r, const Vec3& p) {
   const Vec3 u = p - r.center;
   const double h = u.dot(r.axis);
   const double radial = (u - h * r.axis).norm();
-  return std::max(0.0, std::hypot(radial - r.radius, h) - r.thickness);
+  const double off = radial - r.radius;
+  return std::max(0.0, std::sqrt(off * off + h * h) - r.thickness);
 }
 
 double distance(const Box& b, const Vec3& p) {

@@ -2,31 +2,123 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 namespace omnitraj {
-namespace {
 
-// Marks every cell whose centre is within `reach` of the solid, visiting only the cells of
-// the solid's bounding box grown by `reach`.
-template <class Solid>
-void rasterise(const Solid& solid, const Vec3& box_lo, const Vec3& box_hi, double reach,
-               const OccupancyGrid& g, std::vector<std::uint8_t>& cells) {
-  const auto& d = g.dims();
-  const auto lo = g.cell_of(box_lo - Vec3::Constant(reach));
-  const auto hi = g.cell_of(box_hi + Vec3::Constant(reach));
-  for (int k = std::max(0, lo[2]); k <= std::min(d[2] - 1, hi[2]); ++k)
-    for (int j = std::max(0, lo[1]); j <= std::min(d[1] - 1, hi[1]); ++j)
-      for (int i = std::max(0, lo[0]); i <= std::min(d[0] - 1, hi[0]); ++i) {
-        const std::size_t idx = g.index(i, j, k);
-        if (!cells[idx] && distance(solid, g.center(i, j, k)) <= reach) cells[idx] = 1;
+// Marks the cells whose centre is within `reach` of a solid. Cylinders and boxes are convex,
+// so the blocked cells of one column (i, j) are one run in k: it is found from the distance
+// across the column, then its two ends are settled by the exact test distance(solid, centre)
+// <= reach, so the grid is the same as testing every cell. Rings (tori) are tested cell by
+// cell inside their bounding box.
+class GridRasteriser {
+ public:
+  GridRasteriser(OccupancyGrid& g, double reach) : g_(g), reach_(reach) {}
+
+  void bounds(const ObstacleMap& map) {
+    std::array<int, 3> first{}, last{};
+    for (int a = 0; a < 3; ++a) {
+      // Free along axis a: centre at least `reach` inside both faces.
+      auto inner = [&](int i) {
+        const double c = g_.origin_[a] + g_.h_ * (i + 0.5);
+        return std::min(c - map.lo[a], map.hi[a] - c) >= reach_;
+      };
+      const int n = g_.dims_[a];
+      int lo = std::clamp(static_cast<int>(std::ceil(reach_ / g_.h_ - 0.5)), 0, n);
+      int hi = std::clamp(static_cast<int>(std::floor((map.hi[a] - map.lo[a] - reach_) / g_.h_ - 0.5)), -1, n - 1);
+      while (lo < n && !inner(lo)) ++lo;
+      while (lo > 0 && inner(lo - 1)) --lo;
+      while (hi >= 0 && !inner(hi)) --hi;
+      while (hi + 1 < n && inner(hi + 1)) ++hi;
+      first[a] = lo, last[a] = hi;
+    }
+    // Everything (border included) starts blocked; clear the inner box.
+    std::fill(g_.cells_.begin(), g_.cells_.end(), std::uint8_t{1});
+    if (first[0] > last[0]) return;
+    for (int k = first[2]; k <= last[2]; ++k)
+      for (int j = first[1]; j <= last[1]; ++j)
+        std::memset(&g_.cells_[g_.index(first[0], j, k)], 0,
+                    static_cast<std::size_t>(last[0] - first[0] + 1));
+  }
+
+  void cylinder(const Cylinder& c) {
+    columns(Vec3(c.center.x() - c.radius, c.center.y() - c.radius, c.z0),
+            Vec3(c.center.x() + c.radius, c.center.y() + c.radius, c.z1), c,
+            [&](double x, double y) {
+              const double dx = x - c.center.x(), dy = y - c.center.y();
+              return std::max(0.0, std::sqrt(dx * dx + dy * dy) - c.radius);
+            });
+  }
+
+  void box(const Box& b) {
+    columns(b.min, b.max, b, [&](double x, double y) {
+      const double dx = std::max({0.0, b.min.x() - x, x - b.max.x()});
+      const double dy = std::max({0.0, b.min.y() - y, y - b.max.y()});
+      return std::sqrt(dx * dx + dy * dy);
+    });
+  }
+
+  void ring(const Ring& r) {
+    // Extent of the torus along each world axis: radius * sqrt(1 - axis_a^2) + thickness.
+    Vec3 ext;
+    for (int a = 0; a < 3; ++a)
+      ext[a] = r.radius * std::sqrt(std::max(0.0, 1.0 - r.axis[a] * r.axis[a])) + r.thickness;
+    const auto lo = clamped(g_.cell_of(r.center - ext - Vec3::Constant(reach_)));
+    const auto hi = clamped(g_.cell_of(r.center + ext + Vec3::Constant(reach_)));
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          std::uint8_t& cell = g_.cells_[g_.index(i, j, k)];
+          if (!cell && distance(r, g_.center(i, j, k)) <= reach_) cell = 1;
+        }
+  }
+
+ private:
+  std::array<int, 3> clamped(std::array<int, 3> c) const {
+    for (int a = 0; a < 3; ++a) c[a] = std::clamp(c[a], 0, g_.dims_[a] - 1);
+    return c;
+  }
+
+  // For a convex solid with bounding box [lo, hi] whose horizontal distance from the column
+  // through (x, y) is across(x, y) (the distance, in the plane, from (x, y) to the solid's
+  // shadow): the centres within reach are those with |dz| <= sqrt(reach^2 - across^2) of
+  // [lo.z, hi.z].
+  template <class Solid, class Across>
+  void columns(const Vec3& lo, const Vec3& hi, const Solid& solid, Across across) {
+    const auto a = clamped(g_.cell_of(lo - Vec3::Constant(reach_)));
+    const auto b = clamped(g_.cell_of(hi + Vec3::Constant(reach_)));
+    const int nk = g_.dims_[2];
+    for (int j = a[1]; j <= b[1]; ++j)
+      for (int i = a[0]; i <= b[0]; ++i) {
+        const Vec3 c = g_.center(i, j, 0);
+        const double d = across(c.x(), c.y());
+        // The run's ends are settled exactly below; the estimate only has to be close.
+        if (d > reach_ + 1e-9) continue;
+        const double dz = std::sqrt(std::max(0.0, reach_ * reach_ - d * d));
+        auto z_cell = [&](double z) { return (z - g_.origin_.z()) / g_.h_ - 0.5; };
+        int k0 = static_cast<int>(std::ceil(std::clamp(z_cell(lo.z() - dz), -1.0, nk + 1.0)));
+        int k1 = static_cast<int>(std::floor(std::clamp(z_cell(hi.z() + dz), -2.0, double(nk))));
+        // One cell wider than the estimate, so that its rounding cannot lose an end.
+        k0 = std::max(k0 - 1, 0), k1 = std::min(k1 + 1, nk - 1);
+        auto in = [&](int k) { return distance(solid, g_.center(i, j, k)) <= reach_; };
+        while (k0 <= k1 && !in(k0)) ++k0;
+        while (k0 > 0 && in(k0 - 1)) --k0;
+        while (k1 >= k0 && !in(k1)) --k1;
+        while (k1 + 1 < nk && k1 >= k0 && in(k1 + 1)) ++k1;
+        if (k0 > k1) continue;
+        const std::ptrdiff_t step = g_.offset(0, 0, 1);
+        std::uint8_t* p = &g_.cells_[g_.index(i, j, k0)];
+        for (int k = k0; k <= k1; ++k, p += step) *p = 1;
       }
-}
+  }
 
-}  // namespace
+  OccupancyGrid& g_;
+  double reach_;
+};
 
 OccupancyGrid::OccupancyGrid(const ObstacleMap& map, double resolution, double clearance)
     : origin_(map.lo), h_(resolution), clearance_(clearance) {
@@ -36,40 +128,31 @@ OccupancyGrid::OccupancyGrid(const ObstacleMap& map, double resolution, double c
   double cells = 1.0;
   for (int a = 0; a < 3; ++a) {
     dims_[a] = std::max(1, static_cast<int>(std::ceil(size[a] / h_ - 1e-9)));
-    cells *= dims_[a];
+    cells *= dims_[a] + 2.0;
   }
   if (cells > 4e8)
     throw std::invalid_argument(fmt::format(
         "occupancy grid: {:.3g} cells at {} m is too many; use a coarser resolution", cells,
         resolution));
-  cells_.assign(static_cast<std::size_t>(cells), 0);
-  const double reach = clearance + 0.5 * std::sqrt(3.0) * h_;
-
-  // The bounds: a centre closer than `reach` to a face (or beyond it) is blocked.
-  for (int k = 0; k < dims_[2]; ++k)
-    for (int j = 0; j < dims_[1]; ++j)
-      for (int i = 0; i < dims_[0]; ++i) {
-        const Vec3 c = center(i, j, k);
-        const double inner = std::min((c - map.lo).minCoeff(), (map.hi - c).minCoeff());
-        if (inner < reach) cells_[index(i, j, k)] = 1;
-      }
-  for (const auto& c : map.cylinders)
-    rasterise(c, Vec3(c.center.x() - c.radius, c.center.y() - c.radius, c.z0),
-              Vec3(c.center.x() + c.radius, c.center.y() + c.radius, c.z1), reach, *this, cells_);
-  for (const auto& r : map.rings) {
-    // Extent of the torus along each world axis: radius * sqrt(1 - axis_a^2) + thickness.
-    Vec3 ext;
-    for (int a = 0; a < 3; ++a)
-      ext[a] = r.radius * std::sqrt(std::max(0.0, 1.0 - r.axis[a] * r.axis[a])) + r.thickness;
-    rasterise(r, r.center - ext, r.center + ext, reach, *this, cells_);
-  }
-  for (const auto& b : map.boxes) rasterise(b, b.min, b.max, reach, *this, cells_);
+  cells_.resize(static_cast<std::size_t>(cells));
+  GridRasteriser r(*this, clearance + 0.5 * std::sqrt(3.0) * h_);
+  r.bounds(map);
+  for (const auto& c : map.cylinders) r.cylinder(c);
+  for (const auto& ring : map.rings) r.ring(ring);
+  for (const auto& b : map.boxes) r.box(b);
 }
 
 std::size_t OccupancyGrid::blocked_count() const {
-  return static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), 1));
+  // Everything in storage is blocked or free; the border (all blocked) is not the map's.
+  const std::size_t blocked = static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), 1));
+  return blocked - (cells_.size() - cell_count());
 }
 
+std::array<int, 3> OccupancyGrid::cell_at(std::size_t idx) const {
+  const std::size_t px = dims_[0] + 2, py = dims_[1] + 2;
+  return {static_cast<int>(idx % px) - 1, static_cast<int>((idx / px) % py) - 1,
+          static_cast<int>(idx / (px * py)) - 1};
+}
 std::array<int, 3> OccupancyGrid::cell_of(const Vec3& p) const {
   std::array<int, 3> c;
   for (int a = 0; a < 3; ++a) {

@@ -4,43 +4,52 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "frontend/indexed_heap.hpp"
+#include "frontend/large_buffer.hpp"
 
 namespace omnitraj {
 namespace {
 
+// The 26 moves. A move is allowed when its target and the other cells of the box it spans
+// are free: `need` has a bit for each of those neighbours (bit n for neighbour n, numbered
+// like the moves), so one test against the mask of free neighbours decides it.
 struct Move {
   int dx, dy, dz;
-  double cost;                                 // in cells
-  std::vector<std::array<int, 3>> must_be_free;  // the other cells of the box it spans
+  float cost;          // in cells
+  std::uint32_t need;  // neighbours that must be free
 };
 
-std::vector<Move> moves_26() {
-  std::vector<Move> moves;
+int neighbour_number(int dx, int dy, int dz) {
+  const int n = (dz + 1) * 9 + (dy + 1) * 3 + (dx + 1);  // 0..26, 13 is the cell itself
+  return n < 13 ? n : n - 1;
+}
+
+std::array<Move, 26> moves_26() {
+  std::array<Move, 26> moves{};
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         if (!dx && !dy && !dz) continue;
-        Move m{dx, dy, dz, std::sqrt(double(dx * dx + dy * dy + dz * dz)), {}};
+        Move m{dx, dy, dz, static_cast<float>(std::sqrt(double(dx * dx + dy * dy + dz * dz))), 0};
         for (int a = 0; a <= std::abs(dx); ++a)
           for (int b = 0; b <= std::abs(dy); ++b)
-            for (int c = 0; c <= std::abs(dz); ++c) {
-              const std::array<int, 3> o{a * dx, b * dy, c * dz};
-              if (o == std::array<int, 3>{0, 0, 0} || o == std::array<int, 3>{dx, dy, dz})
-                continue;
-              m.must_be_free.push_back(o);
-            }
-        moves.push_back(std::move(m));
+            for (int c = 0; c <= std::abs(dz); ++c)
+              if (a || b || c) m.need |= 1u << neighbour_number(a * dx, b * dy, c * dz);
+        moves[neighbour_number(dx, dy, dz)] = m;
       }
   return moves;
 }
 
 // Octile distance in 3-D (in cells): exact for 26-connected moves without obstacles.
-double octile(int ax, int ay, int az, int bx, int by, int bz) {
-  int d[3] = {std::abs(ax - bx), std::abs(ay - by), std::abs(az - bz)};
-  std::sort(d, d + 3);  // d[0] <= d[1] <= d[2]
-  return d[2] + (std::sqrt(2.0) - 1.0) * d[1] + (std::sqrt(3.0) - std::sqrt(2.0)) * d[0];
+double octile(const std::array<int, 3>& a, const std::array<int, 3>& b) {
+  const int x = std::abs(a[0] - b[0]), y = std::abs(a[1] - b[1]), z = std::abs(a[2] - b[2]);
+  const int hi = std::max({x, y, z}), lo = std::min({x, y, z}), mid = x + y + z - hi - lo;
+  constexpr double kSqrt2 = 1.4142135623730951, kSqrt3 = 1.7320508075688772;
+  return hi + (kSqrt2 - 1.0) * mid + (kSqrt3 - kSqrt2) * lo;
 }
 
 std::string where(const Vec3& p) { return fmt::format("({:.3g}, {:.3g}, {:.3g})", p.x(), p.y(), p.z()); }
@@ -66,62 +75,62 @@ GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goa
   };
   check_end(s, start, "start");
   check_end(g, goal, "goal");
+  if (grid.storage_size() > std::numeric_limits<std::uint32_t>::max())
+    throw PathNotFound("path search: the grid has more than 2^32 cells");
+  if (!(options.weight >= 1.0) || !(options.tie_break >= 0.0))
+    throw std::invalid_argument("path search: need weight >= 1 and tie_break >= 0");
 
-  static const std::vector<Move> moves = moves_26();
-  const auto& d = grid.dims();
-  const std::size_t n = grid.size();
-  std::vector<float> cost(n, std::numeric_limits<float>::infinity());
-  std::vector<std::uint8_t> came(n, 255);  // index of the move that reached the cell
-  std::vector<std::uint8_t> closed(n, 0);
-  struct Open {
-    float f;
-    std::uint32_t idx;
-    bool operator<(const Open& o) const { return f > o.f; }  // min-heap via std::push_heap
-  };
-  std::vector<Open> open;
-  open.reserve(1 << 16);
-  const double w = 1.0 + options.tie_break;
+  static const std::array<Move, 26> moves = moves_26();
+  std::array<std::ptrdiff_t, 26> step;
+  for (int n = 0; n < 26; ++n) step[n] = grid.offset(moves[n].dx, moves[n].dy, moves[n].dz);
+  const std::uint8_t* blocked = grid.cells();  // the border is blocked: no bounds checks
+
+  // Per cell: `came` is 0 until the cell is reached, then 1 + the move that reached it, with
+  // kClosed set once it is expanded; `cost` is meaningful only where came != 0 (so only
+  // `came` needs clearing).
+  constexpr std::uint8_t kClosed = 0x80;
+  const std::size_t n = grid.storage_size();
+  thread_local LargeBuffer<float> cost_buffer;
+  thread_local LargeBuffer<std::uint8_t> came_buffer;
+  thread_local LargeBuffer<std::uint32_t> position_buffer;
+  float* cost = cost_buffer.reserve(n);
+  std::uint8_t* came = came_buffer.reserve(n);
+  std::fill(came, came + n, std::uint8_t{0});
+  const double w = options.weight * (1.0 + options.tie_break);
+  IndexedHeap open(position_buffer.reserve(n));
   const std::size_t s_idx = grid.index(s[0], s[1], s[2]), g_idx = grid.index(g[0], g[1], g[2]);
+  auto h = [&](const std::array<int, 3>& c) { return static_cast<float>(w * octile(c, g)); };
   cost[s_idx] = 0.0f;
-  open.push_back({static_cast<float>(w * octile(s[0], s[1], s[2], g[0], g[1], g[2])),
-                  static_cast<std::uint32_t>(s_idx)});
+  came[s_idx] = 1;  // reached (its move is never read: the walk back stops at the start)
+  open.push(h(s), static_cast<std::uint32_t>(s_idx));
   GridPath result;
   bool found = s_idx == g_idx;
   while (!open.empty() && !found) {
-    std::pop_heap(open.begin(), open.end());
-    const std::size_t idx = open.back().idx;
-    open.pop_back();
-    if (closed[idx]) continue;
-    closed[idx] = 1;
+    const std::size_t idx = open.pop();
+    came[idx] |= kClosed;
     ++result.expanded;
     if (idx == g_idx) {
       found = true;
       break;
     }
-    const int i = static_cast<int>(idx % d[0]);
-    const int j = static_cast<int>((idx / d[0]) % d[1]);
-    const int k = static_cast<int>(idx / (static_cast<std::size_t>(d[0]) * d[1]));
+    std::uint32_t free_cells = 0;
+    for (int m = 0; m < 26; ++m) free_cells |= std::uint32_t{!blocked[idx + step[m]]} << m;
     const float c0 = cost[idx];
-    for (std::size_t m = 0; m < moves.size(); ++m) {
-      const Move& mv = moves[m];
-      const int ni = i + mv.dx, nj = j + mv.dy, nk = k + mv.dz;
-      if (grid.blocked(ni, nj, nk)) continue;
-      const std::size_t nidx = grid.index(ni, nj, nk);
-      if (closed[nidx]) continue;
-      const float c1 = c0 + static_cast<float>(mv.cost);
-      if (!(c1 < cost[nidx])) continue;
-      bool clear = true;
-      for (const auto& o : mv.must_be_free)
-        if (grid.blocked(i + o[0], j + o[1], k + o[2])) {
-          clear = false;
-          break;
-        }
-      if (!clear) continue;
+    const auto c = grid.cell_at(idx);
+    for (int m = 0; m < 26; ++m) {
+      if (moves[m].need & ~free_cells) continue;
+      const std::size_t nidx = idx + step[m];
+      const std::uint8_t state = came[nidx];
+      if (state & kClosed) continue;
+      const float c1 = c0 + moves[m].cost;
+      if (state && !(c1 < cost[nidx])) continue;
       cost[nidx] = c1;
-      came[nidx] = static_cast<std::uint8_t>(m);
-      open.push_back({static_cast<float>(c1 + w * octile(ni, nj, nk, g[0], g[1], g[2])),
-                      static_cast<std::uint32_t>(nidx)});
-      std::push_heap(open.begin(), open.end());
+      came[nidx] = static_cast<std::uint8_t>(m + 1);
+      const float f = c1 + h({c[0] + moves[m].dx, c[1] + moves[m].dy, c[2] + moves[m].dz});
+      if (state)
+        open.decrease(f, static_cast<std::uint32_t>(nidx));
+      else
+        open.push(f, static_cast<std::uint32_t>(nidx));
     }
   }
   if (!found)
@@ -129,17 +138,14 @@ GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goa
         "no path from {} to {}: every route is blocked at clearance {:.3g} m (searched {} of {} "
         "free cells)",
         where(start), where(goal), grid.clearance(), result.expanded,
-        grid.size() - grid.blocked_count()));
+        grid.cell_count() - grid.blocked_count()));
 
   // Walk back from the goal.
   std::vector<Vec3> cells;
-  std::array<int, 3> c = g;
-  while (true) {
+  for (std::size_t idx = g_idx;; idx -= step[(came[idx] & ~kClosed) - 1]) {
+    const auto c = grid.cell_at(idx);
     cells.push_back(grid.center(c[0], c[1], c[2]));
-    const std::size_t idx = grid.index(c[0], c[1], c[2]);
     if (idx == s_idx) break;
-    const Move& mv = moves[came[idx]];
-    c = {c[0] - mv.dx, c[1] - mv.dy, c[2] - mv.dz};
   }
   std::reverse(cells.begin(), cells.end());
   // The exact end points replace the centres of their cells (same cell: still free).
@@ -167,7 +173,36 @@ std::vector<Vec3> shorten_path(const OccupancyGrid& grid, const std::vector<Vec3
     out.push_back(path[best]);
     anchor = best;
   }
+  pull_taut(grid, out);
   return out;
+}
+
+void pull_taut(const OccupancyGrid& grid, std::vector<Vec3>& points, int passes) {
+  // Moving b towards the foot t of its perpendicular on a-c shortens |a b| + |b c| all the
+  // way (the sum is convex along that line and least at t); bisection finds how far both
+  // segments stay free.
+  for (int pass = 0; pass < passes && points.size() > 2; ++pass) {
+    const double before = polyline_length(points);
+    for (std::size_t i = 1; i + 1 < points.size();) {
+      const Vec3 &a = points[i - 1], &c = points[i + 1];
+      if (grid.segment_free(a, c)) {
+        points.erase(points.begin() + static_cast<std::ptrdiff_t>(i));
+        continue;
+      }
+      const Vec3 b = points[i];
+      const Vec3 ac = c - a;
+      const Vec3 t = a + ac * std::clamp((b - a).dot(ac) / ac.squaredNorm(), 0.0, 1.0);
+      double lo = 0.0, hi = 1.0;
+      for (int k = 0; k < 10; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        const Vec3 q = b + mid * (t - b);
+        (grid.segment_free(a, q) && grid.segment_free(q, c) ? lo : hi) = mid;
+      }
+      if (lo > 0.0) points[i] = b + lo * (t - b);
+      ++i;
+    }
+    if (before - polyline_length(points) < 1e-4 * grid.resolution()) break;
+  }
 }
 
 }  // namespace omnitraj

@@ -1,6 +1,7 @@
 // Path search on the occupancy grid: A* over the 26-connected cells (no corner cutting: a
-// diagonal move needs every cell of the box it spans free), then shortening by line of sight.
-// Every point of the result lies in a free cell, so it keeps the grid's clearance.
+// diagonal move needs every cell of the box it spans free), then shortening by line of sight
+// and pulling the polyline taut. Every point of the result lies in a free cell, so it keeps
+// the grid's clearance.
 #pragma once
 
 #include <stdexcept>
@@ -21,6 +22,11 @@ struct PathSearchOptions {
   // The heuristic is multiplied by 1 + tie_break: among equal-cost cells the one nearer the
   // goal is expanded first. The path is then at most that fraction longer than the shortest.
   double tie_break = 1e-3;
+  // Weighted A* (>= 1): the heuristic is also multiplied by `weight`. Above 1 the search
+  // expands far fewer cells but may go round an obstacle on the longer side (the grid path
+  // is at most `weight` times the shortest; docs/frontend.md has the measurements). 1 keeps
+  // the shortest grid path.
+  double weight = 1.0;
 };
 
 struct GridPath {
@@ -34,9 +40,15 @@ struct GridPath {
 GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goal,
                    const PathSearchOptions& options = {});
 
-// The polyline through the fewest points of `path` whose segments stay in free cells (greedy:
-// from each kept point, the farthest later point still in line of sight).
+// A short polyline from `path`'s start to its end whose segments stay in free cells: the
+// greedy line-of-sight shortening (from each kept point, the farthest later point of `path`
+// still in sight), then pull_taut().
 std::vector<Vec3> shorten_path(const OccupancyGrid& grid, const std::vector<Vec3>& path);
+
+// Shortens the polyline in place, keeping its ends and every segment in free cells: drops a
+// point whose neighbours see each other, and moves each other point as far as its segments
+// stay free towards the line between its neighbours; `passes` times at most.
+void pull_taut(const OccupancyGrid& grid, std::vector<Vec3>& points, int passes = 20);
 
 double polyline_length(const std::vector<Vec3>& points);
 

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "frontend/indexed_heap.hpp"
 #include "frontend/occupancy_grid.hpp"
 #include "frontend/path_search.hpp"
 #include "frontend/random_map.hpp"
@@ -154,8 +155,7 @@ TEST(PathSearch, BlockedOrOutsideEndsAreNamed) {
 // Dijkstra on the same graph (26 neighbours, a diagonal move needs its whole box free),
 // written independently: A*'s cost must match within its tie-break factor.
 double dijkstra_cells(const OccupancyGrid& g, std::array<int, 3> s, std::array<int, 3> t) {
-  const auto& d = g.dims();
-  std::vector<double> dist(g.size(), 1e300);
+  std::vector<double> dist(g.storage_size(), 1e300);
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
   dist[g.index(s[0], s[1], s[2])] = 0.0;
@@ -164,7 +164,7 @@ double dijkstra_cells(const OccupancyGrid& g, std::array<int, 3> s, std::array<i
     auto [du, u] = q.top();
     q.pop();
     if (du > dist[u]) continue;
-    const int i = u % d[0], j = (u / d[0]) % d[1], k = u / (std::size_t(d[0]) * d[1]);
+    const auto [i, j, k] = g.cell_at(u);
     if (std::array<int, 3>{i, j, k} == t) return du;
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
@@ -182,6 +182,60 @@ double dijkstra_cells(const OccupancyGrid& g, std::array<int, 3> s, std::array<i
         }
   }
   return 1e300;
+}
+
+TEST(IndexedHeap, PopsInTheOrderOfFThenIndexWithKeysLowered) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.0f, 100.0f);
+  const std::uint32_t cells = 2000;
+  std::vector<std::uint32_t> slots(cells);
+  IndexedHeap heap(slots.data());
+  std::vector<float> f(cells, -1.0f);  // -1: not pushed
+  std::vector<bool> popped(cells, false);
+  for (int round = 0; round < 20000; ++round) {
+    const std::uint32_t c = rng() % cells;
+    if (popped[c]) continue;
+    const float v = std::floor(u(rng));  // integers: many equal keys, ordered by cell
+    if (f[c] < 0.0f) {
+      heap.push(v, c), f[c] = v;
+    } else if (v < f[c]) {
+      heap.decrease(v, c), f[c] = v;
+    }
+    if (round % 3 == 0 && !heap.empty()) {
+      // The expected minimum, by brute force over the cells in the heap.
+      std::uint32_t best = cells;
+      for (std::uint32_t k = 0; k < cells; ++k)
+        if (f[k] >= 0.0f && !popped[k] && (best == cells || f[k] < f[best])) best = k;
+      ASSERT_EQ(heap.pop(), best) << "round " << round;
+      popped[best] = true;
+    }
+  }
+}
+
+TEST(PathSearch, PullTautShortensAndKeepsEveryPointFree) {
+  const ObstacleMap m = wall_map(true);
+  const OccupancyGrid g(m, 0.1, 0.5);
+  const Vec3 a(1.5, 1.5, 2.0), b(8.5, 6.5, 2.0);
+  const GridPath p = find_path(g, a, b);
+  // Greedy shortening alone: from each kept point the farthest one in sight.
+  std::vector<Vec3> greedy{p.points.front()};
+  for (std::size_t anchor = 0; anchor + 1 < p.points.size();) {
+    std::size_t best = anchor + 1;
+    for (std::size_t k = p.points.size() - 1; k > anchor + 1; --k)
+      if (g.segment_free(p.points[anchor], p.points[k])) {
+        best = k;
+        break;
+      }
+    greedy.push_back(p.points[best]);
+    anchor = best;
+  }
+  std::vector<Vec3> taut = greedy;
+  pull_taut(g, taut);
+  EXPECT_EQ(taut.front(), a);
+  EXPECT_EQ(taut.back(), b);
+  EXPECT_LT(polyline_length(taut), polyline_length(greedy) - 1e-3);
+  EXPECT_EQ(shorten_path(g, p.points), taut);
+  for (const Vec3& q : along(taut)) ASSERT_GE(clearance_of(m, q), 0.5 - 1e-9) << q.transpose();
 }
 
 TEST(PathSearch, AsShortAsDijkstraUpToTheTieBreak) {
@@ -203,6 +257,12 @@ TEST(PathSearch, AsShortAsDijkstraUpToTheTieBreak) {
     const double best = dijkstra_cells(g, s, t);
     EXPECT_GE(cells, best - 1e-6) << "seed " << seed;
     EXPECT_LE(cells, best * (1.0 + PathSearchOptions{}.tie_break) + 1e-6) << "seed " << seed;
+    // Weighted: within its factor, and no more cells expanded.
+    PathSearchOptions weighted;
+    weighted.weight = 1.5;
+    const GridPath pw = find_path(g, *m.start, *m.goal, weighted);
+    EXPECT_LE(pw.length, 1.5 * (1.0 + weighted.tie_break) * p.length + 2 * g.resolution());
+    EXPECT_LE(pw.expanded, p.expanded) << "seed " << seed;
     // Every move is between neighbouring free cells.
     for (std::size_t i = 1; i + 1 < centres.size(); ++i) {
       EXPECT_LE((centres[i] - centres[i - 1]).norm(), std::sqrt(3.0) * 0.2 + 1e-9);

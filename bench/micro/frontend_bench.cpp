@@ -1,0 +1,50 @@
+// frontend/grid/<seed> and frontend/search/<seed>: the front end's two costly stages on the
+// paper's map of that seed (50 x 50 x 6 m, 300 cylinders, 30 rings, 0.2 m cells, clearance
+// 0.6 m, corner to corner as `omnitraj bench paper` runs them): rasterising the occupancy grid,
+// and A* with the line-of-sight shortening. Counters: cells (of the grid) and expanded.
+#include <benchmark/benchmark.h>
+
+#include <fmt/format.h>
+
+#include "frontend/occupancy_grid.hpp"
+#include "frontend/path_search.hpp"
+#include "frontend/pipeline.hpp"
+#include "frontend/random_map.hpp"
+
+namespace omnitraj::bench {
+namespace {
+
+void grid_bench(benchmark::State& state) {
+  const ObstacleMap map = paper_map(static_cast<std::uint64_t>(state.range(0)));
+  const FrontendOptions o;
+  for (auto _ : state) {
+    OccupancyGrid grid(map, o.resolution, o.clearance);
+    benchmark::DoNotOptimize(grid.cells());
+  }
+  state.counters["cells"] = static_cast<double>(OccupancyGrid(map, o.resolution, o.clearance).cell_count());
+}
+
+void search_bench(benchmark::State& state) {
+  const ObstacleMap map = paper_map(static_cast<std::uint64_t>(state.range(0)));
+  const FrontendOptions o;
+  const OccupancyGrid grid(map, o.resolution, o.clearance);
+  std::size_t expanded = 0;
+  for (auto _ : state) {
+    const GridPath p = find_path(grid, *map.start, *map.goal, o.search);
+    std::vector<Vec3> shortened = shorten_path(grid, p.points);
+    benchmark::DoNotOptimize(shortened.data());
+    expanded = p.expanded;
+  }
+  state.counters["expanded"] = static_cast<double>(expanded);
+}
+
+const bool registered = [] {
+  for (int seed : {1, 2, 3}) {
+    benchmark::RegisterBenchmark("frontend/grid", grid_bench)->Arg(seed)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("frontend/search", search_bench)->Arg(seed)->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace omnitraj::bench
