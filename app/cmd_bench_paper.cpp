@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "problem/piece_pool.hpp"
 #include "app/output_path.hpp"
 #include "attitude/attitude_map.hpp"
 #include "problem/constraint_problem.hpp"
@@ -165,6 +166,9 @@ Run add_bench_paper_command(CLI::App& bench) {
   cmd->add_option("--function-tolerance", a->front.settings.function_tolerance,
                   "settings.function_tolerance of the generated problems")
       ->capture_default_str();
+  cmd->add_option("--threads", a->front.settings.threads,
+                  "settings.threads of the generated problems (0 = one per core)")
+      ->capture_default_str();
   cmd->add_option("--solver", a->solver, "solver backend (default: the problem's, lbfgs)");
   cmd->add_option("--attitude-map", a->attitude_map, "attitude map (default: stereographic)");
   cmd->add_flag("-q,--quiet", a->quiet, "print only the summary");
@@ -183,13 +187,18 @@ Run add_bench_paper_command(CLI::App& bench) {
                                                          a->attitude_map, attitude_maps().known()));
     if (!(a->front.settings.function_tolerance >= 0.0))
       throw InputError("", "--function-tolerance", "must be >= 0");
+    if (a->front.settings.threads < 0 || a->front.settings.threads > 1024)
+      throw InputError("", "--threads", "must be in [0, 1024]");
     if (!a->jsonl.empty()) check_output_path(a->jsonl, "--jsonl");
     std::string rows;  // written at the end, atomically (never a half file)
     std::cout << fmt::format(
         "omnitraj bench paper: {} maps of {:g} x {:g} x {:g} m, {} cylinders, {} rings, seeds "
-        "{}..{}; one thread\n",
+        "{}..{}; {}\n",
         a->maps, a->random.size.x(), a->random.size.y(), a->random.size.z(), a->random.cylinders,
-        a->random.rings, a->seed, a->seed + a->maps - 1);
+        a->random.rings, a->seed, a->seed + a->maps - 1,
+        a->front.settings.threads == 1
+            ? std::string("one thread")
+            : fmt::format("{} threads for the terms", PiecePool::resolve(a->front.settings.threads)));
     std::vector<double> per_piece, cpu_per_piece, total, opt, pieces;
     int verified = 0, planned = 0;
     for (int i = 0; i < a->maps; ++i) {

@@ -67,8 +67,8 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
                    {"constraint_tolerance", S.constraint_tolerance},
                    {"check_corridor_tolerance", S.check_corridor_tolerance},
                    {"check_limit_tolerance", S.check_limit_tolerance}};
-  // The feasibility loop's keys only when they are not the defaults, so that the files
-  // written before the loop existed (examples/, suites) stay byte for byte as they were.
+  // The feasibility loop's keys and threads only when they are not the defaults, so that the
+  // files written before they existed (examples/, suites) stay byte for byte as they were.
   const Settings defaults;
   if (S.feasibility_rounds != defaults.feasibility_rounds)
     j["settings"]["feasibility_rounds"] = S.feasibility_rounds;
@@ -76,6 +76,7 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
     j["settings"]["feasibility_growth"] = S.feasibility_growth;
   if (S.feasibility_time != defaults.feasibility_time)
     j["settings"]["feasibility_time"] = S.feasibility_time;
+  if (S.threads != defaults.threads) j["settings"]["threads"] = S.threads;
   return j;
 }
 

@@ -88,6 +88,9 @@ struct Settings {
   int feasibility_rounds = 6;
   double feasibility_growth = 10.0;
   double feasibility_time = 30.0;
+  // Threads that evaluate the pieces' terms in the penalty form (1 = the calling thread only,
+  // 0 = one per core). The result is bit-identical for every value (problem/piece_pool.hpp).
+  int threads = 1;
 };
 
 // The paper's four terms with its weights and limits.

@@ -14,7 +14,8 @@ constexpr int kMaxDeriv = 5;    // state derivatives up to jerk, plus one for dT
 
 }  // namespace
 
-TrajectoryObjective::TrajectoryObjective(const ProblemModel& model) : model_(model) {
+TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
+    : model_(model), pool_(model.spec.settings.threads) {
   const int s = model.spec.settings.order, M = model.layout.pieces;
   minco_.configure(s, M, 6);
   minco_.set_boundary(model.head, model.tail);
@@ -24,6 +25,8 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model) : model_(mod
   T_.resize(M);
   gT_.resize(M);
   parts_.terms.assign(model.terms.size(), 0.0);
+  piece_terms_.assign(model.terms.size() * static_cast<std::size_t>(M), 0.0);
+  start_.resize(M);
   deriv_ = (model.needs & kNeedJerk) ? 3 : 2;
   reset_multipliers();
 }
@@ -97,6 +100,21 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
 //   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
 //   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
 void TrajectoryObjective::add_penalties(bool with_gradient) {
+  const int M = model_.layout.pieces;
+  // Piece start times in order, as one loop would add them, so that every thread count
+  // sees the same t.
+  double t0 = 0.0;
+  for (int i = 0; i < M; ++i) start_[i] = t0, t0 += T_[i];
+  pool_.run(M, [&](int begin, int end) { penalties_of(begin, end, with_gradient); });
+  // The reduction in piece order: the same bits for any thread count.
+  const std::size_t K = model_.terms.size();
+  std::fill(parts_.terms.begin(), parts_.terms.end(), 0.0);
+  for (int i = 0; i < M; ++i)
+    for (std::size_t k = 0; k < K; ++k) parts_.terms[k] += piece_terms_[i * K + k];
+}
+
+// Pieces [begin, end): writes only their rows of gc_, their gT_ and their piece_terms_.
+void TrajectoryObjective::penalties_of(int begin, int end, bool with_gradient) {
   const ProblemModel& m = model_;
   const int s = m.spec.settings.order, n = 2 * s, kappa = m.spec.settings.samples_per_piece;
   const bool attitude = (m.needs & (kNeedAttitude | kNeedAngularVelocity |
@@ -109,15 +127,16 @@ void TrajectoryObjective::add_penalties(bool with_gradient) {
       for (int r = 0; r < k && c >= k; ++r) f *= c - r;
       falling[k][c] = f;
     }
-  std::fill(parts_.terms.begin(), parts_.terms.end(), 0.0);
 
   SampleState st;
   StateGradient grad;
   AttitudeState att;
   const double* coeffs = minco_.coefficients().data();
-  double t0 = 0.0;
-  for (int i = 0; i < m.layout.pieces; ++i) {
-    const double T = T_[i];
+  const std::size_t nterms = m.terms.size();
+  for (int i = begin; i < end; ++i) {
+    const double T = T_[i], t0 = start_[i];
+    double* piece_terms = piece_terms_.data() + i * nterms;
+    std::fill(piece_terms, piece_terms + nterms, 0.0);
     const double* c = coeffs + static_cast<size_t>(n) * 6 * i;
     double* gc = gc_.data() + static_cast<size_t>(n) * 6 * i;
     st.piece = i;
@@ -165,7 +184,7 @@ void TrajectoryObjective::add_penalties(bool with_gradient) {
         const double f = term.penalty->evaluate(st, W * w, grad);
         if (f == 0.0) continue;
         F += W * f;
-        parts_.terms[k] += W * w * f;
+        piece_terms[k] += W * w * f;
       }
       if (F == 0.0 || !with_gradient) continue;
 
@@ -191,7 +210,6 @@ void TrajectoryObjective::add_penalties(bool with_gradient) {
       gTi += dT;
     }
     gT_[i] += gTi;
-    t0 += T;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "math/minco.hpp"
+#include "problem/piece_pool.hpp"
 #include "problem/problem_model.hpp"
 #include "solvers/solver.hpp"
 
@@ -47,6 +48,7 @@ class TrajectoryObjective final : public Objective {
 
  private:
   void add_penalties(bool with_gradient);
+  void penalties_of(int begin, int end, bool with_gradient);
 
   const ProblemModel& model_;
   Minco minco_;
@@ -55,6 +57,11 @@ class TrajectoryObjective final : public Objective {
   CostParts parts_;
   std::vector<double> multipliers_;  // terms x pieces, row-major by term
   int deriv_ = 2;  // highest state derivative the terms read (3 when one reads jerk)
+  // settings.threads: the pieces' terms are evaluated in parallel blocks (piece_pool.hpp),
+  // each piece's term integrals kept apart (pieces x terms) and summed in piece order.
+  PiecePool pool_;
+  std::vector<double> piece_terms_;
+  VecX start_;  // start time of each piece
 };
 
 }  // namespace omnitraj

@@ -2,6 +2,7 @@
 // repeated runs and whatever the thread settings of the libraries underneath (OpenMP, BLAS).
 // The one field that cannot repeat is "solve_time_ms", a wall-clock measurement; it is the
 // only line allowed to differ, and the test checks that it is the only one that does.
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -110,6 +111,40 @@ TEST(Determinism, RepeatedPlansInOneProcessAreBitIdentical) {
               0)
         << map;
     EXPECT_EQ(a.summary.iterations, b.summary.iterations) << map;
+  }
+}
+
+// settings.threads: the objective (value and gradient) and a whole plan are bit-identical for
+// every thread count, because each piece's integrals are kept apart and summed in order.
+TEST(Determinism, ObjectiveAndPlanAreBitIdenticalForAnyThreadCount) {
+  register_builtins();
+  for (const char* map : {"stereographic", "euler_zyx", "lie_algebra"}) {
+    SCOPED_TRACE(map);
+    ProblemSpec spec = scenario("tilted_slot");
+    spec.settings.attitude_map = map;
+    spec.settings.time_limit = 3600;
+    Planner one(spec);
+    VecX x = one.initial_guess();
+    for (int i = 0; i < x.size(); ++i) x[i] += 0.02 * std::sin(1.7 * i);  // some terms active
+    VecX g1(x.size());
+    const double f1 = one.objective().evaluate(x, g1);
+    const PlanResult p1 = one.plan();
+    for (int threads : {2, 3, 0}) {
+      SCOPED_TRACE(threads);
+      ProblemSpec s = spec;
+      s.settings.threads = threads;
+      Planner many(s);
+      VecX g(x.size());
+      const double f = many.objective().evaluate(x, g);
+      EXPECT_EQ(std::memcmp(&f, &f1, sizeof f), 0);
+      EXPECT_EQ(std::memcmp(g.data(), g1.data(), sizeof(double) * g.size()), 0);
+      const PlanResult p = many.plan();
+      const auto& ca = p1.trajectory.coefficients();
+      const auto& cb = p.trajectory.coefficients();
+      ASSERT_EQ(ca.size(), cb.size());
+      EXPECT_EQ(std::memcmp(ca.data(), cb.data(), sizeof(double) * ca.size()), 0);
+      EXPECT_EQ(p.summary.iterations, p1.summary.iterations);
+    }
   }
 }
 

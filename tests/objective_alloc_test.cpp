@@ -72,10 +72,12 @@ TEST(ObjectiveAllocations, EvaluateAllocatesNothingAfterAWarmUp) {
   std::vector<std::string> maps;
   for (const auto& e : attitude_maps().entries()) maps.push_back(e.name);
   ASSERT_GE(maps.size(), 3u);  // stereographic, lie_algebra, euler_zyx at least
-  for (const std::string& map : maps) {
-    SCOPED_TRACE(map);
+  for (const std::string& map : maps)
+  for (int threads : {1, 2}) {  // the piece pool allocates nothing per run either
+    SCOPED_TRACE(map + " threads " + std::to_string(threads));
     ProblemSpec spec = slot_problem();
     spec.settings.attitude_map = map;
+    spec.settings.threads = threads;
     Planner planner(spec);
     TrajectoryObjective& f = planner.objective();
     // Three different points (so that the samples that are active differ), all made first.

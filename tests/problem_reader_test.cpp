@@ -369,7 +369,7 @@ std::string known_settings =
     "feasibility_growth, feasibility_rounds, feasibility_time, "
     "function_tolerance, gradient_tolerance, max_iterations, memory, "
     "min_pieces_per_polytope, order, piece_length, safety_margin, samples_per_piece, solver, "
-    "time_limit, time_weight, waypoint_norm_weight";
+    "threads, time_limit, time_weight, waypoint_norm_weight";
 const double kInf = std::numeric_limits<double>::infinity();
 
 std::vector<BadInput> bad_inputs() {

@@ -200,3 +200,19 @@ def test_residuals_are_checked_and_used_by_the_constrained_form():
     assert result.verified, result.message
     assert result.violations["ceiling_constraints"]["max_violation"] <= 0.01, result.message
     assert highest_vertex(problem, result) <= ceiling + 0.01
+
+
+def test_a_python_term_on_several_threads_gives_the_same_trajectory():
+    # settings.threads calls the terms from the pool's threads; a Python term takes the GIL
+    # for each call, so the plan neither deadlocks nor changes.
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "tilted_slot.json"))
+    free = omnitraj.plan(problem)
+    problem.add_term("ceiling", 1e4, max=highest_vertex(problem, free) - 0.05)
+    problem.set(time_limit=600)
+    one = omnitraj.plan(problem)
+    problem.set(threads=2)
+    two = omnitraj.plan(problem)
+    assert problem.settings["threads"] == 2
+    assert two.iterations == one.iterations
+    t = np.linspace(0.0, one.trajectory.duration, 200)
+    assert np.array_equal(one.trajectory.sample(t)["position"], two.trajectory.sample(t)["position"])
