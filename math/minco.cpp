@@ -165,50 +165,56 @@ void Minco::generate(const RowMat& points, const VecX& durations) {
 }
 
 // int_0^T beta_a^(s) beta_b^(s) dt = f_a f_b T^e / e with f = falling(., s), e = a + b - 2s + 1.
-double Minco::energy() const {
+double Minco::piece_energy(int i) const {
   const int s = s_, two_s = 2 * s_;
+  double pw[2 * kMaxTerms];
+  pw[0] = 1.0;
+  for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
+  const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
   double J = 0.0;
-  for (int i = 0; i < M_; ++i) {
-    double pw[2 * kMaxTerms];
-    pw[0] = 1.0;
-    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
-    const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
-    for (int a = s; a < two_s; ++a)
-      for (int b = s; b < two_s; ++b) {
-        const int e = a + b - two_s + 1;
-        const double q = falling_[s][a] * falling_[s][b] * pw[e] / e;
-        double dot = 0.0;
-        for (int k = 0; k < cols_; ++k) dot += ci[a * cols_ + k] * ci[b * cols_ + k];
-        J += q * dot;
-      }
-  }
+  for (int a = s; a < two_s; ++a)
+    for (int b = s; b < two_s; ++b) {
+      const int e = a + b - two_s + 1;
+      const double q = falling_[s][a] * falling_[s][b] * pw[e] / e;
+      double dot = 0.0;
+      for (int k = 0; k < cols_; ++k) dot += ci[a * cols_ + k] * ci[b * cols_ + k];
+      J += q * dot;
+    }
   return J;
 }
 
-void Minco::add_energy_gradient(RowMat& gc, VecX& gT) const {
+double Minco::energy() const {
+  double J = 0.0;
+  for (int i = 0; i < M_; ++i) J += piece_energy(i);  // in piece order, as callers that split
+  return J;                                             // the pieces sum them
+}
+
+void Minco::add_piece_energy_gradient(int i, RowMat& gc, VecX& gT) const {
   const int s = s_, two_s = 2 * s_;
-  for (int i = 0; i < M_; ++i) {
-    double pw[2 * kMaxTerms];
-    pw[0] = 1.0;
-    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
-    const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
-    double* gi = gc.data() + static_cast<size_t>(two_s * i) * cols_;
-    for (int a = s; a < two_s; ++a)
-      for (int b = s; b < two_s; ++b) {
-        const int e = a + b - two_s + 1;
-        const double q2 = 2.0 * falling_[s][a] * falling_[s][b] * pw[e] / e;
-        for (int k = 0; k < cols_; ++k) gi[a * cols_ + k] += q2 * ci[b * cols_ + k];
-      }
-    // d/dT of int_0^T |z^(s)|^2 = |z^(s)(T)|^2.
-    double z[16] = {0.0};
-    for (int n = s; n < two_s; ++n) {
-      const double f = falling_[s][n] * pw[n - s];
-      for (int k = 0; k < cols_; ++k) z[k] += f * ci[n * cols_ + k];
+  double pw[2 * kMaxTerms];
+  pw[0] = 1.0;
+  for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
+  const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
+  double* gi = gc.data() + static_cast<size_t>(two_s * i) * cols_;
+  for (int a = s; a < two_s; ++a)
+    for (int b = s; b < two_s; ++b) {
+      const int e = a + b - two_s + 1;
+      const double q2 = 2.0 * falling_[s][a] * falling_[s][b] * pw[e] / e;
+      for (int k = 0; k < cols_; ++k) gi[a * cols_ + k] += q2 * ci[b * cols_ + k];
     }
-    double sq = 0.0;
-    for (int k = 0; k < cols_; ++k) sq += z[k] * z[k];
-    gT[i] += sq;
+  // d/dT of int_0^T |z^(s)|^2 = |z^(s)(T)|^2.
+  double z[16] = {0.0};
+  for (int n = s; n < two_s; ++n) {
+    const double f = falling_[s][n] * pw[n - s];
+    for (int k = 0; k < cols_; ++k) z[k] += f * ci[n * cols_ + k];
   }
+  double sq = 0.0;
+  for (int k = 0; k < cols_; ++k) sq += z[k] * z[k];
+  gT[i] += sq;
+}
+
+void Minco::add_energy_gradient(RowMat& gc, VecX& gT) const {
+  for (int i = 0; i < M_; ++i) add_piece_energy_gradient(i, gc, gT);
 }
 
 void Minco::propagate(const RowMat& gc, VecX& gT, RowMat& gq) {

@@ -26,6 +26,7 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
   gT_.resize(M);
   parts_.terms.assign(model.terms.size(), 0.0);
   piece_terms_.assign(model.terms.size() * static_cast<std::size_t>(M), 0.0);
+  piece_energy_.resize(M);
   start_.resize(M);
   deriv_ = (model.needs & kNeedJerk) ? 3 : 2;
   reset_multipliers();
@@ -69,11 +70,9 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
 
   gc_.setZero();
   gT_.setZero();
-  parts_.energy = minco_.energy();
-  minco_.add_energy_gradient(gc_, gT_);
   parts_.time = S.time_weight * T_.sum();
   gT_.array() += S.time_weight;
-  add_penalties(true);
+  add_pieces();  // the energy and the terms
   minco_.propagate(gc_, gT_, gq_);
 
   g.setZero();
@@ -94,27 +93,36 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
   return parts_.total;
 }
 
-// Trapezoidal quadrature of every term over every piece at kappa + 1 samples
-// t_ij = (j / kappa) T_i, with the chain rule into c_i and T_i:
-//   cost_ij = W f(state(c_i, t_ij)) w_j T_i / kappa   (W = weight * multiplier(term, i)),
-//   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
-//   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
-void TrajectoryObjective::add_penalties(bool with_gradient) {
+void TrajectoryObjective::add_pieces() {
   const int M = model_.layout.pieces;
   // Piece start times in order, as one loop would add them, so that every thread count
   // sees the same t.
   double t0 = 0.0;
   for (int i = 0; i < M; ++i) start_[i] = t0, t0 += T_[i];
-  pool_.run(M, [&](int begin, int end) { penalties_of(begin, end, with_gradient); });
-  // The reduction in piece order: the same bits for any thread count.
+  pool_.run(M, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      piece_energy_[i] = minco_.piece_energy(i);
+      minco_.add_piece_energy_gradient(i, gc_, gT_);
+    }
+    add_penalties(begin, end);
+  });
+  // The reductions in piece order: the same bits for any thread count.
   const std::size_t K = model_.terms.size();
+  parts_.energy = 0.0;
   std::fill(parts_.terms.begin(), parts_.terms.end(), 0.0);
-  for (int i = 0; i < M; ++i)
+  for (int i = 0; i < M; ++i) {
+    parts_.energy += piece_energy_[i];
     for (std::size_t k = 0; k < K; ++k) parts_.terms[k] += piece_terms_[i * K + k];
+  }
 }
 
+// Trapezoidal quadrature of every term over every piece at kappa + 1 samples
+// t_ij = (j / kappa) T_i, with the chain rule into c_i and T_i:
+//   cost_ij = W f(state(c_i, t_ij)) w_j T_i / kappa   (W = weight * multiplier(term, i)),
+//   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
+//   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
 // Pieces [begin, end): writes only their rows of gc_, their gT_ and their piece_terms_.
-void TrajectoryObjective::penalties_of(int begin, int end, bool with_gradient) {
+void TrajectoryObjective::add_penalties(int begin, int end) {
   const ProblemModel& m = model_;
   const int s = m.spec.settings.order, n = 2 * s, kappa = m.spec.settings.samples_per_piece;
   const bool attitude = (m.needs & (kNeedAttitude | kNeedAngularVelocity |
@@ -186,7 +194,7 @@ void TrajectoryObjective::penalties_of(int begin, int end, bool with_gradient) {
         F += W * f;
         piece_terms[k] += W * w * f;
       }
-      if (F == 0.0 || !with_gradient) continue;
+      if (F == 0.0) continue;
 
       Vec6 gz[4];
       gz[0] << grad.p.transpose(), 0.0, 0.0, 0.0;

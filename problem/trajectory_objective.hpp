@@ -47,8 +47,9 @@ class TrajectoryObjective final : public Objective {
   const ProblemModel& model() const { return model_; }
 
  private:
-  void add_penalties(bool with_gradient);
-  void penalties_of(int begin, int end, bool with_gradient);
+  // Every piece's energy and terms with their gradients, in parallel blocks of pieces.
+  void add_pieces();
+  void add_penalties(int begin, int end);
 
   const ProblemModel& model_;
   Minco minco_;
@@ -57,10 +58,11 @@ class TrajectoryObjective final : public Objective {
   CostParts parts_;
   std::vector<double> multipliers_;  // terms x pieces, row-major by term
   int deriv_ = 2;  // highest state derivative the terms read (3 when one reads jerk)
-  // settings.threads: the pieces' terms are evaluated in parallel blocks (piece_pool.hpp),
-  // each piece's term integrals kept apart (pieces x terms) and summed in piece order.
+  // settings.threads: the pieces' energy and terms are evaluated in parallel blocks
+  // (piece_pool.hpp), each piece's integrals kept apart and summed in piece order.
   PiecePool pool_;
-  std::vector<double> piece_terms_;
+  std::vector<double> piece_terms_;  // pieces x terms
+  VecX piece_energy_;
   VecX start_;  // start time of each piece
 };
 
