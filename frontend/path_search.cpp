@@ -64,6 +64,8 @@ double polyline_length(const std::vector<Vec3>& points) {
 
 GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goal,
                    const PathSearchOptions& options) {
+  if (!(options.weight >= 1.0) || !(options.tie_break >= 0.0))
+    throw std::invalid_argument("path search: need weight >= 1 and tie_break >= 0");
   const auto s = grid.cell_of(start), g = grid.cell_of(goal);
   auto check_end = [&](const std::array<int, 3>& c, const Vec3& p, const char* which) {
     if (!grid.inside(c[0], c[1], c[2]))
@@ -77,8 +79,6 @@ GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goa
   check_end(g, goal, "goal");
   if (grid.storage_size() > std::numeric_limits<std::uint32_t>::max())
     throw PathNotFound("path search: the grid has more than 2^32 cells");
-  if (!(options.weight >= 1.0) || !(options.tie_break >= 0.0))
-    throw std::invalid_argument("path search: need weight >= 1 and tie_break >= 0");
 
   static const std::array<Move, 26> moves = moves_26();
   std::array<std::ptrdiff_t, 26> step;
