@@ -165,12 +165,15 @@ void Minco::generate(const RowMat& points, const VecX& durations) {
 }
 
 // int_0^T beta_a^(s) beta_b^(s) dt = f_a f_b T^e / e with f = falling(., s), e = a + b - 2s + 1.
-double Minco::piece_energy(int i) const {
+// Piece i's energy; with gc and gT, also ADDS its gradient (its rows of gc, gT[i]), from the
+// same powers and quadrature weights.
+double Minco::piece_energy(int i, RowMat* gc, VecX* gT) const {
   const int s = s_, two_s = 2 * s_;
   double pw[2 * kMaxTerms];
   pw[0] = 1.0;
   for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
   const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
+  double* gi = gc ? gc->data() + static_cast<size_t>(two_s * i) * cols_ : nullptr;
   double J = 0.0;
   for (int a = s; a < two_s; ++a)
     for (int b = s; b < two_s; ++b) {
@@ -179,42 +182,38 @@ double Minco::piece_energy(int i) const {
       double dot = 0.0;
       for (int k = 0; k < cols_; ++k) dot += ci[a * cols_ + k] * ci[b * cols_ + k];
       J += q * dot;
+      if (gi) {
+        const double q2 = 2.0 * falling_[s][a] * falling_[s][b] * pw[e] / e;
+        for (int k = 0; k < cols_; ++k) gi[a * cols_ + k] += q2 * ci[b * cols_ + k];
+      }
     }
+  if (gT) {
+    // d/dT of int_0^T |z^(s)|^2 = |z^(s)(T)|^2.
+    double z[16] = {0.0};
+    for (int n = s; n < two_s; ++n) {
+      const double f = falling_[s][n] * pw[n - s];
+      for (int k = 0; k < cols_; ++k) z[k] += f * ci[n * cols_ + k];
+    }
+    double sq = 0.0;
+    for (int k = 0; k < cols_; ++k) sq += z[k] * z[k];
+    (*gT)[i] += sq;
+  }
   return J;
 }
 
+// In piece order, as callers that split the pieces sum them.
 double Minco::energy() const {
   double J = 0.0;
-  for (int i = 0; i < M_; ++i) J += piece_energy(i);  // in piece order, as callers that split
-  return J;                                             // the pieces sum them
+  for (int i = 0; i < M_; ++i) J += piece_energy(i, nullptr, nullptr);
+  return J;
 }
 
-void Minco::add_piece_energy_gradient(int i, RowMat& gc, VecX& gT) const {
-  const int s = s_, two_s = 2 * s_;
-  double pw[2 * kMaxTerms];
-  pw[0] = 1.0;
-  for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
-  const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
-  double* gi = gc.data() + static_cast<size_t>(two_s * i) * cols_;
-  for (int a = s; a < two_s; ++a)
-    for (int b = s; b < two_s; ++b) {
-      const int e = a + b - two_s + 1;
-      const double q2 = 2.0 * falling_[s][a] * falling_[s][b] * pw[e] / e;
-      for (int k = 0; k < cols_; ++k) gi[a * cols_ + k] += q2 * ci[b * cols_ + k];
-    }
-  // d/dT of int_0^T |z^(s)|^2 = |z^(s)(T)|^2.
-  double z[16] = {0.0};
-  for (int n = s; n < two_s; ++n) {
-    const double f = falling_[s][n] * pw[n - s];
-    for (int k = 0; k < cols_; ++k) z[k] += f * ci[n * cols_ + k];
-  }
-  double sq = 0.0;
-  for (int k = 0; k < cols_; ++k) sq += z[k] * z[k];
-  gT[i] += sq;
+double Minco::add_piece_energy(int i, RowMat& gc, VecX& gT) const {
+  return piece_energy(i, &gc, &gT);
 }
 
 void Minco::add_energy_gradient(RowMat& gc, VecX& gT) const {
-  for (int i = 0; i < M_; ++i) add_piece_energy_gradient(i, gc, gT);
+  for (int i = 0; i < M_; ++i) piece_energy(i, &gc, &gT);
 }
 
 void Minco::propagate(const RowMat& gc, VecX& gT, RowMat& gq) {

@@ -34,11 +34,11 @@ class Minco {
 
   // J = sum_i int_0^{T_i} |z^(s)(t)|^2 dt.
   double energy() const;
-  double piece_energy(int piece) const;  // energy() is their sum in piece order
   // ADDS dJ/dc (holding T) to gc and the explicit dJ/dT_i (holding c) to gT.
   void add_energy_gradient(RowMat& gc, VecX& gT) const;
-  // The part of add_energy_gradient for one piece: its rows of gc and gT[piece] only.
-  void add_piece_energy_gradient(int piece, RowMat& gc, VecX& gT) const;
+  // One piece in one pass: returns its energy (energy() is their sum in piece order) and
+  // adds its part of add_energy_gradient (its rows of gc and gT[piece] only).
+  double add_piece_energy(int piece, RowMat& gc, VecX& gT) const;
 
   // Chains a cost L(c, T) through c = c(q, T): given gc = dL/dc and gT = explicit dL/dT, writes
   // the total dL/dq into gq ((M-1) x columns) and turns gT into the total dL/dT.
@@ -48,6 +48,7 @@ class Minco {
   Row evaluate(int piece, double t, int derivative) const;
 
  private:
+  double piece_energy(int piece, RowMat* gc, VecX* gT) const;
   void fill_matrix();
   void factorise();
   void solve_in_place(RowMat& rhs) const;            // A x = rhs

@@ -110,6 +110,10 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
   if (!(S.feasibility_time > 0.0))
     throw InputError(file, "settings.feasibility_time",
                      fmt::format("must be > 0 s (got {})", S.feasibility_time));
+  // The reader's range, for specs built in code (a negative count would mean every core).
+  if (S.threads < 0 || S.threads > 1024)
+    throw InputError(file, "settings.threads",
+                     fmt::format("must be an integer in [0, 1024] (got {})", S.threads));
 
   x0_ = build_layout_and_initial_guess(m, limit_of(m, "velocity", 1.0),
                                        limit_of(m, "angular_velocity", 1.0));

@@ -101,8 +101,7 @@ void TrajectoryObjective::add_pieces() {
   for (int i = 0; i < M; ++i) start_[i] = t0, t0 += T_[i];
   pool_.run(M, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
-      piece_energy_[i] = minco_.piece_energy(i);
-      minco_.add_piece_energy_gradient(i, gc_, gT_);
+      piece_energy_[i] = minco_.add_piece_energy(i, gc_, gT_);
     }
     add_penalties(begin, end);
   });

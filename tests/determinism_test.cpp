@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/error.hpp"
 #include "plugins/builtins.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
@@ -145,6 +146,18 @@ TEST(Determinism, ObjectiveAndPlanAreBitIdenticalForAnyThreadCount) {
       EXPECT_EQ(std::memcmp(ca.data(), cb.data(), sizeof(double) * ca.size()), 0);
       EXPECT_EQ(p.summary.iterations, p1.summary.iterations);
     }
+  }
+}
+
+TEST(Determinism, AThreadCountOutsideTheRangeIsRefused) {
+  register_builtins();
+  ProblemSpec spec = scenario("slot");
+  spec.settings.threads = -1;
+  try {
+    Planner p(spec);
+    ADD_FAILURE() << "threads = -1 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("settings.threads"), std::string::npos) << e.what();
   }
 }
 

@@ -17,11 +17,13 @@ namespace {
 void grid_bench(benchmark::State& state) {
   const ObstacleMap map = paper_map(static_cast<std::uint64_t>(state.range(0)));
   const FrontendOptions o;
+  std::size_t cells = 0;
   for (auto _ : state) {
     OccupancyGrid grid(map, o.resolution, o.clearance);
     benchmark::DoNotOptimize(grid.cells());
+    cells = grid.cell_count();
   }
-  state.counters["cells"] = static_cast<double>(OccupancyGrid(map, o.resolution, o.clearance).cell_count());
+  state.counters["cells"] = static_cast<double>(cells);
 }
 
 void search_bench(benchmark::State& state) {
