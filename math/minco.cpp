@@ -1,6 +1,7 @@
 #include "math/minco.hpp"
 
 #include <cassert>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -98,7 +99,7 @@ void Minco::factorise() {
 // The solves run over contiguous rows of the row-major right-hand side (one row = all columns),
 // so the inner loops are short and vectorise.
 void Minco::solve_in_place(RowMat& x) const {
-  const int m = cols_, w = 2 * band_ + 1;
+  const int m = static_cast<int>(x.cols()), w = 2 * band_ + 1;
   double* X = x.data();
   const double* B = lu_.data();
   for (int i = 0; i < n_; ++i) {
@@ -126,7 +127,7 @@ void Minco::solve_in_place(RowMat& x) const {
 
 void Minco::solve_transposed_in_place(RowMat& x) const {
   // A^T = U^T L^T: forward with U^T (lower), then backward with L^T (unit upper).
-  const int m = cols_, w = 2 * band_ + 1;
+  const int m = static_cast<int>(x.cols()), w = 2 * band_ + 1;
   double* X = x.data();
   const double* B = lu_.data();
   auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band_]; };
@@ -256,6 +257,43 @@ void Minco::propagate(const RowMat& gc, VecX& gT, RowMat& gq) {
     }
     gT[i] -= acc;
   }
+}
+
+void Minco::coefficient_jacobian(RowMat& dc_dq, RowMat& dc_dT) const {
+  const int s = s_, two_s = 2 * s_;
+  // c = A(T)^-1 b(q) with b linear in q (a 1 at row 2si + 2s - 1 for joint i).
+  dc_dq.setZero(n_, std::max(M_ - 1, 0));
+  for (int i = 0; i + 1 < M_; ++i) dc_dq(two_s * i + two_s - 1, i) = 1.0;
+  if (M_ > 1) solve_in_place(dc_dq);
+  // dc/dT_i = -A^-1 (dA/dT_i c): dA/dT_i c is, in every row that reads derivative d of piece i
+  // at its end, derivative d + 1 there (the rows as in fill_matrix and propagate).
+  dc_dT.setZero(n_, static_cast<Eigen::Index>(M_) * cols_);
+  double der[kMaxTerms + 1][16];
+  for (int i = 0; i < M_; ++i) {
+    const int base = two_s * i;
+    double pw[kMaxTerms];
+    pw[0] = 1.0;
+    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
+    const double* ci = c_.data() + static_cast<size_t>(base) * cols_;
+    for (int d = 1; d < two_s; ++d) {
+      for (int k = 0; k < cols_; ++k) der[d][k] = 0.0;
+      for (int n = d; n < two_s; ++n) {
+        const double f = falling_[d][n] * pw[n - d];
+        for (int k = 0; k < cols_; ++k) der[d][k] += f * ci[n * cols_ + k];
+      }
+    }
+    auto put = [&](int row, int d) {
+      for (int k = 0; k < cols_; ++k) dc_dT(row, i * cols_ + k) = -der[d][k];
+    };
+    if (i + 1 < M_) {
+      for (int d = s; d <= two_s - 2; ++d) put(base + d, d + 1);
+      put(base + two_s - 1, 1);
+      for (int d = 0; d < s; ++d) put(base + two_s + d, d + 1);
+    } else {
+      for (int d = 0; d < s; ++d) put(base + s + d, d + 1);
+    }
+  }
+  solve_in_place(dc_dT);
 }
 
 Minco::Row Minco::evaluate(int piece, double t, int derivative) const {

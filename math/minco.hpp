@@ -44,6 +44,12 @@ class Minco {
   // the total dL/dq into gq ((M-1) x columns) and turns gT into the total dL/dT.
   void propagate(const RowMat& gc, VecX& gT, RowMat& gq);
 
+  // The Jacobian of the coefficients of the last generate(): dc/dq, 2sM x (M-1), the same for
+  // every column (A depends on T only; column j: joint j), and dc/dT, 2sM x (M * columns)
+  // (column i * columns + k: d c(:, k) / d T_i). Two multi-right-hand-side solves on the one
+  // factorisation: for the constrained form's Jacobian.
+  void coefficient_jacobian(RowMat& dc_dq, RowMat& dc_dT) const;
+
   // k-th derivative of piece i at local time t (0 <= t <= T_i), a row of `columns` values.
   Row evaluate(int piece, double t, int derivative) const;
 

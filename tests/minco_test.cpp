@@ -114,6 +114,61 @@ TEST_P(MincoTest, GradientsMatchCentralDifferences) {
   }
 }
 
+// coefficient_jacobian() against central differences of generate() in every q and T entry,
+// and against the adjoint (propagate) of a linear cost <W, c>.
+TEST_P(MincoTest, CoefficientJacobianMatchesDifferencesAndAdjoint) {
+  const auto [s, M] = GetParam();
+  minco.generate(points, T);
+  RowMat dc_dq, dc_dT;
+  minco.coefficient_jacobian(dc_dq, dc_dT);
+  const int n = 2 * s * M;
+  ASSERT_EQ(dc_dq.rows(), n);
+  ASSERT_EQ(dc_dq.cols(), M - 1);
+  ASSERT_EQ(dc_dT.rows(), n);
+  ASSERT_EQ(dc_dT.cols(), 6 * M);
+  const double h = 1e-6;
+  auto coefficients = [&](const RowMat& q, const VecX& d) {
+    minco.generate(q, d);
+    return RowMat(minco.coefficients());
+  };
+  for (int j = 0; j + 1 < M; ++j)
+    for (int k = 0; k < 6; ++k) {
+      RowMat qp = points, qm = points;
+      qp(j, k) += h;
+      qm(j, k) -= h;
+      const RowMat fd = (coefficients(qp, T) - coefficients(qm, T)) / (2 * h);
+      for (int r = 0; r < n; ++r)
+        for (int col = 0; col < 6; ++col) {
+          const double want = col == k ? dc_dq(r, j) : 0.0;
+          EXPECT_NEAR(fd(r, col), want, 1e-6 * std::max(1.0, std::abs(want)))
+              << "dc(" << r << "," << col << ")/dq(" << j << "," << k << ")";
+        }
+    }
+  for (int i = 0; i < M; ++i) {
+    VecX tp = T, tm = T;
+    tp[i] += h;
+    tm[i] -= h;
+    const RowMat fd = (coefficients(points, tp) - coefficients(points, tm)) / (2 * h);
+    for (int r = 0; r < n; ++r)
+      for (int col = 0; col < 6; ++col)
+        EXPECT_NEAR(fd(r, col), dc_dT(r, 6 * i + col), 1e-5 * std::max(1.0, std::abs(fd(r, col))))
+            << "dc(" << r << "," << col << ")/dT(" << i << ")";
+  }
+  // The adjoint of <W, c>: dL/dq = dc_dq^T W per column, dL/dT_i = sum_k dc_dT(:, 6i+k) . W(:, k).
+  minco.generate(points, T);
+  VecX gT = VecX::Zero(M);
+  RowMat gq;
+  minco.propagate(W, gT, gq);
+  for (int j = 0; j + 1 < M; ++j)
+    for (int k = 0; k < 6; ++k)
+      EXPECT_NEAR(gq(j, k), dc_dq.col(j).dot(W.col(k)), 1e-9 * std::max(1.0, std::abs(gq(j, k))));
+  for (int i = 0; i < M; ++i) {
+    double want = 0.0;
+    for (int k = 0; k < 6; ++k) want += dc_dT.col(6 * i + k).dot(W.col(k));
+    EXPECT_NEAR(gT[i], want, 1e-9 * std::max(1.0, std::abs(want))) << "T(" << i << ")";
+  }
+}
+
 TEST_P(MincoTest, ExplicitEnergyGradientMatchesDifferencesInCoefficients) {
   // dJ/dc at fixed T: J is a quadratic form in c, so perturb c directly through W = 0.
   // Plain locals, not structured bindings: lambdas may not capture those before C++20 (clang).
