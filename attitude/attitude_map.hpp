@@ -3,8 +3,11 @@
 // moves sigma, sigma' and sigma'' in and their adjoints out.
 #pragma once
 
+#include <cstddef>
 #include <limits>
+#include <new>
 #include <string>
+#include <type_traits>
 
 #include "core/registry.hpp"
 #include "core/types.hpp"
@@ -17,6 +20,26 @@ struct AttitudeState {
   Mat3 R;          // rotation matrix of q
   Vec3 omega;      // angular velocity, world frame
   Vec3 omega_dot;  // angular acceleration, world frame
+};
+
+// Scratch that a map fills in forward_cached() and reads back in backward_cached() at the same
+// sample, so that the reverse pass does not recompute the forward one. Opaque to the core: a
+// map keeps a copy of its own struct in it (put / get), at most kBytes large. (Compute into a
+// local and put() it at the end: writing the cache as you go makes every store a possible
+// alias of the inputs, and that cost more than the recomputation it saves.)
+struct AttitudeCache {
+  static constexpr std::size_t kBytes = 1024;
+  template <class T>
+  void put(const T& value) {
+    static_assert(sizeof(T) <= kBytes && alignof(T) <= 64, "AttitudeCache: type too large");
+    static_assert(std::is_trivially_destructible_v<T>, "AttitudeCache: never destroyed");
+    ::new (static_cast<void*>(bytes)) T(value);
+  }
+  template <class T>
+  const T& get() const {
+    return *std::launder(reinterpret_cast<const T*>(bytes));
+  }
+  alignas(64) unsigned char bytes[kBytes];
 };
 
 class AttitudeMap {
@@ -36,6 +59,27 @@ class AttitudeMap {
   virtual void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                         const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
                         Vec3& g_dds) const = 0;
+
+  // forward() that also leaves in `cache` what backward_cached() needs at the same (s, ds,
+  // dds). The defaults fall back on the stateless pair, so a map may skip both.
+  virtual void forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds, AttitudeState& out,
+                              AttitudeCache& /*cache*/) const {
+    forward(s, ds, dds, out);
+  }
+  // backward() after forward_cached(s, ds, dds, ., cache) at the same arguments.
+  virtual void backward_cached(const AttitudeCache& /*cache*/, const Vec3& s, const Vec3& ds,
+                               const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
+                               const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
+                               Vec3& g_dds) const {
+    backward(s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  }
+
+  // An upper bound on |omega| from (sigma, sigma') alone, cheaper than forward(): the core
+  // skips the attitude at samples where it shows every attitude-reading term inactive
+  // (Penalty::inactive_for_any_attitude). Infinity (the default) means no bound is known.
+  virtual double angular_speed_bound(const Vec3& /*s*/, const Vec3& /*ds*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
 
   // A sigma whose attitude is q (either sign of q), chosen among the equivalent values as the
   // one nearest `near`, so boundary values never jump between branches.

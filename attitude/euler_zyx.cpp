@@ -62,30 +62,65 @@ std::string EulerZyxMap::description() const {
          "gimbal lock at pitch = +-90 deg";
 }
 
+namespace {
+
+// What backward needs of forward: the three elementary rotations and the products.
+struct Forward {
+  Elementary e[3];  // about x (roll), y (pitch), z (yaw)
+  jet::Quat zy, q;  // qz (x) qy, and q = zy (x) qx
+};
+
+void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw) {
+  for (int axis = 0; axis < 3; ++axis)
+    fw.e[axis] = elementary(axis, s[axis], ds[axis], dds[axis]);
+  fw.zy = jet::qmul(fw.e[2].q, fw.e[1].q);
+  fw.q = jet::qmul(fw.zy, fw.e[0].q);
+}
+
+void backward_from(const Forward& fw, const Mat3& gR, const Vec3& g_omega,
+                   const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds, Vec3& g_dds) {
+  jet::Quat gq, gzy, ge[3];
+  jet::to_state_backward(fw.q, gR, g_omega, g_omega_dot, gq);
+  jet::qmul_backward(fw.zy, fw.e[0].q, gq, gzy, ge[0]);
+  jet::qmul_backward(fw.e[2].q, fw.e[1].q, gzy, ge[2], ge[1]);
+  for (int axis = 0; axis < 3; ++axis)
+    elementary_backward(axis, fw.e[axis], ge[axis], g_s[axis], g_ds[axis], g_dds[axis]);
+}
+
+}  // namespace
+
 void EulerZyxMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
                           AttitudeState& out) const {
-  const Elementary ex = elementary(0, s[0], ds[0], dds[0]);
-  const Elementary ey = elementary(1, s[1], ds[1], dds[1]);
-  const Elementary ez = elementary(2, s[2], ds[2], dds[2]);
-  jet::to_state(jet::qmul(jet::qmul(ez.q, ey.q), ex.q), out);
+  Forward fw;
+  forward_into(s, ds, dds, fw);
+  jet::to_state(fw.q, out);
 }
 
 void EulerZyxMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                            const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
                            Vec3& g_dds) const {
-  const Elementary ex = elementary(0, s[0], ds[0], dds[0]);
-  const Elementary ey = elementary(1, s[1], ds[1], dds[1]);
-  const Elementary ez = elementary(2, s[2], ds[2], dds[2]);
-  const jet::Quat zy = jet::qmul(ez.q, ey.q);
-  const jet::Quat q = jet::qmul(zy, ex.q);
+  Forward fw;
+  forward_into(s, ds, dds, fw);
+  backward_from(fw, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+}
 
-  jet::Quat gq, gzy, gx, gy, gz;
-  jet::to_state_backward(q, gR, g_omega, g_omega_dot, gq);
-  jet::qmul_backward(zy, ex.q, gq, gzy, gx);
-  jet::qmul_backward(ez.q, ey.q, gzy, gz, gy);
-  elementary_backward(0, ex, gx, g_s[0], g_ds[0], g_dds[0]);
-  elementary_backward(1, ey, gy, g_s[1], g_ds[1], g_dds[1]);
-  elementary_backward(2, ez, gz, g_s[2], g_ds[2], g_dds[2]);
+void EulerZyxMap::forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                 AttitudeState& out, AttitudeCache& cache) const {
+  Forward fw;
+  forward_into(s, ds, dds, fw);
+  jet::to_state(fw.q, out);
+  cache.put(fw);
+}
+
+void EulerZyxMap::backward_cached(const AttitudeCache& cache, const Vec3& /*s*/,
+                                  const Vec3& /*ds*/, const Vec3& /*dds*/, const Mat3& gR,
+                                  const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
+                                  Vec3& g_ds, Vec3& g_dds) const {
+  backward_from(cache.get<Forward>(), gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+}
+
+double EulerZyxMap::angular_speed_bound(const Vec3& /*s*/, const Vec3& ds) const {
+  return ds.lpNorm<1>();
 }
 
 Vec3 EulerZyxMap::from_quaternion(const Vec4& q_in, const Vec3& near) const {

@@ -20,6 +20,14 @@ class StereographicMap final : public AttitudeMap {
   void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                 const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
                 Vec3& g_dds) const override;
+  void forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds, AttitudeState& out,
+                      AttitudeCache& cache) const override;
+  void backward_cached(const AttitudeCache& cache, const Vec3& s, const Vec3& ds,
+                       const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
+                       const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
+                       Vec3& g_dds) const override;
+  // Exact: the map is conformal, |q'| = 2 |sigma'| / (1 + n), and |omega| = 2 |q'|.
+  double angular_speed_bound(const Vec3& s, const Vec3& ds) const override;
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
 };
 

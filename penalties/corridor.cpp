@@ -7,7 +7,15 @@ namespace omnitraj {
 
 CorridorPenalty::CorridorPenalty(const PenaltyContext& ctx)
     : shape_(ctx.vehicle.shape), given_(ctx.corridor), shrunk_(ctx.shrunk) {
-  for (const auto& v : shape_) radius_ = std::max(radius_, v.norm());
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& v : shape_) {
+    radius_ = std::max(radius_, v.norm());
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  if (shape_.empty()) lo = hi = Vec3::Zero();
+  box_centre_ = 0.5 * (lo + hi);
+  box_half_ = 0.5 * (hi - lo);
 }
 
 double CorridorPenalty::evaluate(const SampleState& s, double scale, StateGradient& grad) const {
@@ -18,6 +26,9 @@ double CorridorPenalty::evaluate(const SampleState& s, double scale, StateGradie
     const double base = n.dot(s.p) - P.offsets[k];
     if (base + radius_ <= 0.0) continue;  // no vertex can reach this plane
     const Vec3 m = s.R.transpose() * n;   // n . (R v) = (R^T n) . v
+    // Nor when the body's bounding box (body frame) stays inside: a flat body passes most
+    // planes parallel to its broad side here, at the cost of one dot product.
+    if (base + m.dot(box_centre_) + m.cwiseAbs().dot(box_half_) <= 0.0) continue;
     for (const Vec3& v : shape_) {
       const double g = base + m.dot(v);
       if (g <= 0.0) continue;
@@ -28,6 +39,15 @@ double CorridorPenalty::evaluate(const SampleState& s, double scale, StateGradie
     }
   }
   return f;
+}
+
+bool CorridorPenalty::inactive_for_any_attitude(const SampleState& s,
+                                                const AttitudeBounds& /*bounds*/) const {
+  // The test evaluate() makes per plane before its vertex loop, for all planes at once.
+  const ConvexPolytope& P = shrunk_[s.polytope];
+  for (int k = 0; k < P.size(); ++k)
+    if (P.normals.row(k).dot(s.p.transpose()) - P.offsets[k] + radius_ > 0.0) return false;
+  return true;
 }
 
 int CorridorPenalty::residual_count(int polytope) const {

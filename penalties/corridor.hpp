@@ -14,6 +14,9 @@ class CorridorPenalty final : public Penalty {
 
   unsigned needs() const override { return kNeedAttitude; }
   double evaluate(const SampleState& s, double scale, StateGradient& grad) const override;
+  // When p is farther than the body's circumradius inside every plane.
+  bool inactive_for_any_attitude(const SampleState& s,
+                                 const AttitudeBounds& bounds) const override;
   // Metres by which the worst vertex is outside the piece's polytope AS GIVEN (not shrunk).
   double violation(const SampleState& s) const override;
   std::string unit() const override { return "m"; }
@@ -25,6 +28,7 @@ class CorridorPenalty final : public Penalty {
  private:
   std::vector<Vec3> shape_;
   double radius_ = 0.0;  // max |v_l|: a plane farther than this from p cannot be touched
+  Vec3 box_centre_, box_half_;  // the vertices' axis-aligned bounding box, body frame
   const std::vector<ConvexPolytope>& given_;
   const std::vector<ConvexPolytope>& shrunk_;
 };

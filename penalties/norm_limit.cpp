@@ -44,6 +44,13 @@ double NormLimit::evaluate(const SampleState& s, double scale, StateGradient& gr
   return g * g * g;
 }
 
+bool NormLimit::inactive_for_any_attitude(const SampleState& /*s*/,
+                                          const AttitudeBounds& bounds) const {
+  if (which_ != StateVector::angular_velocity) return false;
+  const double b = bounds.angular_speed() * (1.0 + 1e-9);
+  return b * b <= max_sq_;
+}
+
 void NormLimit::residuals(const SampleState& s, double* r, StateGradient* rows) const {
   const Vec3& x = pick(s);
   r[0] = (x.squaredNorm() - max_sq_) / (2.0 * max_);

@@ -17,6 +17,10 @@ class NormLimit final : public Penalty {
 
   unsigned needs() const override;
   double evaluate(const SampleState& s, double scale, StateGradient& grad) const override;
+  // For the angular velocity: when the bound on |omega| is within the limit (with a margin
+  // for rounding, since the bound and |omega| are computed differently).
+  bool inactive_for_any_attitude(const SampleState& s,
+                                 const AttitudeBounds& bounds) const override;
   double violation(const SampleState& s) const override;
   std::string unit() const override;
   double limit() const override { return max_; }

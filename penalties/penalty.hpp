@@ -25,6 +25,27 @@ struct PenaltyContext {
   double safety_margin;
 };
 
+// What the core knows of a sample's attitude before it computes it: |omega| <=
+// angular_speed() (AttitudeMap::angular_speed_bound). The bound is computed on first use,
+// since it costs a square root and a division and most terms never ask for it.
+class AttitudeBounds {
+ public:
+  using Compute = double (*)(const void* context);
+  AttitudeBounds(Compute compute, const void* context) : compute_(compute), context_(context) {}
+  explicit AttitudeBounds(double angular_speed) : value_(angular_speed), known_(true) {}
+
+  double angular_speed() const {
+    if (!known_) value_ = compute_(context_), known_ = true;
+    return value_;
+  }
+
+ private:
+  Compute compute_ = nullptr;
+  const void* context_ = nullptr;
+  mutable double value_ = 0.0;
+  mutable bool known_ = false;
+};
+
 class Penalty {
  public:
   virtual ~Penalty() = default;
@@ -35,6 +56,15 @@ class Penalty {
   // The integrand f(state) >= 0, zero (with zero gradient) where the constraint holds. Adds
   // scale * df/dstate to grad and returns f. Must not allocate: it runs in the hot loop.
   virtual double evaluate(const SampleState& s, double scale, StateGradient& grad) const = 0;
+
+  // For a term that reads the attitude: true only when evaluate() returns 0 at s for EVERY
+  // attitude with |omega| <= bounds.angular_speed(). s then holds t, piece, polytope, p, v, a
+  // and j; q, R, omega and omega_dot are not computed yet. When every such term says so, the
+  // core skips the attitude map at the sample. false, the default, is always correct.
+  virtual bool inactive_for_any_attitude(const SampleState& /*s*/,
+                                         const AttitudeBounds& /*bounds*/) const {
+    return false;
+  }
 
   // The worst violation at s in physical units (<= 0 when satisfied) and that unit.
   virtual double violation(const SampleState& s) const = 0;

@@ -41,7 +41,7 @@
 // Changes whenever anything a plugin sees changes in a binary-incompatible way (the classes in
 // penalty.hpp, attitude_map.hpp, solver.hpp, registry.hpp, params.hpp, the PluginHost or the
 // info struct below after its first member). Every omnitraj minor release may change it.
-#define OMNITRAJ_PLUGIN_ABI_VERSION 1
+#define OMNITRAJ_PLUGIN_ABI_VERSION 2
 
 // The symbol the loader looks up.
 #define OMNITRAJ_PLUGIN_ENTRY_NAME "omnitraj_plugin_entry"
@@ -88,11 +88,11 @@ namespace plugin_detail {
   std::snprintf(
       text, sizeof text,
       "SampleState %zu/%zu, StateGradient %zu/%zu, PenaltyContext %zu, Vehicle %zu, "
-      "AttitudeState %zu/%zu, Params %zu, PluginHost %zu, string %zu, "
+      "AttitudeState %zu/%zu, AttitudeCache %zu, AttitudeBounds %zu, Params %zu, PluginHost %zu, string %zu, "
       "function %zu, json %zu, eigen %d.%d.%d align %d, json %d.%d, cxx11 abi %d",
       sizeof(SampleState), alignof(SampleState), sizeof(StateGradient), alignof(StateGradient),
       sizeof(PenaltyContext), sizeof(Vehicle), sizeof(AttitudeState), alignof(AttitudeState),
-      sizeof(Params), sizeof(PluginHost), sizeof(std::string),
+      sizeof(AttitudeCache), sizeof(AttitudeBounds), sizeof(Params), sizeof(PluginHost), sizeof(std::string),
       sizeof(PenaltyRegistry::Factory), sizeof(nlohmann::json), EIGEN_WORLD_VERSION,
       EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, static_cast<int>(EIGEN_MAX_STATIC_ALIGN_BYTES),
       NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR, cxx11_abi);

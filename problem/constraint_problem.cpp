@@ -9,8 +9,6 @@
 namespace omnitraj {
 namespace {
 
-using Vec6 = Eigen::Matrix<double, 1, 6>;
-constexpr int kMaxCoeffs = 16;  // 2s for s <= 8
 constexpr int kMaxDeriv = 5;    // z .. z''' plus one more for d/dT
 
 bool reads_attitude(unsigned needs) {
@@ -44,22 +42,14 @@ ConstraintProblem::ConstraintProblem(const ProblemModel& model)
   }
   if (attitude_) deriv_ = std::max(deriv_, 2);  // omega_dot reads sigma''
 
+  sampler_.configure(order_, kappa_, deriv_ + 1);  // one derivative more, for d/dT
   minco_.configure(order_, pieces_, 6);
   minco_.set_boundary(model.head, model.tail);
-  single_.resize(6);
-  for (int col = 0; col < 6; ++col) {
-    single_[col].configure(order_, pieces_, 1);
-    single_[col].set_boundary(model.head.col(col), model.tail.col(col));
-  }
   points_.resize(pieces_ - 1, 6);
   gc_.resize(2 * order_ * pieces_, 6);
   gq_.resize(pieces_ - 1, 6);
-  single_points_.resize(pieces_ - 1, 1);
-  single_gc_.resize(2 * order_ * pieces_, 1);
-  single_gq_.resize(pieces_ - 1, 1);
   T_.resize(pieces_);
   gT_.resize(pieces_);
-  single_gT_.resize(pieces_);
   dcdx_ = Minco::RowMat::Zero(2 * order_ * pieces_ * 6, n_);
   hull_jac_ = Minco::RowMat::Zero(3, n_);
   Z_ = Minco::RowMat::Zero(6 * kMaxDeriv, n_);
@@ -139,25 +129,19 @@ double ConstraintProblem::evaluate(const VecX& x, VecX& g) {
   return f;
 }
 
-// d c / dx, one row per coefficient entry: adjoint solves of one-column MINCO systems with a
-// unit cost on that entry give its total derivative in q and T (columns of z are
-// independent, so a column's coefficients depend on its own points and on T only), then the
-// diffeomorphisms' Jacobians take q and T to x.
-void ConstraintProblem::build_coefficient_jacobian(const Minco::RowMat& points) {
+// d c / dx, one row per coefficient entry: Minco gives dc/dq (the same for every column of z,
+// since A depends on T only) and dc/dT from two multi-right-hand-side solves on the one
+// factorisation of generate(); the diffeomorphisms' Jacobians then take q and T to x.
+void ConstraintProblem::build_coefficient_jacobian() {
   const DecisionLayout& L = model_.layout;
   const int rows = 2 * order_ * pieces_;
+  minco_.coefficient_jacobian(dc_dq_, dc_dT_);
   dcdx_.setZero();
-  for (int col = 0; col < 6; ++col) {
-    single_points_ = points.col(col);
-    single_[col].generate(single_points_, T_);
-    for (int r = 0; r < rows; ++r) {
-      single_gc_.setZero();
-      single_gc_(r, 0) = 1.0;
-      single_gT_.setZero();
-      single_[col].propagate(single_gc_, single_gT_, single_gq_);
+  for (int r = 0; r < rows; ++r)
+    for (int col = 0; col < 6; ++col) {
       auto out = dcdx_.row(r * 6 + col);
       for (int j = 0; j + 1 < pieces_; ++j) {
-        const double d = single_gq_(j, 0);
+        const double d = dc_dq_(r, j);
         if (col < 3) {
           const int off = L.xi_offset[j], dim = L.hulls[j].dimension();
           out.segment(off, dim) += d * hull_jac_.block(col, off, 1, dim);
@@ -165,9 +149,9 @@ void ConstraintProblem::build_coefficient_jacobian(const Minco::RowMat& points) 
           out[L.sigma_offset + 3 * j + (col - 3)] += d;
         }
       }
-      for (int i = 0; i < pieces_; ++i) out[L.tau_offset + i] += single_gT_[i] * dT_dtau_[i];
+      for (int i = 0; i < pieces_; ++i)
+        out[L.tau_offset + i] += dc_dT_(r, i * 6 + col) * dT_dtau_[i];
     }
-  }
 }
 
 bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
@@ -185,19 +169,11 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
       for (int a = 0; a < 3; ++a)
         L.hulls[j].backward(x.data() + L.xi_offset[j], Vec3::Unit(a),
                             hull_jac_.row(a).data() + L.xi_offset[j]);
-    build_coefficient_jacobian(points_);
+    build_coefficient_jacobian();
   }
 
-  const int s = order_, n = 2 * s;
+  const int n = 2 * order_;
   const int K = deriv_;  // Z_ holds dz^(k)/dx for k = 0..K
-  double falling[kMaxDeriv][kMaxCoeffs];
-  for (int k = 0; k < kMaxDeriv; ++k)
-    for (int c2 = 0; c2 < n; ++c2) {
-      double f = c2 >= k ? 1.0 : 0.0;
-      for (int r = 0; r < k && c2 >= k; ++r) f *= c2 - r;
-      falling[k][c2] = f;
-    }
-
   const double* coeffs = minco_.coefficients().data();
   SampleState st;
   AttitudeState att;
@@ -205,23 +181,16 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
 
   size_t row = 0;
   double* jac = jacobian;
+  int sampled = -1;  // the piece the sampler holds
   for (const auto& [i, j] : samples_) {
-    const double T = T_[i];
-    const double alpha = static_cast<double>(j) / kappa_;
-    const double t = alpha * T;
-    const double* ci = coeffs + static_cast<size_t>(n) * 6 * i;
-    double tp[kMaxCoeffs];
-    tp[0] = 1.0;
-    for (int c2 = 1; c2 < n; ++c2) tp[c2] = tp[c2 - 1] * t;
-    double b[kMaxDeriv][kMaxCoeffs];
-    Vec6 z[kMaxDeriv];
-    for (int k = 0; k <= K + 1; ++k) {
-      z[k].setZero();
-      for (int c2 = 0; c2 < n; ++c2) {
-        b[k][c2] = c2 >= k ? falling[k][c2] * tp[c2 - k] : 0.0;
-        if (c2 >= k) z[k] += b[k][c2] * Eigen::Map<const Vec6>(ci + 6 * c2);
-      }
+    if (i != sampled) {
+      sampler_.sample(coeffs + static_cast<size_t>(n) * 6 * i, T_[i]);
+      sampled = i;
     }
+    const double alpha = sampler_.alpha(j);
+    const double t = alpha * T_[i];
+    PieceSampler::Row6 z[PieceSampler::kMaxDerivative + 1];
+    for (int k = 0; k <= K + 1; ++k) z[k] = sampler_.z(k).row(j);
     st.t = t_start_[i] + t;
     st.piece = i;
     st.polytope = L.piece_polytope[i];
@@ -230,8 +199,8 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
     st.a = z[2].head<3>().transpose();
     st.j = z[3].head<3>().transpose();
     if (attitude_) {
-      model_.attitude->forward(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
-                               z[2].tail<3>().transpose(), att);
+      model_.attitude->forward_cached(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
+                                      z[2].tail<3>().transpose(), att, cache_);
       st.q = att.q;
       st.R = att.R;
       st.omega = att.omega;
@@ -243,7 +212,7 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
       for (int k = 0; k <= K; ++k) {
         auto Zk = Z_.middleRows(6 * k, 6);
         for (int c2 = k; c2 < n; ++c2)
-          Zk.noalias() += b[k][c2] * dcdx_.middleRows((n * i + c2) * 6, 6);
+          Zk.noalias() += sampler_.basis(k, j, c2) * dcdx_.middleRows((n * i + c2) * 6, 6);
         Zk.col(L.tau_offset + i) += (alpha * dT_dtau_[i]) * z[k + 1].transpose();
       }
     }
@@ -258,16 +227,17 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
         c[static_cast<Eigen::Index>(row)] = r_buf_[r];
         if (!jacobian) continue;
         const StateGradient& g = g_buf_[r];
-        Vec6 gz[4];
+        PieceSampler::Row6 gz[4];
         gz[0] << g.p.transpose(), 0.0, 0.0, 0.0;
         gz[1] << g.v.transpose(), 0.0, 0.0, 0.0;
         gz[2] << g.a.transpose(), 0.0, 0.0, 0.0;
         gz[3] << g.j.transpose(), 0.0, 0.0, 0.0;
         if (term_attitude_[k]) {
           Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
-          model_.attitude->backward(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
-                                    z[2].tail<3>().transpose(), g.R, g.omega, g.omega_dot,
-                                    gs, gds, gdds);
+          model_.attitude->backward_cached(cache_, z[0].tail<3>().transpose(),
+                                           z[1].tail<3>().transpose(),
+                                           z[2].tail<3>().transpose(), g.R, g.omega,
+                                           g.omega_dot, gs, gds, gdds);
           gz[0].tail<3>() = gs.transpose();
           gz[1].tail<3>() = gds.transpose();
           gz[2].tail<3>() = gdds.transpose();

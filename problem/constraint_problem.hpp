@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "math/minco.hpp"
+#include "problem/piece_sampler.hpp"
 #include "problem/problem_model.hpp"
 #include "solvers/solver.hpp"
 
@@ -57,7 +58,7 @@ class ConstraintProblem final : public ConstrainedObjective {
 
  private:
   void build_structure();
-  void build_coefficient_jacobian(const Minco::RowMat& points);
+  void build_coefficient_jacobian();
 
   const ProblemModel& model_;
   int n_ = 0, order_ = 0, pieces_ = 0, kappa_ = 0;
@@ -74,9 +75,11 @@ class ConstraintProblem final : public ConstrainedObjective {
 
   // Scratch, sized once.
   Minco minco_;
-  std::vector<Minco> single_;        // one one-column MINCO per column of z, for d c / dx
-  Minco::RowMat points_, gc_, gq_, single_points_, single_gc_, single_gq_;
-  VecX T_, gT_, single_gT_;
+  PieceSampler sampler_;
+  AttitudeCache cache_;  // the attitude map's forward pass at the current sample
+  Minco::RowMat points_, gc_, gq_;
+  Minco::RowMat dc_dq_, dc_dT_;  // Minco::coefficient_jacobian
+  VecX T_, gT_;
   Minco::RowMat dcdx_;     // (2 s M * 6) x n, row (2 s i + k) * 6 + col
   Minco::RowMat hull_jac_; // 3 x n: dq_j/dxi_j in joint j's xi columns
   Minco::RowMat Z_;        // rows 6k .. 6k+5: dz^(k)(t_ij) / dx for one sample

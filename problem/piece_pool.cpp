@@ -30,7 +30,7 @@ void PiecePool::run_block(int index, int blocks) {
   const int begin = static_cast<int>(static_cast<long long>(index) * pieces_ / blocks);
   const int end = static_cast<int>(static_cast<long long>(index + 1) * pieces_ / blocks);
   try {
-    call_(block_, begin, end);
+    call_(block_, begin, end, index);
   } catch (...) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!error_) error_ = std::current_exception();
@@ -40,7 +40,7 @@ void PiecePool::run_block(int index, int blocks) {
 void PiecePool::run_erased(int pieces, Call call, void* block) {
   const int blocks = std::min(threads(), std::max(pieces, 1));
   if (blocks <= 1) {
-    call(block, 0, pieces);
+    call(block, 0, pieces, 0);
     return;
   }
   {

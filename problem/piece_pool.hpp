@@ -11,6 +11,7 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace omnitraj {
@@ -27,16 +28,26 @@ class PiecePool {
   // The threads setting resolved: 0 -> the number of cores (at least 1).
   static int resolve(int threads);
 
-  // Calls block(begin, end) for contiguous blocks covering [0, pieces): block w is
-  // [w * pieces / n, (w + 1) * pieces / n) for n = min(threads(), pieces) blocks.
+  // Calls block(begin, end) or block(begin, end, w) for contiguous blocks covering
+  // [0, pieces): block w is [w * pieces / n, (w + 1) * pieces / n) for n = min(threads(),
+  // pieces) blocks, and no two blocks of a run share w (< threads()), so w may index
+  // per-thread scratch.
   template <class Block>
   void run(int pieces, Block&& block) {
-    run_erased(pieces, [](void* b, int begin, int end) { (*static_cast<Block*>(b))(begin, end); },
-               &block);
+    using B = std::remove_reference_t<Block>;
+    run_erased(
+        pieces,
+        [](void* b, int begin, int end, int w) {
+          if constexpr (std::is_invocable_v<B&, int, int, int>)
+            (*static_cast<B*>(b))(begin, end, w);
+          else
+            (*static_cast<B*>(b))(begin, end);
+        },
+        &block);
   }
 
  private:
-  using Call = void (*)(void*, int, int);
+  using Call = void (*)(void*, int, int, int);
   void run_erased(int pieces, Call call, void* block);
   void work(int worker);
   void run_block(int index, int blocks);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "problem/piece_sampler.hpp"
+
 namespace omnitraj {
 
 Trajectory::Trajectory(int order, Minco::RowMat coefficients, VecX durations,
@@ -26,15 +28,7 @@ int Trajectory::locate(double t, double* local) const {
 }
 
 Trajectory::Vec6 Trajectory::derivative(int piece, double t, int k) const {
-  Vec6 out = Vec6::Zero();
-  double tp = 1.0;
-  for (int n = k; n < 2 * s_; ++n) {
-    double f = 1.0;
-    for (int r = 0; r < k; ++r) f *= n - r;
-    out += f * tp * c_.row(2 * s_ * piece + n).transpose();
-    tp *= t;
-  }
-  return out;
+  return piece_derivative(c_.row(2 * s_ * piece).data(), s_, t, k).transpose();
 }
 
 FlatState Trajectory::state(double t) const {

@@ -1,5 +1,6 @@
 #include "problem/trajectory_objective.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -8,9 +9,19 @@
 namespace omnitraj {
 namespace {
 
-using Vec6 = Eigen::Matrix<double, 1, 6>;
-constexpr int kMaxCoeffs = 16;  // 2s for s <= 8
-constexpr int kMaxDeriv = 5;    // state derivatives up to jerk, plus one for dT
+// AttitudeBounds' lazy bound: the map's angular_speed_bound at this sample.
+struct BoundInput {
+  const AttitudeMap* map;
+  const Vec3 *s, *ds;
+};
+double angular_speed_of(const void* p) {
+  const auto* in = static_cast<const BoundInput*>(p);
+  return in->map->angular_speed_bound(*in->s, *in->ds);
+}
+
+bool reads_attitude(unsigned needs) {
+  return (needs & (kNeedAttitude | kNeedAngularVelocity | kNeedAngularAcceleration)) != 0;
+}
 
 }  // namespace
 
@@ -29,6 +40,21 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
   piece_energy_.resize(M);
   start_.resize(M);
   deriv_ = (model.needs & kNeedJerk) ? 3 : 2;
+  attitude_ = reads_attitude(model.needs);
+  term_reads_attitude_.assign(model.terms.size(), false);
+  for (std::size_t k = 0; k < model.terms.size(); ++k) {
+    const Term& t = model.terms[k];
+    if (!t.enabled || !reads_attitude(t.penalty->needs())) continue;
+    term_reads_attitude_[k] = true;
+    attitude_terms_.push_back(k);
+  }
+  // Culling asks the map for a bound first: worth it only when the map has one.
+  cull_ = attitude_ && std::isfinite(model.attitude->angular_speed_bound(Vec3::Zero(),
+                                                                         Vec3::UnitX()));
+  // One sampler and scratch per thread; z up to one derivative beyond what the terms read.
+  for (int w = 0; w < pool_.threads(); ++w)
+    samplers_.emplace_back(s, model.spec.settings.samples_per_piece, deriv_ + 1);
+  scratch_.resize(static_cast<std::size_t>(pool_.threads()));
   reset_multipliers();
 }
 
@@ -93,17 +119,22 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
   return parts_.total;
 }
 
+std::size_t TrajectoryObjective::samples_without_attitude() const {
+  std::size_t n = 0;
+  for (const Scratch& sc : scratch_) n += sc.without_attitude;
+  return n;
+}
+
 void TrajectoryObjective::add_pieces() {
   const int M = model_.layout.pieces;
   // Piece start times in order, as one loop would add them, so that every thread count
   // sees the same t.
   double t0 = 0.0;
   for (int i = 0; i < M; ++i) start_[i] = t0, t0 += T_[i];
-  pool_.run(M, [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      piece_energy_[i] = minco_.add_piece_energy(i, gc_, gT_);
-    }
-    add_penalties(begin, end);
+  for (Scratch& sc : scratch_) sc.without_attitude = 0;
+  pool_.run(M, [&](int begin, int end, int worker) {
+    for (int i = begin; i < end; ++i) piece_energy_[i] = minco_.add_piece_energy(i, gc_, gT_);
+    add_penalties(begin, end, worker);
   });
   // The reductions in piece order: the same bits for any thread count.
   const std::size_t K = model_.terms.size();
@@ -120,62 +151,59 @@ void TrajectoryObjective::add_pieces() {
 //   cost_ij = W f(state(c_i, t_ij)) w_j T_i / kappa   (W = weight * multiplier(term, i)),
 //   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
 //   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
+// The sampler (piece_sampler.hpp) does the sums over the basis. A sample where the attitude
+// map's bound on |omega| and the position show every attitude-reading term inactive skips
+// the attitude map: those terms would return 0 there, so the result is the same.
 // Pieces [begin, end): writes only their rows of gc_, their gT_ and their piece_terms_.
-void TrajectoryObjective::add_penalties(int begin, int end) {
+void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
   const ProblemModel& m = model_;
-  const int s = m.spec.settings.order, n = 2 * s, kappa = m.spec.settings.samples_per_piece;
-  const bool attitude = (m.needs & (kNeedAttitude | kNeedAngularVelocity |
-                                    kNeedAngularAcceleration)) != 0;
-  const int K = deriv_ + 1;  // one derivative beyond what the terms read, for dT
-  double falling[kMaxDeriv][kMaxCoeffs];
-  for (int k = 0; k < kMaxDeriv; ++k)
-    for (int c = 0; c < n; ++c) {
-      double f = c >= k ? 1.0 : 0.0;
-      for (int r = 0; r < k && c >= k; ++r) f *= c - r;
-      falling[k][c] = f;
-    }
-
-  SampleState st;
-  StateGradient grad;
-  AttitudeState att;
+  const int n = 2 * m.spec.settings.order, kappa = m.spec.settings.samples_per_piece;
+  PieceSampler& sampler = samplers_[static_cast<std::size_t>(worker)];
+  Scratch& scratch = scratch_[static_cast<std::size_t>(worker)];
+  SampleState& st = scratch.state;
+  StateGradient& grad = scratch.grad;
+  AttitudeState& att = scratch.attitude;
+  AttitudeCache& cache = scratch.cache;
   const double* coeffs = minco_.coefficients().data();
   const std::size_t nterms = m.terms.size();
+  const std::size_t stride = static_cast<std::size_t>(m.layout.pieces);
   for (int i = begin; i < end; ++i) {
     const double T = T_[i], t0 = start_[i];
     double* piece_terms = piece_terms_.data() + i * nterms;
     std::fill(piece_terms, piece_terms + nterms, 0.0);
-    const double* c = coeffs + static_cast<size_t>(n) * 6 * i;
     double* gc = gc_.data() + static_cast<size_t>(n) * 6 * i;
     st.piece = i;
     st.polytope = m.layout.piece_polytope[i];
     const double* mult = multipliers_.data() + i;  // mult[k * pieces]: term k on this piece
-    const std::size_t stride = static_cast<std::size_t>(m.layout.pieces);
+    sampler.sample(coeffs + static_cast<size_t>(n) * 6 * i, T);
+    const auto& z0 = sampler.z(0);
+    const auto& z1 = sampler.z(1);
+    const auto& z2 = sampler.z(2);
+    const auto& z3 = sampler.z(3);  // highest >= 3
     double gTi = 0.0;
     for (int j = 0; j <= kappa; ++j) {
-      const double alpha = static_cast<double>(j) / kappa;
-      const double t = alpha * T;
       const double w = ((j == 0 || j == kappa) ? 0.5 : 1.0) * T / kappa;
-      double tp[kMaxCoeffs];
-      tp[0] = 1.0;
-      for (int c2 = 1; c2 < n; ++c2) tp[c2] = tp[c2 - 1] * t;
-      double b[kMaxDeriv][kMaxCoeffs];
-      Vec6 z[kMaxDeriv];
-      for (int k = 0; k <= K; ++k) {
-        z[k].setZero();
-        for (int c2 = k; c2 < n; ++c2) {
-          b[k][c2] = falling[k][c2] * tp[c2 - k];
-          z[k] += b[k][c2] * Eigen::Map<const Vec6>(c + 6 * c2);
-        }
-        for (int c2 = 0; c2 < k && c2 < n; ++c2) b[k][c2] = 0.0;
+      st.t = t0 + sampler.alpha(j) * T;
+      st.p = z0.row(j).head<3>().transpose();
+      st.v = z1.row(j).head<3>().transpose();
+      st.a = z2.row(j).head<3>().transpose();
+      st.j = z3.row(j).head<3>().transpose();
+      const Vec3 s = z0.row(j).tail<3>().transpose(), ds = z1.row(j).tail<3>().transpose(),
+                 dds = z2.row(j).tail<3>().transpose();
+      bool attitude = attitude_;
+      if (attitude && cull_) {
+        const BoundInput in{m.attitude.get(), &s, &ds};
+        const AttitudeBounds bounds(&angular_speed_of, &in);
+        attitude = false;
+        for (std::size_t k : attitude_terms_)
+          if (!m.terms[k].penalty->inactive_for_any_attitude(st, bounds)) {
+            attitude = true;
+            break;
+          }
       }
-      st.t = t0 + t;
-      st.p = z[0].head<3>().transpose();
-      st.v = z[1].head<3>().transpose();
-      st.a = z[2].head<3>().transpose();
-      st.j = z[3].head<3>().transpose();
+      if (attitude_ && !attitude) ++scratch.without_attitude;
       if (attitude) {
-        m.attitude->forward(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
-                            z[2].tail<3>().transpose(), att);
+        m.attitude->forward_cached(s, ds, dds, att, cache);
         st.q = att.q;
         st.R = att.R;
         st.omega = att.omega;
@@ -183,9 +211,10 @@ void TrajectoryObjective::add_penalties(int begin, int end) {
       }
       grad.setZero();
       double F = 0.0;
-      for (size_t k = 0; k < m.terms.size(); ++k) {
+      for (size_t k = 0; k < nterms; ++k) {
         const Term& term = m.terms[k];
-        if (!term.enabled) continue;
+        // Without the attitude, the terms that read it are known to be 0 here.
+        if (!term.enabled || (!attitude && term_reads_attitude_[k])) continue;
         // weight * 1.0 == weight exactly: unit multipliers leave every bit as it was.
         const double W = term.weight * mult[k * stride];
         const double f = term.penalty->evaluate(st, W * w, grad);
@@ -195,27 +224,23 @@ void TrajectoryObjective::add_penalties(int begin, int end) {
       }
       if (F == 0.0) continue;
 
-      Vec6 gz[4];
+      PieceSampler::Row6 gz[PieceSampler::kMaxDerivative];
       gz[0] << grad.p.transpose(), 0.0, 0.0, 0.0;
       gz[1] << grad.v.transpose(), 0.0, 0.0, 0.0;
       gz[2] << grad.a.transpose(), 0.0, 0.0, 0.0;
       gz[3] << grad.j.transpose(), 0.0, 0.0, 0.0;
       if (attitude) {
         Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
-        m.attitude->backward(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
-                             z[2].tail<3>().transpose(), grad.R, grad.omega, grad.omega_dot,
-                             gs, gds, gdds);
+        m.attitude->backward_cached(cache, s, ds, dds, grad.R, grad.omega, grad.omega_dot, gs,
+                                    gds, gdds);
         gz[0].tail<3>() = gs.transpose();
         gz[1].tail<3>() = gds.transpose();
         gz[2].tail<3>() = gdds.transpose();
       }
-      double dT = F * w / T;
-      for (int k = 0; k <= deriv_; ++k) {
-        for (int c2 = k; c2 < n; ++c2) Eigen::Map<Vec6>(gc + 6 * c2) += b[k][c2] * gz[k];
-        dT += alpha * gz[k].dot(z[k + 1]);
-      }
-      gTi += dT;
+      sampler.set_adjoint(j, gz);
+      gTi += F * w / T;
     }
+    gTi += sampler.add_adjoint(gc);
     gT_[i] += gTi;
   }
 }

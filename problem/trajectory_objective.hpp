@@ -8,6 +8,7 @@
 
 #include "math/minco.hpp"
 #include "problem/piece_pool.hpp"
+#include "problem/piece_sampler.hpp"
 #include "problem/problem_model.hpp"
 #include "solvers/solver.hpp"
 
@@ -34,6 +35,10 @@ class TrajectoryObjective final : public Objective {
   const Minco& trajectory_of(const VecX& x);
 
   const CostParts& parts() const { return parts_; }  // of the last evaluate()
+  // How many samples of the last evaluate() skipped the attitude map because every term that
+  // reads it was shown inactive there (AttitudeMap::angular_speed_bound,
+  // Penalty::inactive_for_any_attitude). 0 when no term reads the attitude.
+  std::size_t samples_without_attitude() const;
 
   // Per-(term, piece) factors on the terms' weights, for the feasibility loop
   // (planner/feasibility.hpp) to press harder where the dense check fails. All exactly 1.0
@@ -49,7 +54,7 @@ class TrajectoryObjective final : public Objective {
  private:
   // Every piece's energy and terms with their gradients, in parallel blocks of pieces.
   void add_pieces();
-  void add_penalties(int begin, int end);
+  void add_penalties(int begin, int end, int worker);
 
   const ProblemModel& model_;
   Minco minco_;
@@ -58,6 +63,20 @@ class TrajectoryObjective final : public Objective {
   CostParts parts_;
   std::vector<double> multipliers_;  // terms x pieces, row-major by term
   int deriv_ = 2;  // highest state derivative the terms read (3 when one reads jerk)
+  bool attitude_ = false;  // some enabled term reads the attitude
+  bool cull_ = false;      // ... and the map bounds |omega|, so samples may skip the attitude
+  std::vector<bool> term_reads_attitude_;  // per term (false for disabled ones)
+  std::vector<std::size_t> attitude_terms_;
+  // Per thread (PiecePool worker index): the sampler and the per-sample state.
+  struct Scratch {
+    SampleState state;
+    StateGradient grad;
+    AttitudeState attitude;
+    AttitudeCache cache;
+    std::size_t without_attitude = 0;  // samples of the last evaluate() that skipped it
+  };
+  std::vector<PieceSampler> samplers_;
+  std::vector<Scratch> scratch_;
   // settings.threads: the pieces' energy and terms are evaluated in parallel blocks
   // (piece_pool.hpp), each piece's integrals kept apart and summed in piece order.
   PiecePool pool_;

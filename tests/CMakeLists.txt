@@ -35,6 +35,7 @@ endforeach()
 omnitraj_test(solver_conformance_test LIBS omnitraj_solvers)
 omnitraj_test(objective_alloc_test LIBS omnitraj)
 omnitraj_test(piece_pool_test LIBS omnitraj)
+omnitraj_test(piece_sampler_test LIBS omnitraj)
 omnitraj_test(ipopt_threads_test LIBS omnitraj)
 
 # These run the real program.

@@ -342,6 +342,55 @@ TEST_P(AttitudeMapTest, ForwardAndBackwardDoNotAllocate) {
 #endif
 }
 
+// The cached pair computes what the stateless pair does (the same arithmetic; only a compiler
+// contracting differently per call site, e.g. with FMA, may change the last bits): the core
+// uses the cached one in the objective and the constrained form, the dense check the other.
+TEST_P(AttitudeMapTest, CachedForwardAndBackwardEqualTheStatelessOnes) {
+  std::mt19937 rng(11);
+  AttitudeCache cache;
+  auto close = [](const auto& x, const auto& y) {
+    return (x - y).norm() <= 1e-14 * (1.0 + x.norm());
+  };
+  for (const Vec3& s : test_points()) {
+    const Vec3 ds = random_vec(rng), dds = random_vec(rng);
+    const Mat3 gR = Mat3::Random();
+    const Vec3 gw = random_vec(rng), gdw = random_vec(rng);
+    AttitudeState a, b;
+    map_->forward(s, ds, dds, a);
+    map_->forward_cached(s, ds, dds, b, cache);
+    EXPECT_TRUE(close(stack(a), stack(b))) << "s = " << s.transpose();
+    EXPECT_TRUE(close(a.q, b.q));
+    Vec3 g1 = Vec3::Ones(), g2 = Vec3::Ones(), g3 = Vec3::Ones();
+    Vec3 h1 = Vec3::Ones(), h2 = Vec3::Ones(), h3 = Vec3::Ones();
+    map_->backward(s, ds, dds, gR, gw, gdw, g1, g2, g3);
+    map_->backward_cached(cache, s, ds, dds, gR, gw, gdw, h1, h2, h3);
+    EXPECT_TRUE(close(g1, h1)) << "s = " << s.transpose() << ": " << g1.transpose() << " vs "
+                               << h1.transpose();
+    EXPECT_TRUE(close(g2, h2));
+    EXPECT_TRUE(close(g3, h3));
+  }
+}
+
+// angular_speed_bound is an upper bound on |omega| (the culling in the objective relies on it)
+// and, for the stereographic map, where the map is conformal, equal to it.
+TEST_P(AttitudeMapTest, AngularSpeedBoundHolds) {
+  std::mt19937 rng(5);
+  double tightest = 0.0;
+  for (const Vec3& s : test_points())
+    for (int r = 0; r < 20; ++r) {
+      const Vec3 ds = random_vec(rng, r % 2 ? 0.1 : 3.0);
+      AttitudeState a;
+      map_->forward(s, ds, Vec3::Zero(), a);
+      const double bound = map_->angular_speed_bound(s, ds), w = a.omega.norm();
+      ASSERT_TRUE(std::isfinite(bound));
+      EXPECT_LE(w, bound * (1.0 + 1e-12)) << "s = " << s.transpose() << ", ds = " << ds.transpose();
+      if (GetParam() == "stereographic")
+        EXPECT_NEAR(w, bound, 1e-12 * std::max(1.0, bound));
+      tightest = std::max(tightest, w / bound);
+    }
+  EXPECT_GT(tightest, 0.5);  // a bound, not a huge overestimate
+}
+
 INSTANTIATE_TEST_SUITE_P(AllMaps, AttitudeMapTest, ::testing::ValuesIn(map_names()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            return info.param;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "attitude/attitude_map.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
 #include "verify/finite_difference.hpp"
@@ -123,6 +124,60 @@ TEST_P(ObjectiveGradient, EachTermAloneMatchesCentralDifferences) {
     SCOPED_TRACE(::testing::Message() << "term " << term);
     worst_gradient_error(GetParam(), term, 0.1);
   }
+}
+
+// The culling (samples whose bound shows every attitude-reading term inactive skip the
+// attitude map) changes no result: the same problem through a map that delegates to the
+// stereographic one but offers no bound (so nothing is culled) gives the same value and
+// gradient, at a point where the corridor and angular-velocity terms are active at some samples
+// and culled at others.
+class UnboundedStereographic final : public AttitudeMap {
+ public:
+  std::string name() const override { return "test_unbounded_stereographic"; }
+  std::string description() const override { return "stereographic without a bound"; }
+  void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
+               AttitudeState& out) const override {
+    inner_->forward(s, ds, dds, out);
+  }
+  void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR, const Vec3& gw,
+                const Vec3& gdw, Vec3& g_s, Vec3& g_ds, Vec3& g_dds) const override {
+    inner_->backward(s, ds, dds, gR, gw, gdw, g_s, g_ds, g_dds);
+  }
+  Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override {
+    return inner_->from_quaternion(q, near);
+  }
+
+ private:
+  std::unique_ptr<AttitudeMap> inner_ = attitude_maps().create("stereographic");
+};
+
+TEST(ObjectiveCulling, SkippingTheAttitudeChangesNothing) {
+  if (!attitude_maps().contains("test_unbounded_stereographic"))
+    attitude_maps().add("test_unbounded_stereographic",
+                        [] { return std::make_unique<UnboundedStereographic>(); }, "test");
+  ProblemSpec spec = scenario("slot");
+  Planner culled(spec);
+  spec.settings.attitude_map = "test_unbounded_stereographic";
+  Planner full(spec);
+  const auto& L = culled.model().layout;
+  int checked = 0;
+  for (double speed_up : {0.0, 0.5, 1.0}) {
+    VecX x = culled.initial_guess();
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0.0, 0.1);
+    for (int i = 0; i < x.size(); ++i) x[i] += noise(rng);
+    for (int i = 0; i < L.pieces; ++i) x[L.tau_offset + i] -= speed_up;
+    VecX g1(L.dimension), g2(L.dimension);
+    const double f1 = culled.objective().evaluate(x, g1);
+    const double f2 = full.objective().evaluate(x, g2);
+    const std::size_t skipped = culled.objective().samples_without_attitude();
+    EXPECT_EQ(full.objective().samples_without_attitude(), 0u);
+    EXPECT_NEAR(f1, f2, 1e-13 * std::abs(f2));
+    EXPECT_LE((g1 - g2).norm(), 1e-12 * g2.norm()) << "speed-up " << speed_up;
+    const auto& parts = culled.objective().parts();
+    if (skipped > 0 && parts.terms[2] > 0.0 && parts.terms[3] > 0.0) ++checked;
+  }
+  EXPECT_GT(checked, 0) << "no point had both culled samples and active attitude terms";
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -121,6 +121,45 @@ TEST_P(PenaltyGradient, ZeroWhereSatisfied) {
   EXPECT_LE(term->violation(s), 0.0);
 }
 
+// inactive_for_any_attitude may say true only where evaluate() is 0 for every attitude within
+// the bound on |omega|: checked at random states with many random attitudes each. The corridor
+// and the angular-velocity limit must say true at some states (else the culling is dead).
+TEST_P(PenaltyGradient, InactiveForAnyAttitudeIsSound) {
+  Fixture fx;
+  auto term = fx.make(GetParam().type, nlohmann::json::parse(GetParam().params));
+  std::mt19937 rng(17);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int said_inactive = 0, said_maybe = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    SampleState s = random_state(rng, 0.4);
+    const AttitudeBounds bounds(u(rng) * 1.2);
+    if (!term->inactive_for_any_attitude(s, bounds)) {
+      ++said_maybe;
+      continue;
+    }
+    ++said_inactive;
+    for (int a = 0; a < 50; ++a) {
+      s.q = Vec4(n(rng), n(rng), n(rng), n(rng)).normalized();
+      s.R = Eigen::Quaterniond(s.q[0], s.q[1], s.q[2], s.q[3]).toRotationMatrix();
+      // |omega| anywhere up to the bound, the bound itself included.
+      s.omega = Vec3(n(rng), n(rng), n(rng)).normalized() * bounds.angular_speed() *
+                (a == 0 ? 1.0 : u(rng));
+      s.omega_dot = 3.0 * Vec3(n(rng), n(rng), n(rng));
+      StateGradient g;
+      g.setZero();
+      ASSERT_EQ(term->evaluate(s, 1.0, g), 0.0)
+          << "said inactive at p = " << s.p.transpose() << ", |omega| <= "
+          << bounds.angular_speed();
+    }
+  }
+  const std::string type = GetParam().type;
+  if (type == "corridor" || type == "angular_velocity") {
+    EXPECT_GT(said_inactive, 20);
+    EXPECT_GT(said_maybe, 20);
+  }
+}
+
 // The normalised limits are below 1 (and one above) so that dividing by max^2 matters; the
 // state of ZeroWhereSatisfied (|v| = |omega| = 0.224, |a| = 1) is within them.
 INSTANTIATE_TEST_SUITE_P(

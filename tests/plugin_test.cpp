@@ -23,6 +23,7 @@
 #include "plugins/builtins.hpp"
 #include "core/error.hpp"
 #include "planner/planner.hpp"
+#include "plugins/plugin_api.hpp"  // OMNITRAJ_PLUGIN_ABI_VERSION
 #include "plugins/plugin_loader.hpp"
 #include "io/problem_reader.hpp"
 #include "support/temp_dir.hpp"
@@ -136,8 +137,11 @@ TEST(PluginLoader, RefusesWhatIsNotAPluginNamingTheFile) {
 
 TEST(PluginLoader, RefusesAPluginBuiltForAnotherOmnitraj) {
   const std::string abi = load_error(plugin("test_other_abi"));
-  EXPECT_NE(abi.find("it was built for omnitraj plugin ABI 101, but this omnitraj (0.1.0) has "
-                     "plugin ABI 1: rebuild the plugin against this omnitraj"),
+  // The foreign build's ABI is ours + 100 (plugins/in_tree.cmake).
+  const int ours = OMNITRAJ_PLUGIN_ABI_VERSION;
+  EXPECT_NE(abi.find("it was built for omnitraj plugin ABI " + std::to_string(ours + 100) +
+                     ", but this omnitraj (0.1.0) has plugin ABI " + std::to_string(ours) +
+                     ": rebuild the plugin against this omnitraj"),
             std::string::npos)
       << abi;
   const std::string version = load_error(plugin("test_other_version"));
@@ -271,7 +275,8 @@ TEST(PluginCli, BadPluginsAreOneClearErrorAndExitTwo) {
            "': it is not an omnitraj plugin"},
       {"--plugin " + quote(plugin("test_other_abi")),
        "omnitraj: error: --plugin: cannot load plugin '" + plugin("test_other_abi") +
-           "': it was built for omnitraj plugin ABI 101"},
+           "': it was built for omnitraj plugin ABI " +
+           std::to_string(OMNITRAJ_PLUGIN_ABI_VERSION + 100)},
       {"--plugin " + quote(plugin("test_clash")),
        "omnitraj: error: --plugin: cannot load plugin '" + plugin("test_clash") +
            "': penalty 'velocity' is already registered (built in)"},

@@ -15,6 +15,7 @@
 
 #include "bench/micro/bench_problems.hpp"
 #include "planner/planner.hpp"
+#include "problem/constraint_problem.hpp"
 
 namespace omnitraj::bench {
 namespace {
@@ -148,6 +149,34 @@ void objective_bench(benchmark::State& state, const std::string& map) {
   state.counters["act_corridor"] = c.active.corridor;
   state.counters["act_limits"] = c.active.limits;
   state.counters["planes"] = c.planes;
+  // Samples that skipped the attitude map (culled by the bounds), as a fraction.
+  const int kappa = c.planner->model().spec.settings.samples_per_piece;
+  state.counters["no_attitude"] =
+      static_cast<double>(objective.samples_without_attitude()) / (pieces * (kappa + 1));
+}
+
+// constrained/jacobian/<pieces>: the hard-constrained form's residuals with their Jacobian
+// (ConstraintProblem::constraints, stereographic) at the same point. Per piece it is far more
+// work than the penalty form (a dense row per residual), so only at 10 pieces.
+void constrained_bench(benchmark::State& state) {
+  const int pieces = static_cast<int>(state.range(0));
+  ObjectiveCase& c = cached_case("stereographic", pieces);
+  if (!c.error.empty()) {
+    state.SkipWithError(c.error.c_str());
+    return;
+  }
+  ConstraintProblem problem(c.planner->model());
+  VecX r(problem.constraint_count());
+  std::vector<double> jacobian(problem.jacobian_columns().size());
+  for (auto _ : state) {
+    bool ok = problem.constraints(c.x, r, jacobian.data());
+    benchmark::DoNotOptimize(ok);
+    benchmark::DoNotOptimize(jacobian.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_piece"] = benchmark::Counter(
+      pieces * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["rows"] = static_cast<double>(problem.constraint_count());
 }
 
 const bool registered = [] {
@@ -158,6 +187,9 @@ const bool registered = [] {
         ->Arg(100)
         ->Arg(1000)
         ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("constrained/jacobian", constrained_bench)
+      ->Arg(10)
+      ->Unit(benchmark::kMicrosecond);
   return true;
 }();
 

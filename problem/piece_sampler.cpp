@@ -1,0 +1,92 @@
+#include "problem/piece_sampler.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace omnitraj {
+namespace {
+
+// n! / (n - k)!: the k-th derivative of t^n is falling(n, k) t^(n-k).
+double falling(int n, int k) {
+  double r = 1.0;
+  for (int i = 0; i < k; ++i) r *= static_cast<double>(n - i);
+  return r;
+}
+
+}  // namespace
+
+void PieceSampler::configure(int order, int kappa, int highest) {
+  if (order < 2 || order > 8 || kappa < 1 || highest < 0 || highest > kMaxDerivative)
+    throw std::invalid_argument(fmt::format(
+        "PieceSampler: needs 2 <= order <= 8, kappa >= 1 and 0 <= highest <= {} (got {}, {}, {})",
+        kMaxDerivative, order, kappa, highest));
+  n_ = 2 * order;
+  kappa_ = kappa;
+  highest_ = highest;
+  table_.assign(static_cast<std::size_t>(highest + 1) * (kappa + 1) * n_, 0.0);
+  for (int k = 0; k <= highest; ++k)
+    for (int j = 0; j <= kappa; ++j) {
+      const double a = alpha(j);
+      double ap = 1.0;  // alpha^(n-k)
+      for (int n = k; n < n_; ++n, ap *= a) table_[index(k, j, n)] = falling(n, k) * ap;
+    }
+  z_.assign(static_cast<std::size_t>(highest + 1), Block::Zero(kappa + 1, 6));
+  gz_.assign(static_cast<std::size_t>(highest), Block::Zero(kappa + 1, 6));
+  active_.reserve(static_cast<std::size_t>(kappa + 1));
+}
+
+void PieceSampler::sample(const double* c, double T) {
+  powers_[0] = 1.0;
+  for (int e = 1; e < n_; ++e) powers_[e] = powers_[e - 1] * T;
+  const int S = kappa_ + 1;
+  for (int k = 0; k <= highest_; ++k) {
+    // Rows of c scaled by T^(n-k) once per piece; then every sample is a row of B_k times them.
+    Row6 d[16];
+    for (int n = k; n < n_; ++n) d[n] = powers_[n - k] * Eigen::Map<const Row6>(c + 6 * n);
+    Block& Z = z_[static_cast<std::size_t>(k)];
+    for (int j = 0; j < S; ++j) {
+      const double* b = table_.data() + index(k, j, 0);
+      Row6 acc = b[k] * d[k];
+      for (int n = k + 1; n < n_; ++n) acc += b[n] * d[n];
+      Z.row(j) = acc;
+    }
+  }
+}
+
+void PieceSampler::set_adjoint(int j, const Row6* gz) {
+  for (int k = 0; k < highest_; ++k) gz_[static_cast<std::size_t>(k)].row(j) = gz[k];
+  active_.push_back(j);
+}
+
+double PieceSampler::add_adjoint(double* gc) {
+  double dT = 0.0;
+  for (int k = 0; k < highest_; ++k) {
+    const Block& G = gz_[static_cast<std::size_t>(k)];
+    const Block& Z1 = z_[static_cast<std::size_t>(k) + 1];
+    // dL/d(T^(n-k) c_n) = sum_j B_k(j, n) gz_k(j), then the T^(n-k) factor once per row.
+    Row6 d[16];
+    for (int n = k; n < n_; ++n) d[n].setZero();
+    for (int j : active_) {
+      const Row6 g = G.row(j);
+      const double* b = table_.data() + index(k, j, 0);
+      for (int n = k; n < n_; ++n) d[n] += b[n] * g;
+      dT += alpha(j) * g.dot(Z1.row(j));
+    }
+    for (int n = k; n < n_; ++n) Eigen::Map<Row6>(gc + 6 * n) += powers_[n - k] * d[n];
+  }
+  active_.clear();
+  return dT;
+}
+
+PieceSampler::Row6 piece_derivative(const double* c, int order, double t, int k) {
+  PieceSampler::Row6 out = PieceSampler::Row6::Zero();
+  double tp = 1.0;
+  for (int n = k; n < 2 * order; ++n) {
+    out += falling(n, k) * tp * Eigen::Map<const PieceSampler::Row6>(c + 6 * n);
+    tp *= t;
+  }
+  return out;
+}
+
+}  // namespace omnitraj

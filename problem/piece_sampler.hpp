@@ -1,0 +1,68 @@
+// The one place that turns a piece's polynomial coefficients into sampled derivatives of z and
+// chains a gradient on those samples back into the coefficients and the duration. The penalty
+// form (trajectory_objective.cpp), the constrained form (constraint_problem.cpp) and
+// Trajectory use it.
+//
+// Samples sit at the fractions alpha_j = j / kappa of the duration T, so
+//   z^(k)(alpha_j T) = sum_{n >= k} B_k(j, n) T^(n-k) c_n,   B_k(j, n) = n!/(n-k)! alpha_j^(n-k),
+// and B is tabulated once per (order, kappa): per piece only the powers of T change, and all
+// kappa + 1 samples of a derivative are one block product over samples and the 6 columns.
+#pragma once
+
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace omnitraj {
+
+class PieceSampler {
+ public:
+  using Row6 = Eigen::Matrix<double, 1, 6>;
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;  // samples x 6
+
+  static constexpr int kMaxDerivative = 4;  // up to z'''' (jerk, and one more for d/dT)
+
+  // order s (2s coefficients per column), kappa >= 1 intervals (kappa + 1 samples), and the
+  // highest derivative sample() computes (<= kMaxDerivative).
+  PieceSampler(int order, int kappa, int highest) { configure(order, kappa, highest); }
+  PieceSampler() = default;  // configure() before use
+  void configure(int order, int kappa, int highest);
+
+  int samples() const { return kappa_ + 1; }
+  int highest() const { return highest_; }
+  double alpha(int j) const { return static_cast<double>(j) / kappa_; }
+
+  // z^(k) at every sample of the piece with coefficients c (2s rows of 6, ascending powers of
+  // local time, row-major as Minco stores them) and duration T, for k = 0 .. highest.
+  void sample(const double* c, double T);
+  const Block& z(int k) const { return z_[static_cast<std::size_t>(k)]; }
+  // d z^(k)(alpha_j T) / d c_n of the last sample(): B_k(j, n) T^(n-k) (0 for n < k).
+  double basis(int k, int j, int n) const {
+    return n < k ? 0.0 : table_[index(k, j, n)] * powers_[n - k];
+  }
+
+  // The adjoint of the last sample(): set_adjoint(j, gz) records dL/dz^(k) at sample j for
+  // k = 0 .. highest - 1 (gz[k]); a sample may be set once per piece. add_adjoint() then ADDS
+  // dL/dc into gc (2s rows of 6), returns the part of dL/dT that comes through the sample
+  // times, sum_j alpha_j sum_k gz_k(j) . z^(k+1)(j), and forgets the recorded samples.
+  void set_adjoint(int j, const Row6* gz);
+  double add_adjoint(double* gc);
+
+ private:
+  std::size_t index(int k, int j, int n) const {
+    return (static_cast<std::size_t>(k) * (kappa_ + 1) + j) * n_ + n;
+  }
+
+  int n_ = 0, kappa_ = 1, highest_ = 0;
+  std::vector<double> table_;  // B_k(j, n), k-major, then j, then n
+  double powers_[16] = {};     // T^0 .. T^(2s-1) of the last sample()
+  std::vector<Block> z_;       // highest + 1 blocks
+  std::vector<Block> gz_;      // highest blocks (adjoints of z .. z^(highest-1))
+  std::vector<int> active_;    // samples with a recorded adjoint, in the order set
+};
+
+// z^(k) of one piece at local time t (any t, not only the sample fractions): for Trajectory
+// and the dense checks. c as in PieceSampler::sample().
+PieceSampler::Row6 piece_derivative(const double* c, int order, double t, int k);
+
+}  // namespace omnitraj
