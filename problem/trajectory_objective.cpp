@@ -52,9 +52,14 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
   cull_ = attitude_ && std::isfinite(model.attitude->angular_speed_bound(Vec3::Zero(),
                                                                          Vec3::UnitX()));
   // One sampler and scratch per thread; z up to one derivative beyond what the terms read.
-  for (int w = 0; w < pool_.threads(); ++w)
-    samplers_.emplace_back(s, model.spec.settings.samples_per_piece, deriv_ + 1);
+  // Each Scratch starts on its own cache line (AttitudeCache is 64-aligned): threads never
+  // write to a line another one writes to.
   scratch_.resize(static_cast<std::size_t>(pool_.threads()));
+  for (Scratch& sc : scratch_) {
+    sc.sampler.configure(s, model.spec.settings.samples_per_piece, deriv_ + 1);
+    sc.refused.fill(0);
+  }
+  refused_.assign(model.terms.size(), 0);
   reset_multipliers();
 }
 
@@ -125,12 +130,29 @@ std::size_t TrajectoryObjective::samples_without_attitude() const {
   return n;
 }
 
+// The culling stops at the first term that cannot rule itself out, so the term that did so
+// most often in the last evaluation is asked first (an insertion sort: no allocation). The
+// order changes only how soon a sample gives up culling, never a result.
+void TrajectoryObjective::order_culling_tests() {
+  const std::size_t K = model_.terms.size();
+  for (std::size_t k = 0; k < K; ++k) {
+    refused_[k] = 0;
+    if (k < Scratch::kCounted)
+      for (Scratch& sc : scratch_) refused_[k] += sc.refused[k], sc.refused[k] = 0;
+  }
+  for (std::size_t a = 1; a < attitude_terms_.size(); ++a)
+    for (std::size_t b = a; b > 0 && refused_[attitude_terms_[b]] > refused_[attitude_terms_[b - 1]];
+         --b)
+      std::swap(attitude_terms_[b], attitude_terms_[b - 1]);
+}
+
 void TrajectoryObjective::add_pieces() {
   const int M = model_.layout.pieces;
   // Piece start times in order, as one loop would add them, so that every thread count
   // sees the same t.
   double t0 = 0.0;
   for (int i = 0; i < M; ++i) start_[i] = t0, t0 += T_[i];
+  order_culling_tests();
   for (Scratch& sc : scratch_) sc.without_attitude = 0;
   pool_.run(M, [&](int begin, int end, int worker) {
     for (int i = begin; i < end; ++i) piece_energy_[i] = minco_.add_piece_energy(i, gc_, gT_);
@@ -158,8 +180,8 @@ void TrajectoryObjective::add_pieces() {
 void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
   const ProblemModel& m = model_;
   const int n = 2 * m.spec.settings.order, kappa = m.spec.settings.samples_per_piece;
-  PieceSampler& sampler = samplers_[static_cast<std::size_t>(worker)];
   Scratch& scratch = scratch_[static_cast<std::size_t>(worker)];
+  PieceSampler& sampler = scratch.sampler;
   SampleState& st = scratch.state;
   StateGradient& grad = scratch.grad;
   AttitudeState& att = scratch.attitude;
@@ -198,6 +220,7 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
         for (std::size_t k : attitude_terms_)
           if (!m.terms[k].penalty->inactive_for_any_attitude(st, bounds)) {
             attitude = true;
+            if (k < Scratch::kCounted) ++scratch.refused[k];
             break;
           }
       }

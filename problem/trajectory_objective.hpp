@@ -4,6 +4,7 @@
 // every chain rule into coefficients and durations.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "math/minco.hpp"
@@ -74,8 +75,13 @@ class TrajectoryObjective final : public Objective {
     AttitudeState attitude;
     AttitudeCache cache;
     std::size_t without_attitude = 0;  // samples of the last evaluate() that skipped it
+    // Per term (the first kCounted): samples where it stopped the culling.
+    static constexpr std::size_t kCounted = 32;
+    std::array<std::size_t, kCounted> refused;
+    PieceSampler sampler;
   };
-  std::vector<PieceSampler> samplers_;
+  std::vector<std::size_t> refused_;  // their sums over the threads
+  void order_culling_tests();
   std::vector<Scratch> scratch_;
   // settings.threads: the pieces' energy and terms are evaluated in parallel blocks
   // (piece_pool.hpp), each piece's integrals kept apart and summed in piece order.
