@@ -1,7 +1,9 @@
-// Pieces evaluated on several threads with a fixed partition: worker w always takes the same
-// contiguous block of pieces, so which thread computes a piece never depends on timing, and
-// callers that keep one partial result per piece and sum them in piece order get the same
-// bits for any thread count. The workers live as long as the pool; a run wakes them, the
+// Pieces evaluated on several threads in contiguous blocks, block w on worker w. Callers keep
+// one partial result per piece and sum them in piece order, so they get the same bits for
+// any thread count and any partition. The partition is even, or (Partition::balanced) moves
+// between runs of the same size towards equal block times, measured: the pieces of a
+// trajectory differ in cost (samples in open space skip the attitude), and an even split
+// left one thread waiting. The workers live as long as the pool; a run wakes them, the
 // calling thread takes the first block itself, and run() returns when every block is done,
 // rethrowing the first exception a block threw. run() does not allocate.
 #pragma once
@@ -18,8 +20,9 @@ namespace omnitraj {
 
 class PiecePool {
  public:
+  enum class Partition { even, balanced };
   // threads: 1 = no workers (run() calls the block on the caller); 0 = one per core.
-  explicit PiecePool(int threads);
+  explicit PiecePool(int threads, Partition partition = Partition::even);
   ~PiecePool();
   PiecePool(const PiecePool&) = delete;
   PiecePool& operator=(const PiecePool&) = delete;
@@ -28,10 +31,11 @@ class PiecePool {
   // The threads setting resolved: 0 -> the number of cores (at least 1).
   static int resolve(int threads);
 
-  // Calls block(begin, end) or block(begin, end, w) for contiguous blocks covering
-  // [0, pieces): block w is [w * pieces / n, (w + 1) * pieces / n) for n = min(threads(),
-  // pieces) blocks, and no two blocks of a run share w (< threads()), so w may index
-  // per-thread scratch.
+  // Calls block(begin, end) or block(begin, end, w) for n = min(threads(), pieces) non-empty
+  // contiguous blocks covering [0, pieces) in order, w = 0 .. n-1 (so w may index per-thread
+  // scratch). Even: block w is [w * pieces / n, (w + 1) * pieces / n). Balanced: the same on
+  // the first run of a size, then boundaries moved halfway towards where the last run's
+  // block times say the work splits evenly.
   template <class Block>
   void run(int pieces, Block&& block) {
     using B = std::remove_reference_t<Block>;
@@ -50,7 +54,8 @@ class PiecePool {
   using Call = void (*)(void*, int, int, int);
   void run_erased(int pieces, Call call, void* block);
   void work(int worker);
-  void run_block(int index, int blocks);
+  void run_block(int index);
+  void partition(int pieces, int blocks);  // sets bounds_ for this run
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
@@ -63,6 +68,11 @@ class PiecePool {
   void* block_ = nullptr;
   int pieces_ = 0, blocks_ = 0;
   std::exception_ptr error_;
+  // The partition: block w is [bounds_[w], bounds_[w + 1]); seconds_[w] its last time.
+  Partition mode_;
+  std::vector<int> bounds_, old_;
+  std::vector<double> seconds_;
+  int last_pieces_ = -1, last_blocks_ = 0;  // the size bounds_ was last computed for
 };
 
 }  // namespace omnitraj

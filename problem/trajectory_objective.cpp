@@ -26,7 +26,7 @@ bool reads_attitude(unsigned needs) {
 }  // namespace
 
 TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
-    : model_(model), pool_(model.spec.settings.threads) {
+    : model_(model), pool_(model.spec.settings.threads, PiecePool::Partition::balanced) {
   const int s = model.spec.settings.order, M = model.layout.pieces;
   minco_.configure(s, M, 6);
   minco_.set_boundary(model.head, model.tail);

@@ -1,7 +1,9 @@
-// PiecePool: the blocks cover every piece once, in the documented fixed partition, on the
-// threads asked for; an exception in any block reaches the caller; many runs in a row (as a
+// PiecePool: the blocks cover every piece once, in the documented even partition, on the
+// threads asked for; the balanced partition follows the block times; an exception in any block reaches the caller; many runs in a row (as a
 // solve makes them) neither lose nor repeat a block.
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -39,6 +41,51 @@ TEST(PiecePool, BlocksCoverEveryPieceOnceInTheFixedPartition) {
       EXPECT_EQ(got, expected);
     }
   }
+}
+
+// Balanced: every run still covers every piece once in non-empty contiguous blocks in order,
+// the first run of a size is the even split, and when the first half of the pieces costs ten
+// times more the boundary moves into it. (The costs are busy waits of fixed length, so the
+// measured block times follow them even on a loaded machine; the check allows for noise.)
+TEST(PiecePool, BalancedMovesTheBoundaryTowardsEqualTimes) {
+  PiecePool pool(2, PiecePool::Partition::balanced);
+  auto spin = [](int microseconds) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(microseconds);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+  };
+  int below_half = 0;
+  for (int run = 0; run < 40; ++run) {
+    std::mutex m;
+    std::vector<std::pair<int, int>> blocks;
+    std::vector<int> hits(100, 0);
+    pool.run(100, [&](int begin, int end, int w) {
+      for (int i = begin; i < end; ++i) ++hits[i], spin(i < 50 ? 40 : 4);
+      std::lock_guard<std::mutex> lock(m);
+      blocks.emplace_back(w, begin);
+      blocks.emplace_back(w, end);
+    });
+    for (int i = 0; i < 100; ++i) ASSERT_EQ(hits[i], 1) << "run " << run;
+    std::sort(blocks.begin(), blocks.end());
+    ASSERT_EQ(blocks.size(), 4u);
+    EXPECT_EQ(blocks[0].second, 0);
+    EXPECT_EQ(blocks[1].second, blocks[2].second);  // block 0 ends where block 1 begins
+    EXPECT_EQ(blocks[3].second, 100);
+    EXPECT_GT(blocks[1].second, 0);
+    EXPECT_LT(blocks[1].second, 100);
+    if (run == 0) EXPECT_EQ(blocks[1].second, 50);  // the even split first
+    if (run >= 30 && blocks[1].second < 40) ++below_half;
+  }
+  EXPECT_GE(below_half, 5) << "the boundary did not move towards the costly pieces";
+  // A run of another size starts again from the even split.
+  std::vector<std::pair<int, int>> blocks;
+  std::mutex m;
+  pool.run(10, [&](int begin, int end) {
+    std::lock_guard<std::mutex> lock(m);
+    blocks.emplace_back(begin, end);
+  });
+  std::sort(blocks.begin(), blocks.end());
+  EXPECT_EQ(blocks, (std::vector<std::pair<int, int>>{{0, 5}, {5, 10}}));
 }
 
 TEST(PiecePool, AnExceptionInAnyBlockReachesTheCaller) {
