@@ -12,11 +12,14 @@ int PiecePool::resolve(int threads) {
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-PiecePool::PiecePool(int threads, Partition partition) : mode_(partition) {
+PiecePool::Balance::Balance(const PiecePool& pool)
+    : bounds(static_cast<std::size_t>(pool.threads()) + 1, 0),
+      old(bounds),
+      seconds(static_cast<std::size_t>(pool.threads()), 0.0) {}
+
+PiecePool::PiecePool(int threads) {
   const int n = resolve(threads);
-  bounds_.assign(static_cast<std::size_t>(n) + 1, 0);
-  old_ = bounds_;
-  seconds_.assign(static_cast<std::size_t>(n), 0.0);
+  even_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (int w = 1; w < n; ++w) workers_.emplace_back([this, w] { work(w); });
 }
 
@@ -31,8 +34,7 @@ PiecePool::~PiecePool() {
 }
 
 void PiecePool::run_block(int index) {
-  const int begin = bounds_[static_cast<std::size_t>(index)];
-  const int end = bounds_[static_cast<std::size_t>(index) + 1];
+  const int begin = bounds_[index], end = bounds_[index + 1];
   const auto start = std::chrono::steady_clock::now();
   try {
     call_(block_, begin, end, index);
@@ -40,53 +42,65 @@ void PiecePool::run_block(int index) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!error_) error_ = std::current_exception();
   }
-  seconds_[static_cast<std::size_t>(index)] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (seconds_)
+    seconds_[index] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void PiecePool::partition(int pieces, int blocks) {
-  const bool again = pieces == last_pieces_ && blocks == last_blocks_;
-  last_pieces_ = pieces, last_blocks_ = blocks;
-  double total = 0.0;
-  for (int w = 0; w < blocks; ++w) total += seconds_[static_cast<std::size_t>(w)];
-  if (mode_ == Partition::even || !again || !(total > 0.0)) {
+void PiecePool::partition(int pieces, int blocks, Balance* balance) {
+  auto even = [&](std::vector<int>& b) {
     for (int w = 0; w <= blocks; ++w)
-      bounds_[static_cast<std::size_t>(w)] =
-          static_cast<int>(static_cast<long long>(w) * pieces / blocks);
+      b[static_cast<std::size_t>(w)] = static_cast<int>(static_cast<long long>(w) * pieces / blocks);
+  };
+  if (!balance) {
+    even(even_);
+    bounds_ = even_.data();
+    seconds_ = nullptr;
+    return;
+  }
+  Balance& B = *balance;
+  bounds_ = B.bounds.data();
+  seconds_ = B.seconds.data();
+  const bool again = pieces == B.last_pieces && blocks == B.last_blocks;
+  B.last_pieces = pieces, B.last_blocks = blocks;
+  double total = 0.0;
+  for (int w = 0; w < blocks; ++w) total += B.seconds[static_cast<std::size_t>(w)];
+  if (!again || !(total > 0.0)) {
+    even(B.bounds);
     return;
   }
   // The cumulative time is known at the old boundaries; between them it is taken as linear.
   // Each inner boundary moves halfway towards where that curve reaches w / blocks of the
   // total (halfway: timing noise must not make the partition swing).
-  std::copy(bounds_.begin(), bounds_.begin() + blocks + 1, old_.begin());
-  int b = 0;          // old block holding the target
+  std::copy(B.bounds.begin(), B.bounds.begin() + blocks + 1, B.old.begin());
+  int b = 0;           // old block holding the target
   double below = 0.0;  // time of the old blocks before b
   int previous = 0;
   for (int w = 1; w < blocks; ++w) {
     const double target = total * w / blocks;
-    while (b + 1 < blocks && below + seconds_[static_cast<std::size_t>(b)] < target)
-      below += seconds_[static_cast<std::size_t>(b++)];
-    const double lo = old_[static_cast<std::size_t>(b)];
-    const double hi = old_[static_cast<std::size_t>(b) + 1];
-    const double t = seconds_[static_cast<std::size_t>(b)];
+    while (b + 1 < blocks && below + B.seconds[static_cast<std::size_t>(b)] < target)
+      below += B.seconds[static_cast<std::size_t>(b++)];
+    const double lo = B.old[static_cast<std::size_t>(b)];
+    const double hi = B.old[static_cast<std::size_t>(b) + 1];
+    const double t = B.seconds[static_cast<std::size_t>(b)];
     const double at = t > 0.0 ? lo + (hi - lo) * std::clamp((target - below) / t, 0.0, 1.0) : lo;
-    int next = static_cast<int>(std::lround(0.5 * (old_[static_cast<std::size_t>(w)] + at)));
+    int next = static_cast<int>(std::lround(0.5 * (B.old[static_cast<std::size_t>(w)] + at)));
     // Non-empty blocks in order: at least one piece before, and enough after for the rest.
     next = std::clamp(next, previous + 1, pieces - (blocks - w));
-    bounds_[static_cast<std::size_t>(w)] = next;
+    B.bounds[static_cast<std::size_t>(w)] = next;
     previous = next;
   }
-  bounds_[0] = 0;
-  bounds_[static_cast<std::size_t>(blocks)] = pieces;
+  B.bounds[0] = 0;
+  B.bounds[static_cast<std::size_t>(blocks)] = pieces;
 }
 
-void PiecePool::run_erased(int pieces, Call call, void* block) {
+void PiecePool::run_erased(int pieces, Balance* balance, Call call, void* block) {
   const int blocks = std::min(threads(), std::max(pieces, 1));
   if (blocks <= 1) {
     call(block, 0, pieces, 0);
     return;
   }
-  partition(pieces, blocks);
+  partition(pieces, blocks, balance);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     call_ = call, block_ = block, pieces_ = pieces, blocks_ = blocks;

@@ -26,7 +26,7 @@ bool reads_attitude(unsigned needs) {
 }  // namespace
 
 TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
-    : model_(model), pool_(model.spec.settings.threads, PiecePool::Partition::balanced) {
+    : model_(model), pool_(model.spec.settings.threads), balance_(pool_) {
   const int s = model.spec.settings.order, M = model.layout.pieces;
   minco_.configure(s, M, 6);
   minco_.set_boundary(model.head, model.tail);
@@ -154,7 +154,7 @@ void TrajectoryObjective::add_pieces() {
   for (int i = 0; i < M; ++i) start_[i] = t0, t0 += T_[i];
   order_culling_tests();
   for (Scratch& sc : scratch_) sc.without_attitude = 0;
-  pool_.run(M, [&](int begin, int end, int worker) {
+  pool_.run(M, balance_, [&](int begin, int end, int worker) {
     for (int i = begin; i < end; ++i) piece_energy_[i] = minco_.add_piece_energy(i, gc_, gT_);
     add_penalties(begin, end, worker);
   });

@@ -86,6 +86,7 @@ class TrajectoryObjective final : public Objective {
   // settings.threads: the pieces' energy and terms are evaluated in parallel blocks
   // (piece_pool.hpp), each piece's integrals kept apart and summed in piece order.
   PiecePool pool_;
+  PiecePool::Balance balance_;  // the pieces' partition follows their measured cost
   std::vector<double> piece_terms_;  // pieces x terms
   VecX piece_energy_;
   VecX start_;  // start time of each piece

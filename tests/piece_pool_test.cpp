@@ -48,7 +48,8 @@ TEST(PiecePool, BlocksCoverEveryPieceOnceInTheFixedPartition) {
 // times more the boundary moves into it. (The costs are busy waits of fixed length, so the
 // measured block times follow them even on a loaded machine; the check allows for noise.)
 TEST(PiecePool, BalancedMovesTheBoundaryTowardsEqualTimes) {
-  PiecePool pool(2, PiecePool::Partition::balanced);
+  PiecePool pool(2);
+  PiecePool::Balance balance(pool);
   auto spin = [](int microseconds) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(microseconds);
     while (std::chrono::steady_clock::now() < until) {
@@ -59,7 +60,7 @@ TEST(PiecePool, BalancedMovesTheBoundaryTowardsEqualTimes) {
     std::mutex m;
     std::vector<std::pair<int, int>> blocks;
     std::vector<int> hits(100, 0);
-    pool.run(100, [&](int begin, int end, int w) {
+    pool.run(100, balance, [&](int begin, int end, int w) {
       for (int i = begin; i < end; ++i) ++hits[i], spin(i < 50 ? 40 : 4);
       std::lock_guard<std::mutex> lock(m);
       blocks.emplace_back(w, begin);
@@ -80,12 +81,20 @@ TEST(PiecePool, BalancedMovesTheBoundaryTowardsEqualTimes) {
   // A run of another size starts again from the even split.
   std::vector<std::pair<int, int>> blocks;
   std::mutex m;
-  pool.run(10, [&](int begin, int end) {
+  pool.run(10, balance, [&](int begin, int end) {
     std::lock_guard<std::mutex> lock(m);
     blocks.emplace_back(begin, end);
   });
   std::sort(blocks.begin(), blocks.end());
   EXPECT_EQ(blocks, (std::vector<std::pair<int, int>>{{0, 5}, {5, 10}}));
+  // Runs without the Balance in between keep the even split and do not disturb it.
+  blocks.clear();
+  pool.run(100, [&](int begin, int end) {
+    std::lock_guard<std::mutex> lock(m);
+    blocks.emplace_back(begin, end);
+  });
+  std::sort(blocks.begin(), blocks.end());
+  EXPECT_EQ(blocks, (std::vector<std::pair<int, int>>{{0, 50}, {50, 100}}));
 }
 
 TEST(PiecePool, AnExceptionInAnyBlockReachesTheCaller) {
