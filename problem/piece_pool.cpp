@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 namespace omnitraj {
@@ -59,6 +60,8 @@ void PiecePool::partition(int pieces, int blocks, Balance* balance) {
     return;
   }
   Balance& B = *balance;
+  if (B.seconds.size() < static_cast<std::size_t>(blocks))
+    throw std::invalid_argument("PiecePool: a Balance made for a pool with fewer threads");
   bounds_ = B.bounds.data();
   seconds_ = B.seconds.data();
   const bool again = pieces == B.last_pieces && blocks == B.last_blocks;

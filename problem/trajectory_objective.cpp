@@ -39,18 +39,20 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
   piece_terms_.assign(model.terms.size() * static_cast<std::size_t>(M), 0.0);
   piece_energy_.resize(M);
   start_.resize(M);
-  deriv_ = (model.needs & kNeedJerk) ? 3 : 2;
-  attitude_ = reads_attitude(model.needs);
+  // Terms may be enabled after construction (Planner::set_enabled), so what is fixed here
+  // covers every term, enabled or not; each evaluation asks which are enabled.
+  deriv_ = 2;
   term_reads_attitude_.assign(model.terms.size(), false);
   for (std::size_t k = 0; k < model.terms.size(); ++k) {
-    const Term& t = model.terms[k];
-    if (!t.enabled || !reads_attitude(t.penalty->needs())) continue;
+    const unsigned needs = model.terms[k].penalty->needs();
+    if (needs & kNeedJerk) deriv_ = 3;
+    if (!reads_attitude(needs)) continue;
     term_reads_attitude_[k] = true;
     attitude_terms_.push_back(k);
   }
   // Culling asks the map for a bound first: worth it only when the map has one.
-  cull_ = attitude_ && std::isfinite(model.attitude->angular_speed_bound(Vec3::Zero(),
-                                                                         Vec3::UnitX()));
+  cull_ = !attitude_terms_.empty() &&
+          std::isfinite(model.attitude->angular_speed_bound(Vec3::Zero(), Vec3::UnitX()));
   // One sampler and scratch per thread; z up to one derivative beyond what the terms read.
   // Each Scratch starts on its own cache line (AttitudeCache is 64-aligned): threads never
   // write to a line another one writes to.
@@ -189,6 +191,7 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
   const double* coeffs = minco_.coefficients().data();
   const std::size_t nterms = m.terms.size();
   const std::size_t stride = static_cast<std::size_t>(m.layout.pieces);
+  const bool needs_attitude = reads_attitude(m.needs);  // of the terms enabled now
   for (int i = begin; i < end; ++i) {
     const double T = T_[i], t0 = start_[i];
     double* piece_terms = piece_terms_.data() + i * nterms;
@@ -212,19 +215,19 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
       st.j = z3.row(j).head<3>().transpose();
       const Vec3 s = z0.row(j).tail<3>().transpose(), ds = z1.row(j).tail<3>().transpose(),
                  dds = z2.row(j).tail<3>().transpose();
-      bool attitude = attitude_;
+      bool attitude = needs_attitude;
       if (attitude && cull_) {
         const BoundInput in{m.attitude.get(), &s, &ds};
         const AttitudeBounds bounds(&angular_speed_of, &in);
         attitude = false;
         for (std::size_t k : attitude_terms_)
-          if (!m.terms[k].penalty->inactive_for_any_attitude(st, bounds)) {
+          if (m.terms[k].enabled && !m.terms[k].penalty->inactive_for_any_attitude(st, bounds)) {
             attitude = true;
             if (k < Scratch::kCounted) ++scratch.refused[k];
             break;
           }
       }
-      if (attitude_ && !attitude) ++scratch.without_attitude;
+      if (needs_attitude && !attitude) ++scratch.without_attitude;
       if (attitude) {
         m.attitude->forward_cached(s, ds, dds, att, cache);
         st.q = att.q;

@@ -63,11 +63,11 @@ class TrajectoryObjective final : public Objective {
   VecX T_, gT_;
   CostParts parts_;
   std::vector<double> multipliers_;  // terms x pieces, row-major by term
-  int deriv_ = 2;  // highest state derivative the terms read (3 when one reads jerk)
-  bool attitude_ = false;  // some enabled term reads the attitude
-  bool cull_ = false;      // ... and the map bounds |omega|, so samples may skip the attitude
-  std::vector<bool> term_reads_attitude_;  // per term (false for disabled ones)
-  std::vector<std::size_t> attitude_terms_;
+  // Of every term, enabled or not (Planner::set_enabled may change that between evaluations):
+  int deriv_ = 2;  // highest state derivative a term reads (3 when one reads jerk)
+  std::vector<bool> term_reads_attitude_;   // per term
+  std::vector<std::size_t> attitude_terms_;  // the terms that read it, in culling order
+  bool cull_ = false;  // some term reads the attitude and the map bounds |omega|
   // Per thread (PiecePool worker index): the sampler and the per-sample state.
   struct Scratch {
     SampleState state;

@@ -180,6 +180,29 @@ TEST(ObjectiveCulling, SkippingTheAttitudeChangesNothing) {
   EXPECT_GT(checked, 0) << "no point had both culled samples and active attitude terms";
 }
 
+// Terms switched on after the planner was built (Planner::set_enabled) are evaluated as if
+// they had been on from the start: the objective must not keep what it saw at construction.
+TEST(ObjectiveCulling, TermsEnabledLaterCount) {
+  ProblemSpec spec = scenario("slot");
+  Planner fresh(spec);
+  for (TermSpec& t : spec.penalties)
+    if (t.type == "corridor" || t.type == "angular_velocity") t.enabled = false;
+  Planner later(spec);
+  later.set_enabled("corridor", true);
+  later.set_enabled("angular_velocity", true);
+  const auto& L = fresh.model().layout;
+  VecX x = fresh.initial_guess();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  for (int i = 0; i < x.size(); ++i) x[i] += noise(rng);
+  VecX g1(L.dimension), g2(L.dimension);
+  const double f1 = fresh.objective().evaluate(x, g1);
+  const double f2 = later.objective().evaluate(x, g2);
+  EXPECT_GT(fresh.objective().parts().terms[3], 0.0);  // the corridor term is active here
+  EXPECT_NEAR(f1, f2, 1e-13 * std::abs(f1));
+  EXPECT_LE((g1 - g2).norm(), 1e-12 * g1.norm());
+}
+
 INSTANTIATE_TEST_SUITE_P(
     AllMaps, ObjectiveGradient,
     ::testing::Values(Case{"slot", "stereographic", 4}, Case{"slot", "euler_zyx", 4},

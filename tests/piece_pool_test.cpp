@@ -97,6 +97,12 @@ TEST(PiecePool, BalancedMovesTheBoundaryTowardsEqualTimes) {
   EXPECT_EQ(blocks, (std::vector<std::pair<int, int>>{{0, 50}, {50, 100}}));
 }
 
+TEST(PiecePool, ABalanceOfASmallerPoolIsRefused) {
+  PiecePool small(1), big(3);
+  PiecePool::Balance balance(small);
+  EXPECT_THROW(big.run(30, balance, [](int, int) {}), std::invalid_argument);
+}
+
 TEST(PiecePool, AnExceptionInAnyBlockReachesTheCaller) {
   PiecePool pool(3);
   for (int bad = 0; bad < 3; ++bad) {
