@@ -79,30 +79,16 @@ std::string LieAlgebraMap::description() const {
 
 namespace {
 
-// What backward needs of forward: the radial scalars and the quaternion jet.
-struct Forward {
-  jet::Taylor3 c, sc;
-  jet::Quat q;
-};
-
-void backward_from(const Forward& fw, const Vec3& s, const Vec3& ds, const Vec3& dds,
-                   const Mat3& gR, const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                   Vec3& g_ds, Vec3& g_dds) {
-  jet::Quat gq;
-  jet::to_state_backward(fw.q, gR, g_omega, g_omega_dot, gq);
-  jet::radial_backward(fw.c, fw.sc, s, ds, dds, gq, g_s, g_ds, g_dds);
-}
-
-void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw) {
-  LieAlgebraMap::scalars(s.squaredNorm(), fw.c, fw.sc);
-  fw.q = jet::radial(fw.c, fw.sc, s, ds, dds);
+void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, jet::RadialPass& fw) {
+  LieAlgebraMap::scalars(s.squaredNorm(), fw.f, fw.g);
+  fw.q = jet::radial(fw.f, fw.g, s, ds, dds);
 }
 
 }  // namespace
 
 void LieAlgebraMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
                             AttitudeState& out) const {
-  Forward fw;
+  jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
   jet::to_state(fw.q, out);
 }
@@ -110,14 +96,14 @@ void LieAlgebraMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
 void LieAlgebraMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                              const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
                              Vec3& g_ds, Vec3& g_dds) const {
-  Forward fw;
+  jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
-  backward_from(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  jet::radial_pass_backward(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
 void LieAlgebraMap::forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                    AttitudeState& out, AttitudeCache& cache) const {
-  Forward fw;
+  jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
   jet::to_state(fw.q, out);
   cache.put(fw);
@@ -127,7 +113,8 @@ void LieAlgebraMap::backward_cached(const AttitudeCache& cache, const Vec3& s, c
                                     const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
                                     const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
                                     Vec3& g_dds) const {
-  backward_from(cache.get<Forward>(), s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  jet::radial_pass_backward(cache.get<jet::RadialPass>(), s, ds, dds, gR, g_omega, g_omega_dot,
+                            g_s, g_ds, g_dds);
 }
 
 double LieAlgebraMap::angular_speed_bound(const Vec3& /*s*/, const Vec3& ds) const {

@@ -99,5 +99,22 @@ void to_state(const Quat& q, AttitudeState& out);
 void to_state_backward(const Quat& q, const Mat3& gR, const Vec3& g_omega,
                        const Vec3& g_omega_dot, Quat& gq);
 
+// A radial map's forward pass as its reverse needs it (the stereographic and exponential maps
+// keep it in their AttitudeCache): the scalars f, g at n = s.s and the quaternion jet.
+struct RadialPass {
+  Taylor3 f, g;
+  Quat q;
+};
+
+// The reverse of (s, s', s'') -> (R, omega, omega_dot) for a radial map, from its forward pass:
+// ADDS to g_s, g_ds, g_dds.
+inline void radial_pass_backward(const RadialPass& p, const Vec3& s, const Vec3& ds,
+                                 const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
+                                 const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds, Vec3& g_dds) {
+  Quat gq;
+  to_state_backward(p.q, gR, g_omega, g_omega_dot, gq);
+  radial_backward(p.f, p.g, s, ds, dds, gq, g_s, g_ds, g_dds);
+}
+
 }  // namespace jet
 }  // namespace omnitraj

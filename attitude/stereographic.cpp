@@ -25,30 +25,16 @@ std::string StereographicMap::description() const {
 
 namespace {
 
-// What backward needs of forward: the radial scalars and the quaternion jet.
-struct Forward {
-  jet::Taylor3 f, g;
-  jet::Quat q;
-};
-
-void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw) {
+void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, jet::RadialPass& fw) {
   scalars(s, fw.f, fw.g);
   fw.q = jet::radial(fw.f, fw.g, s, ds, dds);
-}
-
-void backward_from(const Forward& fw, const Vec3& s, const Vec3& ds, const Vec3& dds,
-                   const Mat3& gR, const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                   Vec3& g_ds, Vec3& g_dds) {
-  jet::Quat gq;
-  jet::to_state_backward(fw.q, gR, g_omega, g_omega_dot, gq);
-  jet::radial_backward(fw.f, fw.g, s, ds, dds, gq, g_s, g_ds, g_dds);
 }
 
 }  // namespace
 
 void StereographicMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                AttitudeState& out) const {
-  Forward fw;
+  jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
   jet::to_state(fw.q, out);
 }
@@ -56,14 +42,14 @@ void StereographicMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
 void StereographicMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                                 const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
                                 Vec3& g_ds, Vec3& g_dds) const {
-  Forward fw;
+  jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
-  backward_from(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  jet::radial_pass_backward(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
 void StereographicMap::forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                       AttitudeState& out, AttitudeCache& cache) const {
-  Forward fw;
+  jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
   jet::to_state(fw.q, out);
   cache.put(fw);
@@ -73,7 +59,8 @@ void StereographicMap::backward_cached(const AttitudeCache& cache, const Vec3& s
                                        const Vec3& ds, const Vec3& dds, const Mat3& gR,
                                        const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
                                        Vec3& g_ds, Vec3& g_dds) const {
-  backward_from(cache.get<Forward>(), s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  jet::radial_pass_backward(cache.get<jet::RadialPass>(), s, ds, dds, gR, g_omega, g_omega_dot,
+                            g_s, g_ds, g_dds);
 }
 
 double StereographicMap::angular_speed_bound(const Vec3& s, const Vec3& ds) const {

@@ -8,21 +8,45 @@
 namespace omnitraj {
 namespace {
 
-// n! / (n - k)!: the k-th derivative of t^n is falling(n, k) t^(n-k).
-double falling(int n, int k) {
-  double r = 1.0;
-  for (int i = 0; i < k; ++i) r *= static_cast<double>(n - i);
-  return r;
+// Calls f(row, d + 1) for every row of A that reads derivative d of piece i at its end
+// (the rows as fill_matrix writes them): the T_i-derivative of such a row times c is
+// derivative d + 1 there.
+template <class F>
+void for_each_end_row(int s, int pieces, int i, F&& f) {
+  const int two_s = 2 * s, base = two_s * i;
+  if (i + 1 < pieces) {
+    for (int d = s; d <= two_s - 2; ++d) f(base + d, d + 1);
+    f(base + two_s - 1, 1);
+    for (int d = 0; d < s; ++d) f(base + two_s + d, d + 1);
+  } else {
+    for (int d = 0; d < s; ++d) f(base + s + d, d + 1);
+  }
 }
 
 }  // namespace
+
+// All end derivatives 1 .. 2s-1 of piece i in one pass: der[d][column].
+void Minco::end_derivatives(int i, double (*der)[16]) const {
+  const int two_s = 2 * s_;
+  double pw[kMaxTerms];
+  pw[0] = 1.0;
+  for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
+  const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
+  for (int d = 1; d < two_s; ++d) {
+    for (int k = 0; k < cols_; ++k) der[d][k] = 0.0;
+    for (int n = d; n < two_s; ++n) {
+      const double f = falling_[d][n] * pw[n - d];
+      for (int k = 0; k < cols_; ++k) der[d][k] += f * ci[n * cols_ + k];
+    }
+  }
+}
 
 void Minco::configure(int order, int pieces, int columns) {
   if (order < 2 || order > 8 || pieces < 1 || columns < 1 || columns > 16)
     throw std::invalid_argument(
         "Minco: 2 <= order <= 8, pieces >= 1 and 1 <= columns <= 16 required");
   for (int k = 0; k <= kMaxTerms; ++k)
-    for (int n = 0; n < kMaxTerms; ++n) falling_[k][n] = n >= k ? falling(n, k) : 0.0;
+    for (int n = 0; n < kMaxTerms; ++n) falling_[k][n] = n >= k ? falling_factorial(n, k) : 0.0;
   s_ = order;
   M_ = pieces;
   cols_ = columns;
@@ -51,7 +75,7 @@ void Minco::fill_matrix() {
   lu_.setZero();
   const int s = s_, two_s = 2 * s_;
   auto put = [&](int r, int c, double v) { lu_(r, c - r + band_) = v; };
-  for (int d = 0; d < s; ++d) put(d, d, falling(d, d));
+  for (int d = 0; d < s; ++d) put(d, d, falling_factorial(d, d));
   double pw[16];
   for (int i = 0; i < M_; ++i) {
     const int base = two_s * i;
@@ -65,13 +89,13 @@ void Minco::fill_matrix() {
       for (int d = s; d <= two_s - 2; ++d) {
         const int r = base + d;
         end_derivative_row(r, d);
-        put(r, base + two_s + d, -falling(d, d));
+        put(r, base + two_s + d, -falling_factorial(d, d));
       }
       end_derivative_row(base + two_s - 1, 0);
       for (int d = 0; d < s; ++d) {
         const int r = base + two_s + d;
         end_derivative_row(r, d);
-        put(r, base + two_s + d, -falling(d, d));
+        put(r, base + two_s + d, -falling_factorial(d, d));
       }
     } else {
       for (int d = 0; d < s; ++d) end_derivative_row(base + s + d, d);
@@ -165,7 +189,8 @@ void Minco::generate(const RowMat& points, const VecX& durations) {
   solve_in_place(c_);
 }
 
-// int_0^T beta_a^(s) beta_b^(s) dt = f_a f_b T^e / e with f = falling(., s), e = a + b - 2s + 1.
+// int_0^T beta_a^(s) beta_b^(s) dt = f_a f_b T^e / e with f = falling_factorial(., s),
+// e = a + b - 2s + 1.
 // Piece i's energy; with gc and gT, also ADDS its gradient (its rows of gc, gT[i]), from the
 // same powers and quadrature weights.
 double Minco::piece_energy(int i, RowMat* gc, VecX* gT) const {
@@ -227,34 +252,14 @@ void Minco::propagate(const RowMat& gc, VecX& gT, RowMat& gq) {
   // derivative of "derivative d of piece i at T_i" is derivative d + 1 there.
   double der[kMaxTerms + 1][16];
   for (int i = 0; i < M_; ++i) {
-    const int base = two_s * i;
-    const double T = T_[i];
-    double pw[kMaxTerms];
-    pw[0] = 1.0;
-    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T;
-    // All end derivatives 1..2s-1 of piece i in one pass.
-    const double* ci = c_.data() + static_cast<size_t>(base) * cols_;
-    for (int d = 1; d < two_s; ++d) {
-      for (int k = 0; k < cols_; ++k) der[d][k] = 0.0;
-      for (int n = d; n < two_s; ++n) {
-        const double f = falling_[d][n] * pw[n - d];
-        for (int k = 0; k < cols_; ++k) der[d][k] += f * ci[n * cols_ + k];
-      }
-    }
-    auto adj_dot = [&](int row, int d) {
-      const double* a2 = adj_.data() + static_cast<size_t>(row) * cols_;
-      double acc = 0.0;
-      for (int k = 0; k < cols_; ++k) acc += a2[k] * der[d][k];
-      return acc;
-    };
+    end_derivatives(i, der);
     double acc = 0.0;
-    if (i + 1 < M_) {
-      for (int d = s; d <= two_s - 2; ++d) acc += adj_dot(base + d, d + 1);
-      acc += adj_dot(base + two_s - 1, 1);
-      for (int d = 0; d < s; ++d) acc += adj_dot(base + two_s + d, d + 1);
-    } else {
-      for (int d = 0; d < s; ++d) acc += adj_dot(base + s + d, d + 1);
-    }
+    for_each_end_row(s, M_, i, [&](int row, int d) {
+      const double* a2 = adj_.data() + static_cast<size_t>(row) * cols_;
+      double dot = 0.0;
+      for (int k = 0; k < cols_; ++k) dot += a2[k] * der[d][k];
+      acc += dot;
+    });
     gT[i] -= acc;
   }
 }
@@ -270,28 +275,10 @@ void Minco::coefficient_jacobian(RowMat& dc_dq, RowMat& dc_dT) const {
   dc_dT.setZero(n_, static_cast<Eigen::Index>(M_) * cols_);
   double der[kMaxTerms + 1][16];
   for (int i = 0; i < M_; ++i) {
-    const int base = two_s * i;
-    double pw[kMaxTerms];
-    pw[0] = 1.0;
-    for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
-    const double* ci = c_.data() + static_cast<size_t>(base) * cols_;
-    for (int d = 1; d < two_s; ++d) {
-      for (int k = 0; k < cols_; ++k) der[d][k] = 0.0;
-      for (int n = d; n < two_s; ++n) {
-        const double f = falling_[d][n] * pw[n - d];
-        for (int k = 0; k < cols_; ++k) der[d][k] += f * ci[n * cols_ + k];
-      }
-    }
-    auto put = [&](int row, int d) {
+    end_derivatives(i, der);
+    for_each_end_row(s, M_, i, [&](int row, int d) {
       for (int k = 0; k < cols_; ++k) dc_dT(row, i * cols_ + k) = -der[d][k];
-    };
-    if (i + 1 < M_) {
-      for (int d = s; d <= two_s - 2; ++d) put(base + d, d + 1);
-      put(base + two_s - 1, 1);
-      for (int d = 0; d < s; ++d) put(base + two_s + d, d + 1);
-    } else {
-      for (int d = 0; d < s; ++d) put(base + s + d, d + 1);
-    }
+    });
   }
   solve_in_place(dc_dT);
 }

@@ -10,6 +10,13 @@
 
 namespace omnitraj {
 
+// n! / (n - k)!: the k-th derivative of t^n is falling_factorial(n, k) t^(n-k).
+inline double falling_factorial(int n, int k) {
+  double r = 1.0;
+  for (int i = 0; i < k; ++i) r *= static_cast<double>(n - i);
+  return r;
+}
+
 class Minco {
  public:
   using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -55,6 +62,7 @@ class Minco {
 
  private:
   double piece_energy(int piece, RowMat* gc, VecX* gT) const;
+  void end_derivatives(int piece, double (*der)[16]) const;
   void fill_matrix();
   void factorise();
   void solve_in_place(RowMat& rhs) const;            // A x = rhs

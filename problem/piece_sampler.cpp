@@ -4,17 +4,9 @@
 
 #include <fmt/format.h>
 
+#include "math/minco.hpp"
+
 namespace omnitraj {
-namespace {
-
-// n! / (n - k)!: the k-th derivative of t^n is falling(n, k) t^(n-k).
-double falling(int n, int k) {
-  double r = 1.0;
-  for (int i = 0; i < k; ++i) r *= static_cast<double>(n - i);
-  return r;
-}
-
-}  // namespace
 
 void PieceSampler::configure(int order, int kappa, int highest) {
   if (order < 2 || order > 8 || kappa < 1 || highest < 0 || highest > kMaxDerivative)
@@ -29,7 +21,8 @@ void PieceSampler::configure(int order, int kappa, int highest) {
     for (int j = 0; j <= kappa; ++j) {
       const double a = alpha(j);
       double ap = 1.0;  // alpha^(n-k)
-      for (int n = k; n < n_; ++n, ap *= a) table_[index(k, j, n)] = falling(n, k) * ap;
+      for (int n = k; n < n_; ++n, ap *= a)
+        table_[index(k, j, n)] = falling_factorial(n, k) * ap;
     }
   z_.assign(static_cast<std::size_t>(highest + 1), Block::Zero(kappa + 1, 6));
   gz_.assign(static_cast<std::size_t>(highest), Block::Zero(kappa + 1, 6));
@@ -83,7 +76,7 @@ PieceSampler::Row6 piece_derivative(const double* c, int order, double t, int k)
   PieceSampler::Row6 out = PieceSampler::Row6::Zero();
   double tp = 1.0;
   for (int n = k; n < 2 * order; ++n) {
-    out += falling(n, k) * tp * Eigen::Map<const PieceSampler::Row6>(c + 6 * n);
+    out += falling_factorial(n, k) * tp * Eigen::Map<const PieceSampler::Row6>(c + 6 * n);
     tp *= t;
   }
   return out;
