@@ -50,9 +50,6 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
     term_reads_attitude_[k] = true;
     attitude_terms_.push_back(k);
   }
-  // Culling asks the map for a bound first: worth it only when the map has one.
-  cull_ = !attitude_terms_.empty() &&
-          std::isfinite(model.attitude->angular_speed_bound(Vec3::Zero(), Vec3::UnitX()));
   // One sampler and scratch per thread; z up to one derivative beyond what the terms read.
   // Each Scratch starts on its own cache line (AttitudeCache is 64-aligned): threads never
   // write to a line another one writes to.
@@ -216,7 +213,7 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
       const Vec3 s = z0.row(j).tail<3>().transpose(), ds = z1.row(j).tail<3>().transpose(),
                  dds = z2.row(j).tail<3>().transpose();
       bool attitude = needs_attitude;
-      if (attitude && cull_) {
+      if (attitude) {  // unless the bounds rule every attitude-reading term out
         const BoundInput in{m.attitude.get(), &s, &ds};
         const AttitudeBounds bounds(&angular_speed_of, &in);
         attitude = false;

@@ -67,7 +67,6 @@ class TrajectoryObjective final : public Objective {
   int deriv_ = 2;  // highest state derivative a term reads (3 when one reads jerk)
   std::vector<bool> term_reads_attitude_;   // per term
   std::vector<std::size_t> attitude_terms_;  // the terms that read it, in culling order
-  bool cull_ = false;  // some term reads the attitude and the map bounds |omega|
   // Per thread (PiecePool worker index): the sampler and the per-sample state.
   struct Scratch {
     SampleState state;

@@ -128,7 +128,8 @@ TEST_P(ObjectiveGradient, EachTermAloneMatchesCentralDifferences) {
 
 // The culling (samples whose bound shows every attitude-reading term inactive skip the
 // attitude map) changes no result: the same problem through a map that delegates to the
-// stereographic one but offers no bound (so nothing is culled) gives the same value and
+// stereographic one but offers no bound (so the angular-velocity limit never rules itself
+// out and nothing is culled) gives the same value and
 // gradient, at a point where the corridor and angular-velocity terms are active at some samples
 // and culled at others.
 class UnboundedStereographic final : public AttitudeMap {
