@@ -45,6 +45,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(SQLite3 REQUIRED)  # the studies' results databases (study/)
 
 # The layers (docs/architecture.md): every top-level folder is one library, omnitraj_<folder>,
 # that links the folders below it and nothing else. tools/check_layers reads these calls and
@@ -74,7 +75,7 @@ endfunction()
 
 # Bottom to top; a folder may use only those above it in this list.
 foreach(layer core math state attitude penalties solvers plugins problem planner io frontend
-              verify sim bench)
+              verify sim bench study)
   add_subdirectory(${layer})
 endforeach()
 
@@ -90,6 +91,7 @@ target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 # (cmake/omnitrajInstall.cmake) exports only what its headers need.
 target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:omnitraj_solver_deps> ${CMAKE_DL_LIBS})
+target_link_libraries(omnitraj PRIVATE SQLite::SQLite3)
 
 add_subdirectory(app)
 include(${PROJECT_SOURCE_DIR}/plugins/in_tree.cmake)

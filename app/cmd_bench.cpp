@@ -18,13 +18,11 @@
 #include "app/output_path.hpp"
 #include "attitude/attitude_map.hpp"
 #include "bench/bench_runner.hpp"
+#include "bench/problem_variants.hpp"
 #include "core/error.hpp"
 #include "io/json_file.hpp"
 #include "io/problem_reader.hpp"
-#include "io/problem_writer.hpp"
-#include "io/trajectory_writer.hpp"
 #include "solvers/solver.hpp"
-#include "verify/independent_check.hpp"
 
 namespace omnitraj::cli {
 
@@ -50,77 +48,6 @@ Sweep parse_sweep(const std::string& arg) {
     s.values.push_back(parsed.is_discarded() ? json(v) : parsed);
   }
   return s;
-}
-
-// Applies key = value to a problem document. Keys: a settings field ("samples_per_piece" or
-// "settings.samples_per_piece"), "<term type>.<parameter>" for every penalty of that type
-// ("velocity.max", "corridor.weight", "corridor.enabled"), or a dotted path to an existing
-// field ("vehicle.mass", "gravity").
-void apply_setting(json& doc, const std::string& key, const json& value) {
-  const auto parts = split(key, '.');
-  json& settings = doc["settings"];
-  // Known keys, not the file's: a writer may leave a setting at its default out.
-  const auto& known = setting_keys();
-  const auto is_setting = [&](const std::string& k) {
-    return std::find(known.begin(), known.end(), k) != known.end();
-  };
-  if (parts.size() == 1 && is_setting(key)) {
-    settings[key] = value;
-    return;
-  }
-  if (parts.size() == 2 && parts[0] == "settings") {
-    if (!is_setting(parts[1]))
-      throw InputError("", "--set", fmt::format("unknown setting '{}'", parts[1]));
-    settings[parts[1]] = value;
-    return;
-  }
-  if (parts.size() == 2 && doc.contains("penalties")) {
-    bool found = false;
-    for (json& term : doc["penalties"])
-      if (term.value("type", std::string()) == parts[0]) {
-        term[parts[1]] = value;
-        found = true;
-      }
-    if (found) return;
-  }
-  json* node = &doc;
-  for (const std::string& p : parts) {
-    if (!node->is_object() || !node->contains(p))
-      throw InputError("", "--set",
-                       fmt::format("'{}' is neither a setting, a '<penalty type>.<parameter>' of "
-                                   "this problem nor a field of its file",
-                                   key));
-    node = &(*node)[p];
-  }
-  *node = value;
-}
-
-// Files named, and the *.json files of folders named, in order.
-std::vector<std::string> problem_files(const std::vector<std::string>& args) {
-  std::vector<std::string> files;
-  for (const std::string& a : args) {
-    if (fs::is_directory(a)) {
-      std::vector<std::string> here;
-      for (const auto& e : fs::directory_iterator(a))
-        if (e.is_regular_file() && e.path().extension() == ".json") here.push_back(e.path().string());
-      std::sort(here.begin(), here.end());
-      if (here.empty()) throw InputError(a, "problems", "the folder has no .json files");
-      files.insert(files.end(), here.begin(), here.end());
-    } else {
-      files.push_back(a);
-    }
-  }
-  return files;
-}
-
-// The tests' independent check, on the trajectory file the plan would write.
-bench::Verification independent_verification(const PlanResult& result, const ProblemModel& model) {
-  bench::Verification v;
-  const json traj = trajectory_to_json(result, model, 0.01);
-  const testing::IndependentReport report = testing::independent_check(traj, model.spec, 0.01);
-  v.ok = report.ok();
-  v.failures = report.failures;
-  return v;
 }
 
 struct Args {
@@ -163,22 +90,12 @@ int run_bench(const Args& a) {
 
   // All cases are built (and every swept value validated) before the first plan.
   std::vector<bench::Case> cases;
-  for (const std::string& file : problem_files(a.problems)) {
+  for (const std::string& file : bench::problem_files(a.problems, "problems")) {
     const ProblemSpec base = read_problem_file(file);
     load_problem_plugins(base);  // the problem's "plugins", loaded explicitly
     const std::string name = fs::path(file).stem().string();
-    const std::string dir = fs::path(file).has_parent_path() ? fs::path(file).parent_path().string() : "";
     for (const auto& combo : combos) {
-      json doc = problem_to_json(base);
-      for (const bench::Setting& s : combo) apply_setting(doc, s.key, s.value);
-      ProblemSpec spec;
-      try {
-        spec = parse_problem(doc, file, dir);
-      } catch (const InputError& e) {
-        throw InputError(file, e.field() + " (from --set " + bench::settings_label(combo) + ")",
-                         e.problem());
-      }
-      spec.plugins = base.plugins;
+      const ProblemSpec spec = bench::with_settings(base, combo, file, "--set");
       const std::vector<std::string> ss = solver_names.empty() ? std::vector<std::string>{spec.settings.solver} : solver_names;
       const std::vector<std::string> ms = map_names.empty() ? std::vector<std::string>{spec.settings.attitude_map} : map_names;
       for (const std::string& solver : ss)
@@ -202,7 +119,7 @@ int run_bench(const Args& a) {
                              verdict, r.solve_time_ms);
   };
   const std::vector<bench::Row> rows =
-      bench::run_cases(cases, a.repeat, independent_verification, progress, a.target_gap);
+      bench::run_cases(cases, a.repeat, bench::independent_verification, progress, a.target_gap);
 
   std::cout << bench::format_table(rows, a.reference);
   std::cout << fmt::format(

@@ -183,7 +183,7 @@ Run add_bench_robustness_command(CLI::App& bench) {
           cases.size(), a->family, jobs.size(), fmt::join(maps, ", "), a->solver,
           a->time_limit, a->time_limit + a->grace, a->jobs);
     int done = 0;
-    const auto outcomes = run_isolated(jobs, a->jobs, a->time_limit + a->grace, [&](int) {
+    const auto outcomes = run_isolated(jobs, a->jobs, a->time_limit + a->grace, [&](int, const IsolatedOutcome&) {
       ++done;
       if (!a->quiet && (done % 10 == 0 || done == static_cast<int>(jobs.size())))
         std::cerr << fmt::format("  ... {} of {} runs\n", done, jobs.size());

@@ -63,6 +63,7 @@ std::string IsolatedOutcome::describe() const {
   switch (kind) {
     case Kind::finished: return "finished";
     case Kind::hung: return fmt::format("hung (killed after {:.1f} s)", wall_s);
+    case Kind::cancelled: return "cancelled";
     case Kind::crashed:
       if (signal) return fmt::format("crashed (signal {}: {})", signal, ::strsignal(signal));
       return fmt::format("crashed (exit status {}, {} bytes of result)", exit_code, output.size());
@@ -70,10 +71,12 @@ std::string IsolatedOutcome::describe() const {
   return "?";
 }
 
-std::vector<IsolatedOutcome> run_isolated(const std::vector<std::function<std::string()>>& jobs,
-                                          int parallel, double timeout_s,
-                                          const std::function<void(int)>& on_done) {
+std::vector<IsolatedOutcome> run_isolated(
+    const std::vector<std::function<std::string()>>& jobs, int parallel, double timeout_s,
+    const std::function<void(int, const IsolatedOutcome&)>& on_done,
+    const std::function<bool()>& stop) {
   std::vector<IsolatedOutcome> out(jobs.size());
+  for (IsolatedOutcome& o : out) o.kind = IsolatedOutcome::Kind::cancelled;
   std::vector<Child> running;
   std::size_t next = 0;
   parallel = std::max(1, parallel);
@@ -102,6 +105,18 @@ std::vector<IsolatedOutcome> run_isolated(const std::vector<std::function<std::s
       if (c.fd >= 0) polls.push_back({c.fd, POLLIN, 0});
     if (!polls.empty()) ::poll(polls.data(), polls.size(), 20);
     else ::usleep(20000);
+    // Checked before any child is reaped: a child that died of the same Ctrl-C is cancelled,
+    // not crashed.
+    if (stop && stop()) {
+      for (Child& c : running) {
+        ::kill(c.pid, SIGKILL);
+        int status = 0;
+        while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+        }
+        if (c.fd >= 0) ::close(c.fd);
+      }
+      return out;
+    }
     for (std::size_t i = 0; i < running.size();) {
       Child& c = running[i];
       if (c.fd >= 0) {
@@ -151,7 +166,7 @@ std::vector<IsolatedOutcome> run_isolated(const std::vector<std::function<std::s
         o.kind = o.exit_code == 0 && !o.output.empty() ? IsolatedOutcome::Kind::finished
                                                         : IsolatedOutcome::Kind::crashed;
       }
-      if (on_done) on_done(c.index);
+      if (on_done) on_done(c.index, o);
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
     }
   }

@@ -1,6 +1,7 @@
 #include "bench/bench_runner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -34,12 +35,21 @@ Row run_once(const Case& c, bool verify_it, const Verifier& verify) {
       r.constraints = ConstraintProblem(model).constraint_count();
     }
     std::vector<std::pair<double, double>> trace;
-    trace.reserve(static_cast<size_t>(std::min(c.spec.settings.max_iterations, 4096)) + 1);
-    const PlanResult result = planner.plan([&trace](const IterationInfo& i) {
-      trace.emplace_back(1e3 * i.elapsed_s, i.cost);
+    trace.reserve(static_cast<size_t>(std::min(c.spec.settings.max_iterations, 4096)) + 2);
+    // Times since plan() began, not the solver's own clock: the feasibility loop's rounds
+    // restart that one (and check between rounds, which the caller waits for too).
+    const auto start = std::chrono::steady_clock::now();
+    const auto ms_since_start = [&start] {
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    };
+    const PlanResult result = planner.plan([&](const IterationInfo& i) {
+      trace.emplace_back(ms_since_start(), i.cost);
       return true;
     });
     trace.insert(trace.begin(), {0.0, result.summary.initial_cost});
+    // A later round's iterations are costed under raised weights (never below the problem's
+    // own cost); the result, at the problem's weights, is there when plan() returns.
+    if (result.summary.usable()) trace.emplace_back(ms_since_start(), result.cost.total);
     r.traces = {std::move(trace)};
     r.status = to_string(result.summary.status);
     r.message = result.summary.message;

@@ -72,7 +72,9 @@ struct Row {
   std::vector<double> max_violation;    // per term, physical units, <= 0 satisfied
   std::vector<std::string> violation_units;
   double duration = 0.0;
-  // Per repeat: (ms since the solver started, cost) at the start and after every iteration.
+  // Per repeat: (ms since plan() began, cost) at the start, after every iteration (in a
+  // feasibility round under its raised weights) and, for a usable result, at the end with the
+  // result's cost.
   std::vector<std::vector<std::pair<double, double>>> traces;
   double target_cost = kNoValue;        // best verified cost of the case's group, plus the gap
   double time_to_target_ms = kNoValue;  // median over the repeats; NaN when not reached

@@ -36,7 +36,7 @@ install(TARGETS omnitraj omnitraj_cli EXPORT omnitrajTargets
 # (for plugins' own tests: #include "verify/gradient_checker.hpp"). The backends' own headers
 # need their libraries' headers; they are installed as well (harmless unless included).
 foreach(folder core math state attitude penalties solvers plugins problem planner io frontend
-               verify sim bench)
+               verify sim bench study)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
           DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR}/${folder}
           FILES_MATCHING PATTERN "*.hpp" PATTERN "corpus" EXCLUDE)

@@ -38,6 +38,12 @@ omnitraj_test(piece_pool_test LIBS omnitraj)
 omnitraj_test(piece_sampler_test LIBS omnitraj)
 omnitraj_test(ipopt_threads_test LIBS omnitraj)
 
+# Studies (study/, `omnitraj study`): the statistics against hand-computed values, and the
+# command through the real program.
+omnitraj_test(study_statistics_test LIBS omnitraj)
+omnitraj_test(study_command_test LIBS omnitraj)
+add_dependencies(study_command_test omnitraj_cli)
+
 # These run the real program.
 foreach(t scenario_test cli_test pipeline_test bench_command_test plugin_test check_test
           simulate_test determinism_test failure_handling_test)

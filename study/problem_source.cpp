@@ -1,0 +1,66 @@
+#include "study/problem_source.hpp"
+
+#include <fmt/format.h>
+
+#include "bench/hard_suite.hpp"
+#include "frontend/corridor_generator.hpp"
+#include "frontend/path_search.hpp"
+#include "frontend/pipeline.hpp"
+#include "frontend/random_map.hpp"
+#include "io/problem_reader.hpp"
+#include "io/problem_writer.hpp"
+#include "problem/scenarios.hpp"
+
+namespace omnitraj::study {
+
+namespace {
+
+void finish(BuiltProblem& b) {
+  b.ok = true;
+  b.document = problem_to_json(b.spec);
+  b.hash = stable_hash(b.document.dump());
+}
+
+}  // namespace
+
+BuiltProblem build_problem(const StudyProblem& source) {
+  BuiltProblem b;
+  switch (source.kind) {
+    case StudyProblem::Kind::file:
+      b.spec = read_problem_file(source.path);
+      load_problem_plugins(b.spec);
+      b.description = "file " + source.path;
+      finish(b);
+      return b;
+    case StudyProblem::Kind::suite:
+      try {
+        SuiteProblem s = make_suite_problem(source.family, source.seed, source.index);
+        b.spec = std::move(s.problem);
+        b.description = s.name + ": " + s.description;
+        finish(b);
+      } catch (const SuiteError& e) {
+        b.error = e.what();
+      }
+      return b;
+    case StudyProblem::Kind::map: {
+      auto map = std::make_shared<ObstacleMap>(random_map(source.map));
+      b.description = fmt::format("random map seed {}: {} cylinders, {} rings, corner to corner",
+                                  source.seed, source.map.cylinders, source.map.rings);
+      try {
+        FrontendResult fr = run_frontend(*map, *map->start, *map->goal, FrontendOptions{}, paper_vehicle());
+        b.spec = std::move(fr.problem);
+        b.spec.source = fmt::format("<study map seed {}>", source.seed);
+        b.map = std::move(map);
+        finish(b);
+      } catch (const PathNotFound& e) {
+        b.error = std::string("no path: ") + e.what();
+      } catch (const CorridorError& e) {
+        b.error = std::string("no corridor: ") + e.what();
+      }
+      return b;
+    }
+  }
+  return b;
+}
+
+}  // namespace omnitraj::study
