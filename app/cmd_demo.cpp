@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/python_tools.hpp"
 #include "app/summary.hpp"
 #include "problem/constraint_problem.hpp"
 #include "core/error.hpp"
@@ -33,46 +34,6 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-std::string quoted(const std::string& s) {  // for /bin/sh
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-bool runs_quietly(const std::string& command) {
-  return std::system((command + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-// The first Python that imports matplotlib: $OMNITRAJ_PYTHON, Debian's /usr/bin/python3 (where
-// python3-matplotlib installs), then python3 on PATH. Empty when none does.
-std::string find_python(std::vector<std::string>& tried) {
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("OMNITRAJ_PYTHON")) candidates.emplace_back(env);
-  candidates.insert(candidates.end(), {"/usr/bin/python3", "python3"});
-  for (const auto& py : candidates) {
-    tried.push_back(py);
-    if (runs_quietly(quoted(py) + " -c 'import matplotlib, numpy'")) return py;
-  }
-  return "";
-}
-
-// tools/plot_trajectory.py: $OMNITRAJ_PLOT_SCRIPT, next to the build folder holding this
-// program (build*/bin/omnitraj -> tools/), or under the current directory.
-std::string find_plot_script() {
-  std::vector<fs::path> candidates;
-  if (const char* env = std::getenv("OMNITRAJ_PLOT_SCRIPT")) candidates.emplace_back(env);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back(exe.parent_path().parent_path().parent_path() / "tools" /
-                                "plot_trajectory.py");
-  if (const char* src = std::getenv("OMNITRAJ_SOURCE_DIR"))
-    candidates.push_back(fs::path(src) / "tools" / "plot_trajectory.py");
-  candidates.push_back(fs::path("tools") / "plot_trajectory.py");
-  for (const auto& c : candidates)
-    if (fs::is_regular_file(c)) return c.string();
-  return "";
-}
-
 struct DemoArgs {
   std::string out = "omnitraj-demo", scenario;
   std::uint64_t seed = 1;
@@ -90,7 +51,7 @@ void make_figures(const DemoArgs& a, const fs::path& dir, const Trajectory& traj
   if (a.figures) {
     std::vector<std::string> tried;
     const std::string py = find_python(tried);
-    const std::string script = find_plot_script();
+    const std::string script = find_tool_script("plot_trajectory.py", "OMNITRAJ_PLOT_SCRIPT");
     if (py.empty()) {
       std::string list;
       for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;
@@ -101,11 +62,11 @@ void make_figures(const DemoArgs& a, const fs::path& dir, const Trajectory& traj
     } else if (script.empty()) {
       figures = "skipped: tools/plot_trajectory.py not found (set OMNITRAJ_PLOT_SCRIPT)";
     } else {
-      std::string cmd = quoted(py) + " " + quoted(script) + " --problem " +
-                        quoted((dir / "problem.json").string()) + " --trajectory " +
-                        quoted((dir / "trajectory.json").string()) + " --out " +
-                        quoted(dir.string()) + " --quiet";
-      if (with_map) cmd += " --map " + quoted((dir / "map.json").string());
+      std::string cmd = shell_quoted(py) + " " + shell_quoted(script) + " --problem " +
+                        shell_quoted((dir / "problem.json").string()) + " --trajectory " +
+                        shell_quoted((dir / "trajectory.json").string()) + " --out " +
+                        shell_quoted(dir.string()) + " --quiet";
+      if (with_map) cmd += " --map " + shell_quoted((dir / "map.json").string());
       ok = std::system(cmd.c_str()) == 0;
       figures = ok ? "dynamics.png, top_view.png, view_3d.png, attitude.png (" + py + ")"
                    : "FAILED (see the Python error above): " + cmd;

@@ -43,6 +43,8 @@ omnitraj_test(ipopt_threads_test LIBS omnitraj)
 omnitraj_test(study_statistics_test LIBS omnitraj)
 omnitraj_test(study_command_test LIBS omnitraj)
 add_dependencies(study_command_test omnitraj_cli)
+omnitraj_test(study_report_test LIBS omnitraj)
+add_dependencies(study_report_test omnitraj_cli)
 
 # These run the real program.
 foreach(t scenario_test cli_test pipeline_test bench_command_test plugin_test check_test
