@@ -298,3 +298,22 @@ TEST(StudyCommand, AFullDiskStopsTheStudyWithTheRunsSoFarKept) {
 
 }  // namespace
 }  // namespace omnitraj::testing
+
+namespace omnitraj::testing {
+namespace {
+
+// The shipped studies read, with the run counts docs/studies.md states.
+TEST(StudyCommand, TheExampleStudiesRead) {
+  TempDir dir;
+  const std::string root = source_dir() + "/examples/studies/";
+  const CliRun big = run_omnitraj(dir, "study " + shell_quote(root + "attitude-ablation.json") + " --dry-run");
+  ASSERT_EQ(big.exit_code, 0) << big.err;
+  EXPECT_NE(big.out.find("60 problems x 6 variants x 3 repeats = 1080 runs"), std::string::npos) << big.out;
+  const CliRun quick = run_omnitraj(dir, "study " + shell_quote(root + "quick.json") + " --dry-run --shard 2/3");
+  ASSERT_EQ(quick.exit_code, 0) << quick.err;
+  EXPECT_NE(quick.out.find("= 12 runs, shard 2/3 holds 4"), std::string::npos) << quick.out;
+  EXPECT_NE(quick.out.find("  run 1 slot-s1-0|lbfgs/lie_algebra|0\n"), std::string::npos) << quick.out;
+}
+
+}  // namespace
+}  // namespace omnitraj::testing

@@ -38,21 +38,23 @@ def read_profile(path):
 def plot_profile(plt, path, out, title):
     variants, taus, rho = read_profile(path)
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    right = max(taus) * 1.5 if taus and max(taus) > 1 else 2.0
+    # Beyond a factor 1000 a profile says nothing more (a time of 0, an initial guess already
+    # on target, makes every other ratio huge); the curves end at the right edge.
+    right = min(max(taus) * 1.5, 1000.0) if taus and max(taus) > 1 else 2.0
     for name, r in zip(variants, rho):
         # A step at every ratio, held to the right edge: rho is constant between the steps.
         ax.step(taus + [right], r + [r[-1] if r else 0.0], where="post", label=name)
     ax.set_xscale("log")
     ax.set_xlim(1.0, right)
-    from matplotlib.ticker import ScalarFormatter
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
     ax.xaxis.set_major_formatter(ScalarFormatter())
-    ax.xaxis.set_minor_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_ylim(0.0, 1.02)
     ax.set_xlabel("tau (ratio to the best variant on each problem, log scale)")
     ax.set_ylabel("share of problems within tau of the best")
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="small", loc="lower right")
+    ax.legend(fontsize="small", loc="best")
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)
