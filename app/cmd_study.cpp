@@ -110,6 +110,8 @@ int run_study(const StudyArgs& a) {
     return 0;
   }
 
+  // From here on Ctrl-C or SIGTERM (a batch scheduler's notice) stops the study cleanly.
+  install_interrupt_handler();
   // An existing database is checked before any work; a new one is made once every run's
   // problem has been built, so that bad input leaves no file behind.
   std::optional<ResultsDb> existing;
@@ -133,6 +135,11 @@ int run_study(const StudyArgs& a) {
   for (const StudyRun& r : todo) {
     if (built.count(r.problem)) continue;
     const StudyProblem& source = study.problems[r.problem];
+    if (interrupted()) {
+      std::cout << fmt::format("omnitraj study {}: INTERRUPTED while building the problems, "
+                               "nothing run; rerun to resume\n", study.name);
+      return 1;
+    }
     if (!a.quiet) std::cerr << fmt::format("  problem {} ...\n", source.name);
     built[r.problem] = build_problem(source);
   }
@@ -146,7 +153,6 @@ int run_study(const StudyArgs& a) {
   db.put_variants(study.variants);
   for (const auto& [index, p] : built) db.put_problem(study.problems[index], p);
 
-  install_interrupt_handler();
   int done = 0, failures = 0;
   std::map<std::string, int> outcomes;
   std::string write_error;

@@ -36,8 +36,8 @@ class Reader {
   }
 
   void only_keys(const json& obj, const std::string& field, std::initializer_list<const char*> keys) const {
-    for (const auto& [k, v] : obj.items()) {
-      (void)v;
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      const std::string k = it.key();  // a copy: a structured binding cannot be captured (C++17)
       if (std::none_of(keys.begin(), keys.end(), [&](const char* known) { return k == known; })) {
         std::string list;
         for (const char* known : keys) list += (list.empty() ? "" : ", ") + std::string(known);
