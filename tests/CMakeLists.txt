@@ -16,6 +16,7 @@ function(omnitraj_test name)
 endfunction()
 
 omnitraj_test(attitude_maps_test LIBS omnitraj_attitude)
+omnitraj_test(actuators_test LIBS omnitraj_state)
 omnitraj_test(polytope_test LIBS omnitraj_math)
 omnitraj_test(waypoint_map_test LIBS omnitraj_math)
 omnitraj_test(minco_test LIBS omnitraj_math)
