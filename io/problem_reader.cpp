@@ -14,6 +14,7 @@
 #include "plugins/builtins.hpp"
 #include "core/error.hpp"
 #include "plugins/plugin_loader.hpp"
+#include "io/actuators_json.hpp"
 #include "io/input_limits.hpp"
 #include "io/json_file.hpp"
 #include "penalties/penalty.hpp"
@@ -238,11 +239,13 @@ Vehicle read_vehicle(const Reader& r, const json& doc) {
   const std::string f = "vehicle";
   const json& v = r.required(doc, "", f);
   r.expect_object(v, f);
-  r.only_known_keys(v, f, {"mass", "inertia", "shape"});
+  r.only_known_keys(v, f, {"mass", "inertia", "shape", "actuators"});
   Vehicle vehicle;
   vehicle.mass = r.positive(r.required(v, f, "mass"), join(f, "mass"));
   if (const json* J = Reader::find(v, "inertia")) vehicle.inertia = read_inertia(r, *J, join(f, "inertia"));
   vehicle.shape = read_shape(r, r.required(v, f, "shape"), join(f, "shape"));
+  if (const json* a = Reader::find(v, "actuators"))
+    vehicle.actuators = actuators_from_json(*a, r.file(), join(f, "actuators"));
   return vehicle;
 }
 

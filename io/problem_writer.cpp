@@ -1,6 +1,7 @@
 #include "io/problem_writer.hpp"
 
 #include "core/error.hpp"
+#include "io/actuators_json.hpp"
 #include "io/json_file.hpp"
 #include "io/json_vector.hpp"
 #include "io/problem_reader.hpp"
@@ -26,6 +27,7 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
   nlohmann::json inertia = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) inertia.push_back(vec(spec.vehicle.inertia.row(r).transpose()));
   j["vehicle"] = {{"mass", spec.vehicle.mass}, {"inertia", inertia}, {"shape", shape}};
+  if (spec.vehicle.has_actuators()) j["vehicle"]["actuators"] = actuators_to_json(spec.vehicle.actuators);
   j["gravity"] = spec.gravity;
   j["start"] = boundary(spec.start);
   j["goal"] = boundary(spec.goal);

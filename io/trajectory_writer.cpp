@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "io/json_file.hpp"
+#include "state/actuators.hpp"
 #include "io/json_vector.hpp"
 
 namespace omnitraj {
@@ -134,6 +136,10 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   // q and -q are the same attitude: keep the samples' sign continuous and starting in the
   // start attitude's hemisphere, so files compare element by element with the problem.
   Vec4 previous = model.spec.start.attitude;
+  // With actuators every sample also carries what the rotors must do (minimum-norm allocation
+  // of the sample's force and torque; docs/file-formats.md).
+  std::optional<Allocation> allocation;
+  if (model.spec.vehicle.has_actuators()) allocation.emplace(model.spec.vehicle.actuators);
   for (int k = 0; k <= n; ++k) {
     const double t = k == n ? T : k * dt;
     FlatState f = traj.state(t);
@@ -149,6 +155,11 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
                        {"angular_acceleration", vec(f.angular_acceleration)},
                        {"force", vec(f.force)},
                        {"torque", vec(f.torque)}});
+    if (allocation) {
+      const RotorCommands c = allocation->allocate(f.force, f.torque);
+      samples.back()["rotor_thrust"] = c.thrust;
+      if (!c.tilt.empty()) samples.back()["rotor_tilt"] = c.tilt;
+    }
   }
   j["samples"] = samples;
   return j;

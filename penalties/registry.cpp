@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "penalties/body_axis_limit.hpp"
@@ -9,6 +11,7 @@
 #include "penalties/force_cone.hpp"
 #include "penalties/norm_limit.hpp"
 #include "penalties/penalty.hpp"
+#include "penalties/rotor_limits.hpp"
 #include "penalties/tilt_limit.hpp"
 
 namespace omnitraj {
@@ -130,6 +133,79 @@ void register_omav_limits(PenaltyRegistry& registry) {
       "angle between the body z axis and the vertical <= max (rad, required)");
 }
 
+// A rotor limit on the problem's own rotors, with any fault of them (or of the term on them)
+// as the term's Params error.
+std::unique_ptr<Penalty> rotor_limit_from(const Params& p, const char* term, RotorQuantity which,
+                                          const PenaltyContext& ctx, const Actuators& rotors) {
+  try {
+    return std::make_unique<RotorLimit>(which, RigidBody::of(ctx), rotors);
+  } catch (const std::invalid_argument& e) {
+    p.fail("type", std::string(term) + ": vehicle.actuators." + e.what());
+  }
+}
+
+// The terms on the rotors themselves, through the allocation of the body wrench
+// (state/actuators.hpp); both refuse a vehicle without actuators.
+void register_rotor_limits(PenaltyRegistry& registry) {
+  auto need_actuators = [](const Params& p, const PenaltyContext& ctx, const char* term) {
+    if (!ctx.vehicle.has_actuators())
+      p.fail("type", std::string(term) +
+                         " needs vehicle.actuators (a preset or rotors; docs/file-formats.md)");
+  };
+  registry.add(
+      "rotor_thrust",
+      [need_actuators](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {
+        p.allow_only({});
+        need_actuators(p, ctx, "rotor_thrust");
+        return rotor_limit_from(p, "rotor_thrust", RotorQuantity::thrust, ctx,
+                                ctx.vehicle.actuators);
+      },
+      "every rotor's thrust (minimum-norm allocation of the body wrench) within its "
+      "[f_min, f_max] (N; needs vehicle.actuators)");
+  registry.add(
+      "tilt_angle",
+      [need_actuators](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {
+        p.allow_only({"min", "max"});
+        need_actuators(p, ctx, "tilt_angle");
+        Actuators rotors = ctx.vehicle.actuators;
+        if (std::none_of(rotors.rotors.begin(), rotors.rotors.end(),
+                         [](const Rotor& r) { return r.tilting; }))
+          p.fail("type", "tilt_angle needs tilting rotors, but vehicle.actuators" +
+                             (rotors.preset.empty() ? std::string()
+                                                    : " (preset " + rotors.preset + ")") +
+                             " has fixed-tilt rotors; rotor_thrust limits their thrusts");
+        // "min" / "max" replace every rotor's own tilt_min / tilt_max.
+        auto tilt_bound = [&p](const char* key) {
+          const double a = p.required_number(key);
+          if (!(a >= -kPi && a <= kPi))
+            p.fail(key, "must be an angle in [-pi, pi] rad (got " + number_text(a) + ")");
+          return a;
+        };
+        if (p.has("min")) {
+          const double min = tilt_bound("min");
+          for (Rotor& r : rotors.rotors) r.tilt_min = min;
+        }
+        if (p.has("max")) {
+          const double max = tilt_bound("max");
+          for (Rotor& r : rotors.rotors) r.tilt_max = max;
+        }
+        if (p.has("min") || p.has("max"))
+          for (std::size_t i = 0; i < rotors.rotors.size(); ++i) {
+            const Rotor& r = rotors.rotors[i];
+            if (!(r.tilt_min < r.tilt_max))
+              p.fail(p.has("min") ? "min" : "max",
+                     "leaves no tilt range on rotor " + std::to_string(i) + ": min " +
+                         number_text(r.tilt_min) + " is not below max " +
+                         number_text(r.tilt_max) +
+                         " rad (a bound not given is the rotor's own)");
+          }
+        return rotor_limit_from(p, "tilt_angle", RotorQuantity::tilt, ctx, rotors);
+      },
+      "every rotor's tilt angle (minimum-norm allocation of the body wrench) within "
+      "[min, max] (rad, in [-pi, pi]; default each rotor's [tilt_min, tilt_max]; tilt-rotors "
+      "only)");
+}
+
 }  // namespace
 
 PenaltyRegistry& penalties() {
@@ -168,6 +244,7 @@ void register_builtin_penalties(PenaltyRegistry& registry) {
       "whole body inside the corridor: every shape vertex inside the piece's polytope, "
       "shrunk by settings.safety_margin");
   register_omav_limits(registry);
+  register_rotor_limits(registry);
 }
 
 }  // namespace omnitraj

@@ -1,10 +1,12 @@
-// The vehicle as the physics sees it: mass, inertia and the convex body shape. Shared by the
-// problem statement, the terms (through PenaltyContext), the trajectory's wrench and the simulator.
+// The vehicle as the physics sees it: mass, inertia, the convex body shape and its rotors.
+// Shared by the problem statement, the terms (through PenaltyContext), the trajectory's wrench
+// and the simulator.
 #pragma once
 
 #include <vector>
 
 #include "core/types.hpp"
+#include "state/actuators.hpp"
 
 namespace omnitraj {
 
@@ -12,6 +14,10 @@ struct Vehicle {
   double mass = 2.0;                                      // kg
   Mat3 inertia = Vec3(0.06, 0.06, 0.1).asDiagonal();      // body frame, kg m^2
   std::vector<Vec3> shape;                                // body-frame vertices, m
+  // The rotors (problem file: vehicle.actuators); none = the body wrench is not allocated and
+  // the actuator terms (rotor_thrust, tilt_angle) refuse the problem.
+  Actuators actuators;
+  bool has_actuators() const { return !actuators.rotors.empty(); }
 };
 
 }  // namespace omnitraj

@@ -17,12 +17,15 @@ endfunction()
 
 omnitraj_test(attitude_maps_test LIBS omnitraj_attitude)
 omnitraj_test(actuators_test LIBS omnitraj_state)
+omnitraj_test(actuators_io_test LIBS omnitraj)
+omnitraj_test(actuators_plan_test LIBS omnitraj)
 omnitraj_test(polytope_test LIBS omnitraj_math)
 omnitraj_test(waypoint_map_test LIBS omnitraj_math)
 omnitraj_test(minco_test LIBS omnitraj_math)
 omnitraj_test(lbfgs_test LIBS omnitraj_solvers)
 omnitraj_test(problem_reader_test LIBS omnitraj)
 omnitraj_test(penalties_test LIBS omnitraj)
+omnitraj_test(rotor_terms_test LIBS omnitraj)
 omnitraj_test(objective_test LIBS omnitraj)
 omnitraj_test(scenario_test LIBS omnitraj)
 omnitraj_test(cli_test LIBS omnitraj)
@@ -48,7 +51,7 @@ omnitraj_test(study_report_test LIBS omnitraj)
 add_dependencies(study_report_test omnitraj_cli)
 
 # These run the real program.
-foreach(t scenario_test cli_test pipeline_test bench_command_test plugin_test check_test
+foreach(t scenario_test cli_test pipeline_test bench_command_test plugin_test check_test actuators_io_test
           simulate_test determinism_test failure_handling_test)
   if(TARGET ${t})
     add_dependencies(${t} omnitraj_cli)

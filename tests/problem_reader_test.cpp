@@ -392,7 +392,7 @@ std::vector<BadInput> bad_inputs() {
       {"vehicle an array", [](json& j) { j["vehicle"] = json::array(); }, "vehicle",
        "must be an object (got array)"},
       {"unknown vehicle key", [](json& j) { j["vehicle"]["Mass"] = 2; }, "vehicle.Mass",
-       "unknown key; did you mean 'mass'? (known: inertia, mass, shape)"},
+       "unknown key; did you mean 'mass'? (known: actuators, inertia, mass, shape)"},
       {"mass missing", [](json& j) { j["vehicle"].erase("mass"); }, "vehicle.mass",
        "is required"},
       {"mass zero", [](json& j) { j["vehicle"]["mass"] = 0; }, "vehicle.mass",
