@@ -67,6 +67,11 @@ nlohmann::json report_to_json(const SimulationReport& r, const SimulationOptions
                   {"max_penetration_time", r.penetration.time},
                   {"corridor_tolerance_m", r.corridor_tolerance},
                   {"inside_corridor", r.inside_corridor}};
+  if (r.motors)
+    j["summary"]["motors"] = {{"time_constant_s", r.motor_time_constant},
+                              {"saturated_time_s", r.saturated_time},
+                              {"max_commanded_thrust_n", r.max_commanded_thrust},
+                              {"min_commanded_thrust_n", r.min_commanded_thrust}};
   nlohmann::json samples = nlohmann::json::array();
   for (const SimulationSample& s : r.samples)
     samples.push_back({{"t", s.t},
@@ -81,6 +86,8 @@ nlohmann::json report_to_json(const SimulationReport& r, const SimulationOptions
                        {"force", vec(s.force)},
                        {"torque", vec(s.torque)},
                        {"penetration_m", s.penetration}});
+  if (r.motors)
+    for (std::size_t k = 0; k < r.samples.size(); ++k) samples[k]["rotor_thrust"] = r.samples[k].rotor_thrust;
   j["samples"] = samples;
   return j;
 }
@@ -97,7 +104,7 @@ Run add_simulate_command(CLI::App& app) {
   struct Args {
     std::string problem, trajectory, output;
     SimulationOptions o;
-    bool feed_forward_only = false, quiet = false;
+    bool feed_forward_only = false, ideal_wrench = false, quiet = false;
     std::vector<double> wind, offset_position, offset_attitude_deg;
   };
   auto a = std::make_shared<Args>();
@@ -136,11 +143,15 @@ Run add_simulate_command(CLI::App& app) {
                   "initial attitude offset as a body rotation vector RX RY RZ, degrees")
       ->expected(3);
   cmd->add_option("--seed", a->o.seed, "seed of the torque noise")->capture_default_str();
+  cmd->add_flag("--ideal-wrench", a->ideal_wrench,
+                "with vehicle.actuators: apply the commanded wrench itself (no allocation, "
+                "saturation or motor lag)");
   cmd->add_flag("-q,--quiet", a->quiet, "print nothing but errors");
 
   return [a]() {
     SimulationOptions o = a->o;
     o.feedback = !a->feed_forward_only;
+    o.motors = !a->ideal_wrench;
     o.wind_force = to_vec3(a->wind);
     o.initial_position_offset = to_vec3(a->offset_position);
     o.initial_attitude_offset = to_vec3(a->offset_attitude_deg) / kDeg;
@@ -179,6 +190,11 @@ Run add_simulate_command(CLI::App& app) {
           "  corridor: worst penetration {:+.4f} m at t = {:.2f} s (tolerance {:.3g} m): {}\n",
           r.penetration.value, r.penetration.time, r.corridor_tolerance,
           r.inside_corridor ? "inside" : "LEFT THE CORRIDOR");
+      if (r.motors)
+        std::cout << fmt::format(
+            "  rotors: commands allocated, saturated and lagged by {:g} s motors; commanded "
+            "thrust {:.3g} to {:.3g} N, saturated for {:.3g} s\n",
+            r.motor_time_constant, r.min_commanded_thrust, r.max_commanded_thrust, r.saturated_time);
       if (!a->output.empty()) std::cout << "  wrote " << a->output << "\n";
     }
     return r.inside_corridor ? 0 : 1;

@@ -139,7 +139,18 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   // With actuators every sample also carries what the rotors must do (minimum-norm allocation
   // of the sample's force and torque; docs/file-formats.md).
   std::optional<Allocation> allocation;
-  if (model.spec.vehicle.has_actuators()) allocation.emplace(model.spec.vehicle.actuators);
+  if (model.spec.vehicle.has_actuators()) {
+    allocation.emplace(model.spec.vehicle.actuators);
+    // The ranges beside the values, so that a reader (tools/plot_trajectory.py) needs no
+    // presets of its own.
+    nlohmann::json thrust = nlohmann::json::array(), tilt = nlohmann::json::array();
+    for (const Rotor& r : model.spec.vehicle.actuators.rotors) {
+      thrust.push_back({r.f_min, r.f_max});
+      if (r.tilting) tilt.push_back({r.tilt_min, r.tilt_max});
+    }
+    j["rotor_limits"] = {{"thrust_range", thrust}};
+    if (!tilt.empty()) j["rotor_limits"]["tilt_range"] = tilt;
+  }
   for (int k = 0; k <= n; ++k) {
     const double t = k == n ? T : k * dt;
     FlatState f = traj.state(t);

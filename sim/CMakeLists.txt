@@ -1,2 +1,2 @@
 # Rigid-body simulation of a planned flight.
-omnitraj_layer(sim DEPENDS attitude problem)
+omnitraj_layer(sim DEPENDS state attitude problem)

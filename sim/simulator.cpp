@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 
 #include <fmt/format.h>
 
 #include "attitude/quaternion_jet.hpp"
+#include "state/actuators.hpp"
 
 namespace omnitraj {
 namespace {
@@ -40,17 +42,73 @@ struct BodyState {
   Vec3 p, v;
   Vec4 q;  // body -> world
   Vec3 w;  // body frame
+  VecX motors;  // the rotors' force components (empty without motors)
 };
 
 struct BodyRate {
   Vec3 dp, dv;
   Vec4 dq;
   Vec3 dw;
+  VecX dmotors;
 };
 
 BodyState advance(const BodyState& x, const BodyRate& k, double h) {
-  return {x.p + h * k.dp, x.v + h * k.dv, x.q + h * k.dq, x.w + h * k.dw};
+  return {x.p + h * k.dp, x.v + h * k.dv, x.q + h * k.dq, x.w + h * k.dw,
+          x.motors.size() ? VecX(x.motors + h * k.dmotors) : VecX()};
 }
+
+// The rotors of the simulation: what a commanded wrench asks of each, clamped to its ranges.
+class Rotors {
+ public:
+  explicit Rotors(const Actuators& a) : a_(a), alloc_(a) {}
+  int size() const { return static_cast<int>(alloc_.matrix().cols()); }
+  double time_constant() const { return a_.motor_time_constant; }
+
+  // x_sat for the wrench (f, tau); `saturated` when some rotor's command was clamped;
+  // the commanded thrusts' extremes before clamping.
+  VecX command(const Vec3& f, const Vec3& tau, bool& saturated, double& lo, double& hi) const {
+    Eigen::Matrix<double, 6, 1> w;
+    w << f, tau;
+    VecX x = alloc_.pinv() * w;
+    saturated = false;
+    lo = kInf, hi = -kInf;
+    for (int i = 0; i < alloc_.rotors(); ++i) {
+      const Rotor& r = a_.rotors[i];
+      if (!alloc_.tilting()) {
+        lo = std::min(lo, x[i]), hi = std::max(hi, x[i]);
+        const double c = std::clamp(x[i], r.f_min, r.f_max);
+        saturated = saturated || c != x[i];
+        x[i] = c;
+        continue;
+      }
+      const double T = std::hypot(x[2 * i], x[2 * i + 1]);
+      const double alpha = std::atan2(x[2 * i + 1], x[2 * i]);
+      lo = std::min(lo, T), hi = std::max(hi, T);
+      const double Tc = std::clamp(T, r.f_min, r.f_max);
+      const double ac = std::clamp(alpha, r.tilt_min, r.tilt_max);
+      saturated = saturated || Tc != T || ac != alpha;
+      x[2 * i] = Tc * std::cos(ac);
+      x[2 * i + 1] = Tc * std::sin(ac);
+    }
+    return x;
+  }
+  // The wrench the rotors give in state x.
+  void wrench(const VecX& x, Vec3& f, Vec3& tau) const {
+    const Eigen::Matrix<double, 6, 1> w = alloc_.matrix() * x;
+    f = w.head<3>();
+    tau = w.tail<3>();
+  }
+  std::vector<double> thrusts(const VecX& x) const {
+    std::vector<double> t(static_cast<std::size_t>(alloc_.rotors()));
+    for (int i = 0; i < alloc_.rotors(); ++i)
+      t[i] = alloc_.tilting() ? std::hypot(x[2 * i], x[2 * i + 1]) : x[i];
+    return t;
+  }
+
+ private:
+  const Actuators& a_;
+  Allocation alloc_;
+};
 
 // Standard normal draws from the standardised mt19937_64 by Box-Muller, so that one seed gives
 // the same flight with every standard library (std::normal_distribution is not specified).
@@ -85,6 +143,7 @@ class Flight {
         J_inv_(problem.vehicle.inertia.inverse()), g_(0.0, 0.0, -problem.gravity),
         shape_(problem.vehicle.shape.empty() ? std::vector<Vec3>{Vec3::Zero()}
                                              : problem.vehicle.shape) {
+    if (o.motors && problem.vehicle.has_actuators()) rotors_.emplace(problem.vehicle.actuators);
     for (const PolytopeSpec& P : problem.corridor) {
       Planes A = P.A;
       VecX b = P.b;
@@ -115,12 +174,31 @@ class Flight {
     tau -= J_ * (kr_ * eR + kw_ * ew);
   }
 
+  const Rotors* rotors() const { return rotors_ ? &*rotors_ : nullptr; }
+
+  // What the motors are driven towards in state x at time t (rotors only).
+  VecX motor_command(double t, const BodyState& x, bool& saturated, double& lo, double& hi) const {
+    Vec3 f, tau;
+    control(x, traj_.state(t), f, tau);
+    return rotors_->command(f, tau, saturated, lo, hi);
+  }
+
   BodyRate rate(double t, const BodyState& x) const {
     const FlatState ref = traj_.state(t);
     Vec3 f, tau;
     control(x, ref, f, tau);
-    const Mat3 R = rotation_matrix(x.q);
     BodyRate k;
+    if (rotors_) {
+      // The body feels the motors; they follow the saturated command with their lag (or at
+      // once when the time constant is 0).
+      bool saturated = false;
+      double lo = 0, hi = 0;
+      const VecX target = rotors_->command(f, tau, saturated, lo, hi);
+      const double tm = rotors_->time_constant();
+      k.dmotors = tm > 0.0 ? VecX((target - x.motors) / tm) : VecX(VecX::Zero(target.size()));
+      rotors_->wrench(tm > 0.0 ? x.motors : target, f, tau);
+    }
+    const Mat3 R = rotation_matrix(x.q);
     k.dp = x.v;
     k.dv = (R * f + o_.wind_force) / m_ + g_;
     k.dq = 0.5 * qmul(x.q, Vec4(0.0, x.w.x(), x.w.y(), x.w.z()));
@@ -139,6 +217,8 @@ class Flight {
     y.q = x.q + (h / 6.0) * (k1.dq + 2.0 * k2.dq + 2.0 * k3.dq + k4.dq);
     y.w = x.w + (h / 6.0) * (k1.dw + 2.0 * k2.dw + 2.0 * k3.dw + k4.dw);
     y.q.normalize();  // RK4 leaves |q| = 1 + O(h^5); keep it a rotation
+    if (x.motors.size())
+      y.motors = x.motors + (h / 6.0) * (k1.dmotors + 2.0 * k2.dmotors + 2.0 * k3.dmotors + k4.dmotors);
     return y;
   }
 
@@ -159,10 +239,12 @@ class Flight {
   std::vector<VecX> offsets_;
   double kp_ = 0, kd_ = 0, kr_ = 0, kw_ = 0;
   Vec3 noise_ = Vec3::Zero();
+  std::optional<Rotors> rotors_;
 };
 
 bool finite_state(const BodyState& x) {
-  return x.p.allFinite() && x.v.allFinite() && x.q.allFinite() && x.w.allFinite();
+  return x.p.allFinite() && x.v.allFinite() && x.q.allFinite() && x.w.allFinite() &&
+         x.motors.allFinite();
 }
 
 }  // namespace
@@ -222,6 +304,24 @@ SimulationReport simulate(const Trajectory& trajectory, const ProblemSpec& probl
   x.v = r0.velocity;
   x.q = qmul(r0.attitude, quaternion_exp(o.initial_attitude_offset)).normalized();
   x.w = rotation_matrix(x.q).transpose() * r0.angular_velocity;
+  const Rotors* rotors = flight.rotors();
+  // The motors start where the first command puts them.
+  const auto note_command = [&](double t, const BodyState& s, double h) {
+    bool saturated = false;
+    double lo = 0, hi = 0;
+    VecX c = flight.motor_command(t, s, saturated, lo, hi);
+    if (saturated) rep.saturated_time += h;
+    rep.max_commanded_thrust = std::max(rep.max_commanded_thrust, hi);
+    rep.min_commanded_thrust = std::min(rep.min_commanded_thrust, lo);
+    return c;
+  };
+  if (rotors) {
+    rep.motors = true;
+    rep.motor_time_constant = rotors->time_constant();
+    rep.max_commanded_thrust = -kInf;
+    rep.min_commanded_thrust = kInf;
+    x.motors = note_command(0.0, x, 0.0);
+  }
 
   Gaussian gauss(o.seed);
   long noise_interval = -1;
@@ -257,6 +357,7 @@ SimulationReport simulate(const Trajectory& trajectory, const ProblemSpec& probl
     out.position_error = ep;
     out.attitude_error = ea;
     flight.control(s, ref, out.force, out.torque);
+    if (rotors) out.rotor_thrust = rotors->thrusts(s.motors);
     out.penetration = pen;
     rep.samples.push_back(out);
   };
@@ -281,7 +382,13 @@ SimulationReport simulate(const Trajectory& trajectory, const ProblemSpec& probl
           ++noise_interval;
         }
       }
+      if (rotors) (void)note_command(t, x, h);  // saturation is counted per step
       x = flight.step(t, x, h);
+      if (rotors && !(rotors->time_constant() > 0.0)) {
+        bool saturated = false;
+        double lo = 0, hi = 0;
+        x.motors = flight.motor_command(t + h, x, saturated, lo, hi);  // no lag: the command
+      }
       t = i + 1 == steps ? t_next : t + h;
       ++rep.steps;
       const bool last = i + 1 == steps;

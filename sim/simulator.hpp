@@ -14,6 +14,11 @@
 //   tau_b = tau_ff - J (w_R^2 e_R + 2 zeta_R w_R e_w),
 // i.e. each loop is a second-order system of natural frequency w and damping zeta whatever
 // the vehicle's mass and inertia.
+// With the vehicle's actuators (problem vehicle.actuators, and options.motors), the commanded
+// wrench is allocated to the rotors (minimum norm, state/actuators.hpp), each rotor's command
+// saturated to its thrust range (and tilt range), and passed through first-order motors of the
+// actuators' motor_time_constant: x' = (x_sat - x) / tau_m, x the rotors' force components
+// (thrusts, or (T cos alpha, T sin alpha) per tilting rotor). The body then feels M x.
 #pragma once
 
 #include <cstdint>
@@ -43,6 +48,7 @@ struct SimulationOptions {
   Vec3 initial_position_offset = Vec3::Zero();  // m, world frame
   Vec3 initial_attitude_offset = Vec3::Zero();  // rad, rotation vector in the body frame
   std::uint64_t seed = 1;                   // of the torque noise (same seed, same flight)
+  bool motors = true;  // with actuators: allocation, saturation and motor lag (false: ideal wrench)
 
   // Empty when valid, else the first problem ("dt must be > 0 (got -1)").
   std::string validate() const;
@@ -55,8 +61,9 @@ struct SimulationSample {
   Vec3 velocity, reference_velocity;
   double position_error = 0.0;  // m
   double attitude_error = 0.0;  // rad, angle of R_ref^T R
-  Vec3 force, torque;           // applied, body frame (torque noise not included)
+  Vec3 force, torque;           // commanded, body frame (torque noise not included)
   double penetration = 0.0;     // m the body reaches out of the corridor (<= 0: inside)
+  std::vector<double> rotor_thrust;  // with motors: each rotor's thrust, N (what it gives)
 };
 
 // Worst value of a quantity over the flight and when it happened.
@@ -81,6 +88,12 @@ struct SimulationReport {
   Peak penetration;              // m; the body is inside one polytope when <= 0
   double corridor_tolerance = 0.0;  // m, the problem's check_corridor_tolerance
   bool inside_corridor = true;   // penetration <= tolerance at every step
+  // With motors (see above).
+  bool motors = false;
+  double saturated_time = 0.0;        // s with some rotor's command outside its range
+  double max_commanded_thrust = 0.0;  // N, over the steps, before saturation
+  double min_commanded_thrust = 0.0;  // N
+  double motor_time_constant = 0.0;   // s
 };
 
 // Flies `trajectory` with `problem`'s vehicle, gravity and corridor. Allocation happens only

@@ -2,6 +2,8 @@
 // round trip through the writer, the field named in every refusal, and the rotor thrusts and
 // tilts in trajectory samples.
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -136,6 +138,18 @@ TEST(ActuatorsIo, TrajectorySamplesCarryRotorThrustsAndTilts) {
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR(first["rotor_thrust"][i].get<double>(), m * 9.81 / 6, 0.05 * m * 9.81 / 6) << i;
   }
+  ASSERT_EQ(t["rotor_limits"]["thrust_range"].size(), 6u);
+  EXPECT_EQ(t["rotor_limits"]["thrust_range"][0], json::array({0.0, 15.0}));
+  EXPECT_EQ(t["rotor_limits"]["tilt_range"].size(), 6u);
+  // The figure of the rotors, where a Python with matplotlib is there.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib (Debian: python3-matplotlib)";
+  const std::string cmd = "/usr/bin/python3 " + testing::shell_quote(testing::source_dir() + "/tools/plot_trajectory.py") +
+                          " --problem " + testing::shell_quote(dir.file("p.json")) + " --trajectory " +
+                          testing::shell_quote(dir.file("t.json")) + " --out " + testing::shell_quote(dir.file("fig")) +
+                          " --quiet";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_GT(std::filesystem::file_size(dir.file("fig/rotors.png")), 1000u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // it with the term. The thrusts and tilts are checked by an allocation written here from the
 // written problem's rotors and each written sample's force and torque, not by the planner's.
 #include <cmath>
+#include <optional>
 
 #include <Eigen/QR>
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@
 #include "io/trajectory_writer.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
+#include "sim/simulator.hpp"
 
 namespace omnitraj {
 namespace {
@@ -83,12 +85,14 @@ Allocated allocate_written(const json& problem, const json& trajectory) {
 struct Planned {
   bool verified = false;
   json problem, trajectory;
+  std::optional<Trajectory> flight;
 };
 
 Planned plan(const ProblemSpec& spec) {
   Planner planner(spec);
   const PlanResult r = planner.plan();
   Planned p;
+  p.flight = r.trajectory;
   p.verified = r.usable();
   p.problem = problem_to_json(spec);
   p.trajectory = trajectory_to_json(r, planner.model(), 0.01);
@@ -173,6 +177,25 @@ TEST(ActuatorsPlan, AFastClimbExceedsALowThrustLimitWithoutTheTermAndKeepsItWith
   const Allocated a_on = allocate_written(on.problem, on.trajectory);
   EXPECT_TRUE(on.verified);
   EXPECT_LE(a_on.worst_over, 0.05 * 4.0) << "within the check's tolerance of f_max";
+
+  // Flown with 30 ms motors (the preset's) that saturate at 4 N: the planned climb stays in the
+  // corridor; the unlimited plan asks the rotors for more, longer, and tracks worse.
+  SimulationOptions o;
+  ASSERT_EQ(with.vehicle.actuators.motor_time_constant, 0.03);
+  const SimulationReport sim_on = simulate(*on.flight, with, o);
+  const SimulationReport sim_off = simulate(*off.flight, without, o);
+  ASSERT_TRUE(sim_on.motors);
+  EXPECT_TRUE(sim_on.completed);
+  EXPECT_TRUE(sim_on.inside_corridor) << sim_on.penetration.value;
+  EXPECT_GT(sim_off.max_commanded_thrust, sim_on.max_commanded_thrust);
+  EXPECT_GT(sim_off.saturated_time, sim_on.saturated_time);
+  EXPECT_GT(sim_off.position_error.value, 2.0 * sim_on.position_error.value);
+  // The motors' thrusts never leave their range.
+  for (const SimulationSample& s : sim_off.samples)
+    for (double T : s.rotor_thrust) EXPECT_LE(T, 4.0 + 1e-9);
+  // With the ideal wrench (no rotors in the loop) nothing saturates.
+  o.motors = false;
+  EXPECT_FALSE(simulate(*off.flight, without, o).motors);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@ Writes into DIR:
   attitude.png  roll, pitch and yaw (Z-Y-X Euler angles of the attitude) over time
   top_view.png  obstacles, corridor polytopes, path, trajectory and the body seen from above
   view_3d.png   the same in 3-D
+  rotors.png    (with vehicle.actuators) every rotor's thrust and, for a tilt-rotor, tilt over
+                time against their ranges (the trajectory file's rotor_limits)
 
 Needs numpy and matplotlib (Debian: sudo apt-get install python3-matplotlib); when the
 python3 that runs it lacks them, it re-runs itself with /usr/bin/python3 (plot_support.py). Reads the
@@ -198,6 +200,45 @@ def plot_attitude(traj, out):
     plt.close(fig)
 
 
+def plot_rotors(traj, out):
+    """Thrust (and tilt) per rotor against the ranges the trajectory file states."""
+    s = traj["samples"]
+    limits = traj.get("rotor_limits")
+    if not s or "rotor_thrust" not in s[0] or not limits:
+        return False
+    t = np.array([x["t"] for x in s])
+    thrust = np.array([x["rotor_thrust"] for x in s], float)
+    tilting = "rotor_tilt" in s[0]
+    fig, axes = plt.subplots(2 if tilting else 1, 1, figsize=(8, 5.5 if tilting else 3.4),
+                             sharex=True, squeeze=False)
+    ax = axes[0][0]
+    for i in range(thrust.shape[1]):
+        ax.plot(t, thrust[:, i], lw=1.0, label=f"rotor {i}")
+    lo = min(r[0] for r in limits["thrust_range"])
+    hi = max(r[1] for r in limits["thrust_range"])
+    for v in (lo, hi):
+        ax.axhline(v, color="tab:red", ls="--", lw=1.0)
+    ax.set_ylabel("thrust (N)")
+    ax.set_ylim(min(lo, thrust.min()) - 0.05 * (hi - lo), max(hi, thrust.max()) + 0.05 * (hi - lo))
+    ax.legend(fontsize=7, ncol=min(6, thrust.shape[1]), loc="upper right")
+    ax.grid(alpha=0.3)
+    if tilting:
+        tilt = np.degrees(np.array([x["rotor_tilt"] for x in s], float))
+        ax = axes[1][0]
+        for i in range(tilt.shape[1]):
+            ax.plot(t, tilt[:, i], lw=1.0)
+        for v in (min(r[0] for r in limits["tilt_range"]), max(r[1] for r in limits["tilt_range"])):
+            ax.axhline(math.degrees(v), color="tab:red", ls="--", lw=1.0)
+        ax.set_ylabel("tilt (deg)")
+        ax.grid(alpha=0.3)
+    axes[-1][0].set_xlabel("time (s)")
+    fig.suptitle("Rotors: minimum-norm allocation of the body wrench (ranges dashed)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "rotors.png"), dpi=130)
+    plt.close(fig)
+    return True
+
+
 def body_poses(traj, every):
     s = traj["samples"]
     t = np.array([x["t"] for x in s])
@@ -339,8 +380,11 @@ def main():
     plot_attitude(traj, args.out)
     plot_top(traj, problem, obstacle_map, path, corridor, every, args.out)
     plot_3d(traj, problem, obstacle_map, corridor, every, args.out)
+    names = ["dynamics.png", "attitude.png", "top_view.png", "view_3d.png"]
+    if plot_rotors(traj, args.out):
+        names.append("rotors.png")
     if not args.quiet:
-        for name in ("dynamics.png", "attitude.png", "top_view.png", "view_3d.png"):
+        for name in names:
             print(os.path.join(args.out, name))
     return 0
 
