@@ -6,6 +6,8 @@
 // not by the term itself) and comes close to it.
 #include <gtest/gtest.h>
 
+#include "support/state_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -24,6 +26,8 @@ namespace omnitraj {
 namespace {
 
 using nlohmann::json;
+using testing::field;
+using testing::zero_gradient;
 
 struct Fixture {
   Fixture() {
@@ -58,29 +62,6 @@ SampleState random_state(std::mt19937& rng, double scale) {
   return s;
 }
 
-double& field(SampleState& s, int k) {
-  if (k < 3) return s.p[k];
-  if (k < 6) return s.v[k - 3];
-  if (k < 9) return s.a[k - 6];
-  if (k < 12) return s.j[k - 9];
-  if (k < 21) return s.R((k - 12) / 3, (k - 12) % 3);
-  if (k < 24) return s.omega[k - 21];
-  return s.omega_dot[k - 24];
-}
-double field(const StateGradient& g, int k) {
-  if (k < 3) return g.p[k];
-  if (k < 6) return g.v[k - 3];
-  if (k < 9) return g.a[k - 6];
-  if (k < 12) return g.j[k - 9];
-  if (k < 21) return g.R((k - 12) / 3, (k - 12) % 3);
-  if (k < 24) return g.omega[k - 21];
-  return g.omega_dot[k - 24];
-}
-StateGradient zero_gradient() {
-  StateGradient g;
-  g.setZero();
-  return g;
-}
 
 // Parameters that make each term active on about half of the random states.
 struct LimitCase {

@@ -3,6 +3,8 @@
 // gradient where its constraint holds.
 #include <gtest/gtest.h>
 
+#include "support/state_fields.hpp"
+
 #include <cmath>
 #include <random>
 #include <string>
@@ -14,6 +16,8 @@
 
 namespace omnitraj {
 namespace {
+
+using testing::field;
 
 struct Fixture {
   Fixture() {
@@ -47,25 +51,6 @@ SampleState random_state(std::mt19937& rng, double scale) {
   return s;
 }
 
-// Every scalar of the state a term may read, by index, for perturbation.
-double& field(SampleState& s, int k) {
-  if (k < 3) return s.p[k];
-  if (k < 6) return s.v[k - 3];
-  if (k < 9) return s.a[k - 6];
-  if (k < 12) return s.j[k - 9];
-  if (k < 21) return s.R(( k - 12) / 3, (k - 12) % 3);
-  if (k < 24) return s.omega[k - 21];
-  return s.omega_dot[k - 24];
-}
-double gradient_field(const StateGradient& g, int k) {
-  if (k < 3) return g.p[k];
-  if (k < 6) return g.v[k - 3];
-  if (k < 9) return g.a[k - 6];
-  if (k < 12) return g.j[k - 9];
-  if (k < 21) return g.R((k - 12) / 3, (k - 12) % 3);
-  if (k < 24) return g.omega[k - 21];
-  return g.omega_dot[k - 24];
-}
 
 struct TermCase {
   const char* type;
@@ -95,7 +80,7 @@ TEST_P(PenaltyGradient, MatchesCentralDifferences) {
         return scale * term->evaluate(t, scale, unused);
       };
       const double fd = testing::five_point(along, field(s, k), 1e-4);
-      EXPECT_LT(testing::relative_error(gradient_field(g, k), fd), 1e-6)
+      EXPECT_LT(testing::relative_error(field(g, k), fd), 1e-6)
           << GetParam().type << " trial " << trial << " field " << k;
     }
   }

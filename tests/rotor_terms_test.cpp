@@ -5,6 +5,8 @@
 // This binary counts allocations (support/allocation_counter.hpp, included once, here).
 #include <gtest/gtest.h>
 
+#include "support/state_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -29,6 +31,8 @@ namespace omnitraj {
 namespace {
 
 using nlohmann::json;
+using testing::field;
+using testing::zero_gradient;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -102,29 +106,6 @@ SampleState hover() {
   return s;
 }
 
-double& field(SampleState& s, int k) {
-  if (k < 3) return s.p[k];
-  if (k < 6) return s.v[k - 3];
-  if (k < 9) return s.a[k - 6];
-  if (k < 12) return s.j[k - 9];
-  if (k < 21) return s.R((k - 12) / 3, (k - 12) % 3);
-  if (k < 24) return s.omega[k - 21];
-  return s.omega_dot[k - 24];
-}
-double field(const StateGradient& g, int k) {
-  if (k < 3) return g.p[k];
-  if (k < 6) return g.v[k - 3];
-  if (k < 9) return g.a[k - 6];
-  if (k < 12) return g.j[k - 9];
-  if (k < 21) return g.R((k - 12) / 3, (k - 12) % 3);
-  if (k < 24) return g.omega[k - 21];
-  return g.omega_dot[k - 24];
-}
-StateGradient zero_gradient() {
-  StateGradient g;
-  g.setZero();
-  return g;
-}
 
 // A term on a preset whose rotors' bounds are changed so that random states often violate
 // them: f_max lowered (and, for a tilt-rotor, whose thrusts are >= 0, f_min raised) or tilt
