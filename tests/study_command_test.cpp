@@ -24,14 +24,16 @@ namespace {
 
 using nlohmann::json;
 
-// 4 suite problems x 2 maps x `repeats`: each run takes a few hundredths of a second.
+// 4 suite problems x 2 maps x `repeats`: each run takes a few hundredths of a second (a second
+// under the sanitizers). The time limit is far away so that every run ends by convergence or
+// iteration count, never by the clock: the results must not depend on the machine's speed.
 json small_study(const std::string& name = "study-test", int repeats = 2, int count = 4) {
   return {{"format", "omnitraj-study/1"},
           {"name", name},
           {"problems", json::array({{{"suite", "slot,floor_hole"}, {"seed", 3}, {"count", count}}})},
           {"variants", {{"solvers", {"lbfgs"}}, {"attitude_maps", {"stereographic", "lie_algebra"}}}},
           {"repeats", repeats},
-          {"time_limit", 5}};
+          {"time_limit", 300}};
 }
 
 std::string write(const TempDir& dir, const std::string& name, const json& j) {

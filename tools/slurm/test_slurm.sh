@@ -260,7 +260,7 @@ cat >"$study" <<'JSON'
   "problems": [ {"suite": "slot,floor_hole", "seed": 3, "count": 4} ],
   "variants": { "solvers": ["lbfgs"], "attitude_maps": ["stereographic", "lie_algebra"] },
   "repeats": 1,
-  "time_limit": 5
+  "time_limit": 120
 }
 JSON
 # For the interruption: the same with more problems, so that each shard (40 runs, about 4 s
