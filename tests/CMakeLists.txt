@@ -89,5 +89,7 @@ add_dependencies(feasibility_test omnitraj_cli)
 omnitraj_test(suite_verified_test LIBS omnitraj)
 if(OMNITRAJ_SANITIZE OR OMNITRAJ_FUZZ)  # about 10 times slower: a share of the suite
   target_compile_definitions(suite_verified_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
+  # ... and studies of short runs
+  target_compile_definitions(study_command_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
 endif()
 omnitraj_test(independent_check_test LIBS omnitraj_verify)

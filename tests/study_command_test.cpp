@@ -27,13 +27,26 @@ using nlohmann::json;
 // 4 suite problems x 2 maps x `repeats`: each run takes a few hundredths of a second (a second
 // under the sanitizers). The time limit is far away so that every run ends by convergence or
 // iteration count, never by the clock: the results must not depend on the machine's speed.
-json small_study(const std::string& name = "study-test", int repeats = 2, int count = 4) {
-  return {{"format", "omnitraj-study/1"},
-          {"name", name},
-          {"problems", json::array({{{"suite", "slot,floor_hole"}, {"seed", 3}, {"count", count}}})},
-          {"variants", {{"solvers", {"lbfgs"}}, {"attitude_maps", {"stereographic", "lie_algebra"}}}},
-          {"repeats", repeats},
-          {"time_limit", 300}};
+// Under the sanitizers (about 10 times slower) the runs are cut to 40 iterations and one round:
+// the commands are the same, the outcomes mostly not verified, and the tests that need
+// verified runs say so (Export).
+json small_study(const std::string& name = "study-test", int repeats = 2, int count = 4,
+                 bool full_runs = false) {
+  json j = {{"format", "omnitraj-study/1"},
+            {"name", name},
+            {"problems", json::array({{{"suite", "slot,floor_hole"}, {"seed", 3}, {"count", count}}})},
+            {"variants", {{"solvers", {"lbfgs"}}, {"attitude_maps", {"stereographic", "lie_algebra"}}}},
+            {"repeats", repeats},
+            {"time_limit", 300}};
+#ifdef OMNITRAJ_SANITIZED_BUILD
+  if (!full_runs) {
+    j["max_iterations"] = 40;
+    j["settings"] = {{"feasibility_rounds", 0}};
+  }
+#else
+  (void)full_runs;
+#endif
+  return j;
 }
 
 std::string write(const TempDir& dir, const std::string& name, const json& j) {
@@ -180,7 +193,7 @@ TEST(StudyCommand, FourShardsMergedEqualOneMachine) {
 
 TEST(StudyCommand, ExportsEveryRunAsCsvAndJsonLines) {
   TempDir dir;
-  const std::string study = write(dir, "s.json", small_study("export", 1));
+  const std::string study = write(dir, "s.json", small_study("export", 1, 4, /*full_runs=*/true));
   ASSERT_EQ(run_omnitraj(dir, "study " + shell_quote(study) + " -q").exit_code, 0);
   const CliRun e = run_omnitraj(dir, "study export " + shell_quote(dir.file("s.db")) + " --csv " +
                                          shell_quote(dir.file("r.csv")) + " --jsonl " + shell_quote(dir.file("r.jsonl")));
