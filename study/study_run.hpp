@@ -15,8 +15,10 @@
 namespace omnitraj::study {
 
 // The problem a run plans: `problem` with the study's common settings, then the variant's,
-// its solver and attitude map (unless "own"), the study's time limit and iteration limit. A
-// setting the problem refuses is InputError(study file, "... (from variants k=v)", ...).
+// its solver and attitude map (unless "own"), the variant's added terms, the study's time
+// limit and iteration limit; its model is made once to check every term's parameters. A
+// setting or term the problem refuses is InputError(study file, "... (from variants (name))",
+// ...).
 ProblemSpec run_spec(const StudySpec& study, const BuiltProblem& problem, const StudyVariant& variant);
 
 // Plans `spec` once. The object holds bench::to_json's fields of the row (status, verified,

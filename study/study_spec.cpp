@@ -15,6 +15,7 @@
 #include "bench/problem_variants.hpp"
 #include "core/error.hpp"
 #include "io/json_file.hpp"
+#include "penalties/penalty.hpp"
 #include "plugins/plugin_loader.hpp"
 #include "problem/problem_spec.hpp"
 #include "solvers/solver.hpp"
@@ -219,13 +220,29 @@ std::vector<std::pair<std::string, std::vector<json>>> read_sweeps(const json& j
 std::string variant_name(const StudyVariant& v) {
   std::string name = (v.solver.empty() ? "own" : v.solver) + "/" + (v.attitude_map.empty() ? "own" : v.attitude_map);
   if (!v.settings.empty()) name += " " + bench::settings_label(v.settings);
+  for (const json& t : v.terms) name += " +" + t.value("name", t.value("type", std::string("?")));
   return name;
+}
+
+// A variant's added terms: problem-file penalty entries, each with a registered "type" (the
+// rest is checked when a problem is built with them).
+json read_terms(const json& j, const Reader& r, const std::string& field) {
+  if (!j.is_array() || j.empty()) r.fail(field, "must be a non-empty list of terms (as in a problem's \"penalties\")");
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string f = fmt::format("{}[{}]", field, i);
+    if (!j[i].is_object() || !j[i].contains("type")) r.fail(f, "must be an object with a \"type\"");
+    const std::string type = r.string(j[i]["type"], f + ".type");
+    if (!penalties().contains(type))
+      r.fail(f + ".type", fmt::format("unknown term '{}' (known: {})", type, penalties().known()));
+  }
+  return j;
 }
 
 void read_variant_block(std::vector<StudyVariant>& out, const json& j, const Reader& r,
                         const std::string& field) {
   r.object(j, field);
-  r.only_keys(j, field, {"solver", "solvers", "attitude_map", "attitude_maps", "settings"});
+  r.only_keys(j, field, {"solver", "solvers", "attitude_map", "attitude_maps", "settings", "terms"});
+  const json terms = j.contains("terms") ? read_terms(j["terms"], r, field + ".terms") : json::array();
   const auto list = [&](const char* one, const char* many, const auto& registry, const char* what) {
     if (j.contains(one) && j.contains(many)) r.fail(field, fmt::format("give either {} or {}", one, many));
     std::vector<std::string> names = {""};
@@ -265,7 +282,7 @@ void read_variant_block(std::vector<StudyVariant>& out, const json& j, const Rea
   for (const std::string& s : solver_names)
     for (const std::string& m : map_names)
       for (const auto& c : combos) {
-        StudyVariant v{"", s, m, c};
+        StudyVariant v{"", s, m, c, terms};
         v.name = variant_name(v);
         for (const StudyVariant& w : out)
           if (w.name == v.name) r.fail(field, fmt::format("variant '{}' appears twice", v.name));
@@ -282,7 +299,9 @@ json settings_json(const std::vector<bench::Setting>& settings) {
 }  // namespace
 
 nlohmann::json StudyVariant::to_json() const {
-  return {{"name", name}, {"solver", solver}, {"attitude_map", attitude_map}, {"settings", settings_json(settings)}};
+  json j = {{"name", name}, {"solver", solver}, {"attitude_map", attitude_map}, {"settings", settings_json(settings)}};
+  if (!terms.empty()) j["terms"] = terms;  // absent when none, so older identities stay as they were
+  return j;
 }
 
 double default_deadline(double time_limit) {

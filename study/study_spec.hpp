@@ -36,9 +36,12 @@ struct StudyProblem {
 };
 
 struct StudyVariant {
-  std::string name;                    // "<solver>/<map>[ k=v ...]"; "own" for the problem's own
+  std::string name;                    // "<solver>/<map>[ k=v ...][ +term ...]"; "own" for the problem's own
   std::string solver, attitude_map;    // "" = the problem's own
   std::vector<bench::Setting> settings;
+  // Terms the variant adds to every problem, as a problem file's "penalties" entries (a
+  // plugin's term among them: the study's "plugins" register it).
+  nlohmann::json terms = nlohmann::json::array();
   nlohmann::json to_json() const;
 };
 

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -316,6 +317,42 @@ TEST(StudyCommand, AFullDiskStopsTheStudyWithTheRunsSoFarKept) {
 
 namespace omnitraj::testing {
 namespace {
+
+// A variant that adds a term (a plugin's would be added the same way, with the study's
+// "plugins"): named by it, planned with it, and refused with the field when the term is wrong.
+TEST(StudyCommand, AVariantAddsATerm) {
+  TempDir dir;
+  json j = small_study("terms", 1, 2);
+  j["variants"] = json::array({{{"solver", "lbfgs"}, {"attitude_map", "stereographic"}},
+                               {{"solver", "lbfgs"}, {"attitude_map", "stereographic"},
+                                {"terms", {{{"type", "jerk"}, {"weight", 1e5}, {"max", 20}}}}}});
+  const std::string f = write(dir, "t.json", j);
+  const CliRun dry = run_omnitraj(dir, "study " + shell_quote(f) + " --dry-run");
+  ASSERT_EQ(dry.exit_code, 0) << dry.err;
+  EXPECT_NE(dry.out.find("  variant lbfgs/stereographic +jerk\n"), std::string::npos) << dry.out;
+  const CliRun run = run_omnitraj(dir, "study " + shell_quote(f) + " -q");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const CliRun e = run_omnitraj(dir, "study export " + shell_quote(dir.file("t.db")) + " --jsonl -");
+  int with_jerk = 0;
+  std::istringstream lines(e.out);
+  for (std::string line; std::getline(lines, line);) {
+    const json row = json::parse(line);
+    const bool added = row["variant"] == "lbfgs/stereographic +jerk";
+    EXPECT_EQ(row["max_violation"].contains("jerk"), added) << line;
+    with_jerk += added;
+  }
+  EXPECT_EQ(with_jerk, 2);
+
+  j["variants"][1]["terms"][0]["type"] = "no_such_term";
+  CliRun bad = run_omnitraj(dir, "study " + shell_quote(write(dir, "b.json", j)));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("b.json: variants[1].terms[0].type: unknown term 'no_such_term'"), std::string::npos) << bad.err;
+  j["variants"][1]["terms"][0] = {{"type", "jerk"}, {"weight", 1e5}};  // no "max"
+  bad = run_omnitraj(dir, "study " + shell_quote(write(dir, "b.json", j)));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("(from variants (lbfgs/stereographic +jerk))"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("b.db")));
+}
 
 // The shipped studies read, with the run counts docs/studies.md states.
 TEST(StudyCommand, TheExampleStudiesRead) {
