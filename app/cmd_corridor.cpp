@@ -91,8 +91,8 @@ Run add_corridor_command(CLI::App& app) {
     if (!a->quiet) {
       std::cout << fmt::format(
           "omnitraj corridor: {} ({} obstacles)\n"
-          "  path      {:8.1f} ms  A* on {} x {} x {} cells of {:g} m, clearance {:g} m: {} "
-          "cells expanded, {:.1f} m, {} segments\n"
+          "  path      {:8.1f} ms  jump point search on {} x {} x {} cells of {:g} m, clearance {:g} "
+          "m: {} jump points expanded, {:.1f} m, {} segments\n"
           "  corridor  {:8.1f} ms  {} polytopes, every overlap holds the body\n"
           "  wrote {}\n",
           a->map, map.obstacle_count(), r.frontend_ms(), r.grid_dims[0], r.grid_dims[1],

@@ -138,8 +138,8 @@ int run_pipeline(const DemoArgs& a) {
   }
   write_file_atomically((dir / "path.json").string(), path.dump() + "\n");
   std::cout << fmt::format(
-      "  [2/{}] path     {:8.1f} ms  A* on {} x {} x {} cells of {:g} m (clearance {:g} m): "
-      "{} cells expanded, {:.1f} m in {} segments -> {}\n",
+      "  [2/{}] path     {:8.1f} ms  jump point search on {} x {} x {} cells of {:g} m (clearance "
+      "{:g} m): {} jump points expanded, {:.1f} m in {} segments -> {}\n",
       N, fr.frontend_ms(), fr.grid_dims[0], fr.grid_dims[1], fr.grid_dims[2], options.resolution,
       options.clearance, fr.grid_path.expanded, polyline_length(fr.path), fr.path.size() - 1,
       (dir / "path.json").string());

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "frontend/indexed_heap.hpp"
+#include "frontend/jump_point_search.hpp"
 #include "frontend/large_buffer.hpp"
 
 namespace omnitraj {
@@ -62,24 +63,12 @@ double polyline_length(const std::vector<Vec3>& points) {
   return len;
 }
 
-GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goal,
-                   const PathSearchOptions& options) {
-  if (!(options.weight >= 1.0) || !(options.tie_break >= 0.0))
-    throw std::invalid_argument("path search: need weight >= 1 and tie_break >= 0");
-  const auto s = grid.cell_of(start), g = grid.cell_of(goal);
-  auto check_end = [&](const std::array<int, 3>& c, const Vec3& p, const char* which) {
-    if (!grid.inside(c[0], c[1], c[2]))
-      throw PathNotFound(fmt::format("the {} {} is outside the map", which, where(p)));
-    if (grid.blocked(c[0], c[1], c[2]))
-      throw PathNotFound(fmt::format(
-          "the {} {} is within {:.3g} m (the clearance) of an obstacle or the map's bounds",
-          which, where(p), grid.clearance()));
-  };
-  check_end(s, start, "start");
-  check_end(g, goal, "goal");
-  if (grid.storage_size() > std::numeric_limits<std::uint32_t>::max())
-    throw PathNotFound("path search: the grid has more than 2^32 cells");
+namespace {
 
+// A* over the 26-connected cells: the storage indices from s_idx to g_idx (empty when there
+// is no path), and the number of cells expanded.
+std::vector<std::size_t> a_star(const OccupancyGrid& grid, std::size_t s_idx, std::size_t g_idx,
+                                double w, std::size_t& expanded) {
   static const std::array<Move, 26> moves = moves_26();
   std::array<std::ptrdiff_t, 26> step;
   for (int n = 0; n < 26; ++n) step[n] = grid.offset(moves[n].dx, moves[n].dy, moves[n].dz);
@@ -96,19 +85,17 @@ GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goa
   float* cost = cost_buffer.reserve(n);
   std::uint8_t* came = came_buffer.reserve(n);
   std::fill(came, came + n, std::uint8_t{0});
-  const double w = options.weight * (1.0 + options.tie_break);
   IndexedHeap open(position_buffer.reserve(n));
-  const std::size_t s_idx = grid.index(s[0], s[1], s[2]), g_idx = grid.index(g[0], g[1], g[2]);
+  const auto g = grid.cell_at(g_idx);
   auto h = [&](const std::array<int, 3>& c) { return static_cast<float>(w * octile(c, g)); };
   cost[s_idx] = 0.0f;
   came[s_idx] = 1;  // reached (its move is never read: the walk back stops at the start)
-  open.push(h(s), static_cast<std::uint32_t>(s_idx));
-  GridPath result;
+  open.push(h(grid.cell_at(s_idx)), static_cast<std::uint32_t>(s_idx));
   bool found = s_idx == g_idx;
   while (!open.empty() && !found) {
     const std::size_t idx = open.pop();
     came[idx] |= kClosed;
-    ++result.expanded;
+    ++expanded;
     if (idx == g_idx) {
       found = true;
       break;
@@ -133,23 +120,69 @@ GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goa
         open.push(f, static_cast<std::uint32_t>(nidx));
     }
   }
-  if (!found)
-    throw PathNotFound(fmt::format(
-        "no path from {} to {}: every route is blocked at clearance {:.3g} m (searched {} of {} "
-        "free cells)",
-        where(start), where(goal), grid.clearance(), result.expanded,
-        grid.cell_count() - grid.blocked_count()));
-
+  std::vector<std::size_t> cells;
+  if (!found) return cells;
   // Walk back from the goal.
-  std::vector<Vec3> cells;
   for (std::size_t idx = g_idx;; idx -= step[(came[idx] & ~kClosed) - 1]) {
-    const auto c = grid.cell_at(idx);
-    cells.push_back(grid.center(c[0], c[1], c[2]));
+    cells.push_back(idx);
     if (idx == s_idx) break;
   }
   std::reverse(cells.begin(), cells.end());
+  return cells;
+}
+
+}  // namespace
+
+GridPath find_path(const OccupancyGrid& grid, const Vec3& start, const Vec3& goal,
+                   const PathSearchOptions& options) {
+  if (!(options.weight >= 1.0) || !(options.tie_break >= 0.0))
+    throw std::invalid_argument("path search: need weight >= 1 and tie_break >= 0");
+  if (options.algorithm == PathAlgorithm::jump_point && options.weight != 1.0)
+    throw std::invalid_argument(
+        "path search: weight is weighted A*'s; jump point search needs weight 1");
+  const auto s = grid.cell_of(start), g = grid.cell_of(goal);
+  auto check_end = [&](const std::array<int, 3>& c, const Vec3& p, const char* which) {
+    if (!grid.inside(c[0], c[1], c[2]))
+      throw PathNotFound(fmt::format("the {} {} is outside the map", which, where(p)));
+    if (grid.blocked(c[0], c[1], c[2]))
+      throw PathNotFound(fmt::format(
+          "the {} {} is within {:.3g} m (the clearance) of an obstacle or the map's bounds",
+          which, where(p), grid.clearance()));
+  };
+  check_end(s, start, "start");
+  check_end(g, goal, "goal");
+  if (grid.storage_size() > std::numeric_limits<std::uint32_t>::max())
+    throw PathNotFound("path search: the grid has more than 2^32 cells");
+
+  const double w = options.weight * (1.0 + options.tie_break);
+  const std::size_t s_idx = grid.index(s[0], s[1], s[2]), g_idx = grid.index(g[0], g[1], g[2]);
+  GridPath result;
+  std::vector<std::size_t> cells;
+  if (options.algorithm == PathAlgorithm::jump_point) {
+    JumpPointResult r = jump_point_search(grid, s_idx, g_idx);
+    cells = std::move(r.cells);
+    result.expanded = r.expanded;
+    result.scanned = r.scanned;
+  } else {
+    cells = a_star(grid, s_idx, g_idx, w, result.expanded);
+  }
+  if (cells.empty()) {
+    const std::size_t free_cells = grid.cell_count() - grid.blocked_count();
+    const std::string searched =
+        options.algorithm == PathAlgorithm::jump_point
+            ? fmt::format("{} jump points expanded, {} steps taken, {} free cells", result.expanded,
+                          result.scanned, free_cells)
+            : fmt::format("searched {} of {} free cells", result.expanded, free_cells);
+    throw PathNotFound(
+        fmt::format("no path from {} to {}: every route is blocked at clearance {:.3g} m ({})",
+                    where(start), where(goal), grid.clearance(), searched));
+  }
+
   // The exact end points replace the centres of their cells (same cell: still free).
-  result.points = cells;
+  for (const std::size_t idx : cells) {
+    const auto c = grid.cell_at(idx);
+    result.points.push_back(grid.center(c[0], c[1], c[2]));
+  }
   result.points.front() = start;
   result.points.back() = goal;
   if (result.points.size() == 1) result.points.push_back(goal);
@@ -162,7 +195,7 @@ std::vector<Vec3> shorten_path(const OccupancyGrid& grid, const std::vector<Vec3
   std::vector<Vec3> out{path.front()};
   std::size_t anchor = 0;
   while (anchor + 1 < path.size()) {
-    // The farthest point in sight; the next point always is (A* moves do not cut corners,
+    // The farthest point in sight; the next point always is (grid moves do not cut corners,
     // and the end points share their cells with the first and last centres).
     std::size_t best = anchor + 1;
     for (std::size_t k = path.size() - 1; k > anchor + 1; --k)
