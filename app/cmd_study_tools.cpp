@@ -35,13 +35,11 @@ int on_database(const std::string& path, F&& f) {
 
 int merge(const std::string& out, const std::vector<std::string>& parts, bool quiet) {
   if (parts.empty()) throw InputError("", "parts", "name at least one database to merge");
-  for (const std::string& p : parts)
-    if (fs::exists(out) && fs::equivalent(out, p))
-      throw InputError(out, "", "is also one of the parts (merge into a new file)");
-  // Into a temporary file first, renamed at the end: a refused part leaves no output at all.
-  const std::string tmp = out + ".merging";
+  // A new file (so never one of the parts), written as a temporary one and renamed at the
+  // end: a refused part leaves no output at all.
   std::error_code ec;
   if (fs::exists(out, ec)) throw InputError(out, "", "exists already (merge writes a new database)");
+  const std::string tmp = out + ".merging";
   fs::remove(tmp, ec);
   ResultsDb first = ResultsDb::open_existing(parts.front());
   int added = 0, repeated = 0;
