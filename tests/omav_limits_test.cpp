@@ -6,8 +6,6 @@
 // not by the term itself) and comes close to it.
 #include <gtest/gtest.h>
 
-#include "support/state_fields.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -21,6 +19,7 @@
 #include "penalties/body_wrench.hpp"
 #include "penalties/penalty.hpp"
 #include "verify/finite_difference.hpp"
+#include "support/state_fields.hpp"
 
 namespace omnitraj {
 namespace {

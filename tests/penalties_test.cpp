@@ -3,8 +3,6 @@
 // gradient where its constraint holds.
 #include <gtest/gtest.h>
 
-#include "support/state_fields.hpp"
-
 #include <cmath>
 #include <random>
 #include <string>
@@ -13,6 +11,7 @@
 #include "problem/scenarios.hpp"
 #include "penalties/penalty.hpp"
 #include "verify/finite_difference.hpp"
+#include "support/state_fields.hpp"
 
 namespace omnitraj {
 namespace {

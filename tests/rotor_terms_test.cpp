@@ -5,8 +5,6 @@
 // This binary counts allocations (support/allocation_counter.hpp, included once, here).
 #include <gtest/gtest.h>
 
-#include "support/state_fields.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -26,6 +24,7 @@
 #include "verify/gradient_checker.hpp"
 
 #include "support/allocation_counter.hpp"
+#include "support/state_fields.hpp"
 
 namespace omnitraj {
 namespace {

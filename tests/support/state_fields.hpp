@@ -1,33 +1,16 @@
 // Every scalar of a sampled state that a term may read, by index (p, v, a, j, R row by row,
-// omega, omega_dot: 27 in all), for finite-difference checks of state gradients.
+// omega, omega_dot: 27 in all), for finite-difference checks of state gradients. The indexing
+// is the gradient checker's own (verify/gradient_checker.hpp), so the tests perturb exactly
+// what the checker that plugin authors use perturbs.
 #pragma once
 
 #include "state/sample_state.hpp"
+#include "verify/gradient_checker.hpp"
 
 namespace omnitraj::testing {
 
-inline constexpr int kStateFields = 27;
-
-inline double& field(SampleState& s, int k) {
-  if (k < 3) return s.p[k];
-  if (k < 6) return s.v[k - 3];
-  if (k < 9) return s.a[k - 6];
-  if (k < 12) return s.j[k - 9];
-  if (k < 21) return s.R((k - 12) / 3, (k - 12) % 3);
-  if (k < 24) return s.omega[k - 21];
-  return s.omega_dot[k - 24];
-}
-
-// The same index into a gradient.
-inline double field(const StateGradient& g, int k) {
-  if (k < 3) return g.p[k];
-  if (k < 6) return g.v[k - 3];
-  if (k < 9) return g.a[k - 6];
-  if (k < 12) return g.j[k - 9];
-  if (k < 21) return g.R((k - 12) / 3, (k - 12) % 3);
-  if (k < 24) return g.omega[k - 21];
-  return g.omega_dot[k - 24];
-}
+using gradient_check_detail::field;
+using gradient_check_detail::kStateFields;
 
 inline StateGradient zero_gradient() {
   StateGradient g;
