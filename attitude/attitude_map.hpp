@@ -74,6 +74,19 @@ class AttitudeMap {
     backward(s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
   }
 
+  // The third order, for terms that read the angular jerk omega'' = d omega_dot / dt
+  // (kNeedAngularJerk, e.g. the rate of the body torque): forward() plus omega_ddot, from
+  // sigma''' too, and the vector-Jacobian product of all of it, which ADDS to g_s .. g_ddds.
+  // Optional: a map whose has_angular_jerk() is false is refused, by name, when such a term is
+  // in the problem (the defaults throw std::logic_error, so they are never reached from it).
+  virtual bool has_angular_jerk() const { return false; }
+  virtual void forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
+                            AttitudeState& out, Vec3& omega_ddot) const;
+  virtual void backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
+                             const Mat3& gR, const Vec3& g_omega, const Vec3& g_omega_dot,
+                             const Vec3& g_omega_ddot, Vec3& g_s, Vec3& g_ds, Vec3& g_dds,
+                             Vec3& g_ddds) const;
+
   // An upper bound on |omega| from (sigma, sigma') alone, cheaper than forward(): the core
   // skips the attitude at samples where it shows every attitude-reading term inactive
   // (Penalty::inactive_for_any_attitude). Infinity (the default) means no bound is known.

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "attitude/quaternion_jet.hpp"
+#include "attitude/quaternion_jet3.hpp"
 
 namespace omnitraj {
 
@@ -117,6 +118,65 @@ void EulerZyxMap::backward_cached(const AttitudeCache& cache, const Vec3& /*s*/,
                                   const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
                                   Vec3& g_ds, Vec3& g_dds) const {
   backward_from(cache.get<Forward>(), gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+}
+
+namespace {
+
+// The same rotations and products to third order, for the angular jerk (recomputed in the
+// reverse pass: the terms that need it are few and cheap next to the allocation they feed).
+struct Forward3 {
+  jet3::Scalar h[3];            // the half angles
+  jet3::Taylor4 cos_h[3], sin_h[3];
+  jet3::Quat e[3], zy, q;
+};
+
+void forward3_into(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
+                   Forward3& fw) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const jet3::Scalar h{0.5 * s[axis], 0.5 * ds[axis], 0.5 * dds[axis], 0.5 * ddds[axis]};
+    const double c = std::cos(h.v), sn = std::sin(h.v);
+    fw.h[axis] = h;
+    fw.cos_h[axis] = {c, -sn, -c, sn, c};
+    fw.sin_h[axis] = {sn, c, -sn, -c, sn};
+    const jet3::Scalar C = jet3::compose(fw.cos_h[axis], h), S = jet3::compose(fw.sin_h[axis], h);
+    jet3::Quat& e = fw.e[axis];
+    e.v[0] = C.v, e.d[0] = C.d, e.dd[0] = C.dd, e.ddd[0] = C.ddd;
+    e.v[axis + 1] = S.v, e.d[axis + 1] = S.d, e.dd[axis + 1] = S.dd, e.ddd[axis + 1] = S.ddd;
+  }
+  fw.zy = jet3::qmul(fw.e[2], fw.e[1]);
+  fw.q = jet3::qmul(fw.zy, fw.e[0]);
+}
+
+}  // namespace
+
+void EulerZyxMap::forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
+                               AttitudeState& out, Vec3& omega_ddot) const {
+  Forward3 fw;
+  forward3_into(s, ds, dds, ddds, fw);
+  jet3::to_state(fw.q, out, omega_ddot);
+}
+
+void EulerZyxMap::backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
+                                const Vec3& g_omega_dot, const Vec3& g_omega_ddot, Vec3& g_s,
+                                Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) const {
+  Forward3 fw;
+  forward3_into(s, ds, dds, ddds, fw);
+  jet3::Quat gq, gzy, ge[3];
+  jet3::to_state_backward(fw.q, gR, g_omega, g_omega_dot, g_omega_ddot, gq);
+  jet3::qmul_backward(fw.zy, fw.e[0], gq, gzy, ge[0]);
+  jet3::qmul_backward(fw.e[2], fw.e[1], gzy, ge[2], ge[1]);
+  for (int axis = 0; axis < 3; ++axis) {
+    const jet3::Quat& g = ge[axis];
+    jet3::Scalar gh;
+    jet3::compose_backward(fw.cos_h[axis], fw.h[axis], {g.v[0], g.d[0], g.dd[0], g.ddd[0]}, gh);
+    jet3::compose_backward(fw.sin_h[axis], fw.h[axis],
+                           {g.v[axis + 1], g.d[axis + 1], g.dd[axis + 1], g.ddd[axis + 1]}, gh);
+    g_s[axis] += 0.5 * gh.v;
+    g_ds[axis] += 0.5 * gh.d;
+    g_dds[axis] += 0.5 * gh.dd;
+    g_ddds[axis] += 0.5 * gh.ddd;
+  }
 }
 
 double EulerZyxMap::angular_speed_bound(const Vec3& /*s*/, const Vec3& ds) const {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "attitude/quaternion_jet3.hpp"
+
 namespace omnitraj {
 
 namespace {
@@ -14,7 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 // and C' = -S / 2 (so C's derivatives follow from S's).
 // Below x = kSeriesEnd the Taylor series of S (alternating, terms (-x)^m / (2m+1)!) is used;
 // above it, Rayleigh's formula S^(k)(x) = (-1/2)^k j_k(u) / u^k with the closed-form spherical
-// Bessel functions j_0..j_3, whose cancellation at u >= 1.5 costs at most two digits in S'''.
+// Bessel functions j_0..j_4, whose cancellation at u >= 1.5 costs at most two digits in S'''.
 constexpr double kSeriesEnd = 2.25;
 constexpr int kTerms = 16;  // at x = 2.25 the first dropped term of S''' is below 1e-21
 
@@ -30,13 +32,14 @@ struct SeriesCoefficients {
 };
 constexpr SeriesCoefficients kSeries;
 
-// S, S', S'', S''' at x.
-void bessel_scalars(double x, double& C, double S[4]) {
+// S and its first four derivatives at x.
+void bessel_scalars(double x, double& C, double S[5]) {
   if (x < kSeriesEnd) {
     // Horner for the polynomial and its first three derivatives at once; p_k holds the
     // k-th derivative divided by k!.
-    double p0 = kSeries.s[kTerms - 1], p1 = 0.0, p2 = 0.0, p3 = 0.0;
+    double p0 = kSeries.s[kTerms - 1], p1 = 0.0, p2 = 0.0, p3 = 0.0, p4 = 0.0;
     for (int m = kTerms - 2; m >= 0; --m) {
+      p4 = p4 * x + p3;
       p3 = p3 * x + p2;
       p2 = p2 * x + p1;
       p1 = p1 * x + p0;
@@ -46,6 +49,7 @@ void bessel_scalars(double x, double& C, double S[4]) {
     S[1] = p1;
     S[2] = 2.0 * p2;
     S[3] = 6.0 * p3;
+    S[4] = 24.0 * p4;
     C = std::cos(std::sqrt(x));
     return;
   }
@@ -59,17 +63,28 @@ void bessel_scalars(double x, double& C, double S[4]) {
   S[1] = -0.5 * j1 * iu;
   S[2] = 0.25 * j2 * iu2;
   S[3] = -0.125 * j3 * iu2 * iu;
+  // j_4 cancels more (about 3.5 digits at u = 1.5); only the angular jerk's reverse reads it.
+  const double j4 = (105.0 * iu2 * iu2 - 45.0 * iu2 + 1.0) * sn * iu -
+                    (105.0 * iu2 - 10.0) * cs * iu2;
+  S[4] = 0.0625 * j4 * iu2 * iu2;
   C = cs;
 }
 
 }  // namespace
 
 void LieAlgebraMap::scalars(double n, jet::Taylor3& c, jet::Taylor3& s) {
-  double C, S[4];
+  double C, S[5];
   bessel_scalars(0.25 * n, C, S);
   // d/dn = (1/4) d/dx.
   c = {C, -S[0] / 8.0, -S[1] / 32.0, -S[2] / 128.0};
   s = {S[0] / 2.0, S[1] / 8.0, S[2] / 32.0, S[3] / 128.0};
+}
+
+void LieAlgebraMap::scalars4(double n, jet3::Taylor4& c, jet3::Taylor4& s) {
+  double C, S[5];
+  bessel_scalars(0.25 * n, C, S);
+  c = {C, -S[0] / 8.0, -S[1] / 32.0, -S[2] / 128.0, -S[3] / 512.0};
+  s = {S[0] / 2.0, S[1] / 8.0, S[2] / 32.0, S[3] / 128.0, S[4] / 512.0};
 }
 
 std::string LieAlgebraMap::description() const {
@@ -115,6 +130,25 @@ void LieAlgebraMap::backward_cached(const AttitudeCache& cache, const Vec3& s, c
                                     Vec3& g_dds) const {
   jet::radial_pass_backward(cache.get<jet::RadialPass>(), s, ds, dds, gR, g_omega, g_omega_dot,
                             g_s, g_ds, g_dds);
+}
+
+void LieAlgebraMap::forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                 const Vec3& ddds, AttitudeState& out, Vec3& omega_ddot) const {
+  jet3::Taylor4 f, g;
+  scalars4(s.squaredNorm(), f, g);
+  jet3::to_state(jet3::radial(f, g, s, ds, dds, ddds), out, omega_ddot);
+}
+
+void LieAlgebraMap::backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                  const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
+                                  const Vec3& g_omega_dot, const Vec3& g_omega_ddot, Vec3& g_s,
+                                  Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) const {
+  jet3::Taylor4 f, g;
+  scalars4(s.squaredNorm(), f, g);
+  jet3::Quat gq;
+  jet3::to_state_backward(jet3::radial(f, g, s, ds, dds, ddds), gR, g_omega, g_omega_dot,
+                          g_omega_ddot, gq);
+  jet3::radial_backward(f, g, s, ds, dds, ddds, gq, g_s, g_ds, g_dds, g_ddds);
 }
 
 double LieAlgebraMap::angular_speed_bound(const Vec3& /*s*/, const Vec3& ds) const {

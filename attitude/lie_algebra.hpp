@@ -7,6 +7,7 @@
 
 #include "attitude/attitude_map.hpp"
 #include "attitude/quaternion_jet.hpp"
+#include "attitude/quaternion_jet3.hpp"
 
 namespace omnitraj {
 
@@ -25,6 +26,13 @@ class LieAlgebraMap final : public AttitudeMap {
                        const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
                        const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
                        Vec3& g_dds) const override;
+  bool has_angular_jerk() const override { return true; }
+  void forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
+                    AttitudeState& out, Vec3& omega_ddot) const override;
+  void backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
+                     const Mat3& gR, const Vec3& g_omega, const Vec3& g_omega_dot,
+                     const Vec3& g_omega_ddot, Vec3& g_s, Vec3& g_ds, Vec3& g_dds,
+                     Vec3& g_ddds) const override;
   // |sigma'|: the exponential map moves q at most half as fast as phi.
   double angular_speed_bound(const Vec3& s, const Vec3& ds) const override;
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
@@ -33,6 +41,8 @@ class LieAlgebraMap final : public AttitudeMap {
   // Public so the tests can check them against finite differences on both sides of the
   // switch from series to closed form.
   static void scalars(double n, jet::Taylor3& c, jet::Taylor3& s);
+  // The same with the fourth derivatives, for the angular jerk.
+  static void scalars4(double n, jet3::Taylor4& c, jet3::Taylor4& s);
 };
 
 }  // namespace omnitraj

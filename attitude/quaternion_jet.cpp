@@ -46,22 +46,6 @@ Mat3 rotation(const Vec4& q) {
   return R;
 }
 
-// 2 vec(p (x) q*) = 2 (q_w p_v - p_w q_v + q_v x p_v).
-Vec3 twice_vec_times_conj(const Vec4& p, const Vec4& q) {
-  const Vec3 pv = p.tail<3>(), qv = q.tail<3>();
-  return 2.0 * (q[0] * pv - p[0] * qv + qv.cross(pv));
-}
-
-// Adjoint of h = 2 vec(p (x) q*) with respect to both arguments, added to gp and gq.
-void twice_vec_times_conj_backward(const Vec4& p, const Vec4& q, const Vec3& gh, Vec4& gp,
-                                   Vec4& gq) {
-  const Vec3 pv = p.tail<3>(), qv = q.tail<3>();
-  gp[0] += -2.0 * qv.dot(gh);
-  gp.tail<3>() += 2.0 * (q[0] * gh - qv.cross(gh));
-  gq[0] += 2.0 * pv.dot(gh);
-  gq.tail<3>() += 2.0 * (pv.cross(gh) - p[0] * gh);
-}
-
 }  // namespace
 
 void to_state(const Quat& q, AttitudeState& out) {

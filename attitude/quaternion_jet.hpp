@@ -83,6 +83,22 @@ inline void qmul_backward(const Quat& a, const Quat& b, const Quat& gp, Quat& ga
   gb.dd += qmul(ac, gp.dd);
 }
 
+// 2 vec(p (x) q*) = 2 (q_w p_v - p_w q_v + q_v x p_v): omega and its derivatives are sums of it.
+inline Vec3 twice_vec_times_conj(const Vec4& p, const Vec4& q) {
+  const Vec3 pv = p.tail<3>(), qv = q.tail<3>();
+  return 2.0 * (q[0] * pv - p[0] * qv + qv.cross(pv));
+}
+
+// Adjoint of h = 2 vec(p (x) q*) with respect to both arguments, added to gp and gq.
+inline void twice_vec_times_conj_backward(const Vec4& p, const Vec4& q, const Vec3& gh, Vec4& gp,
+                                          Vec4& gq) {
+  const Vec3 pv = p.tail<3>(), qv = q.tail<3>();
+  gp[0] += -2.0 * qv.dot(gh);
+  gp.tail<3>() += 2.0 * (q[0] * gh - qv.cross(gh));
+  gq[0] += 2.0 * pv.dot(gh);
+  gq.tail<3>() += 2.0 * (pv.cross(gh) - p[0] * gh);
+}
+
 // A "radial" quaternion q = [f(n), g(n) s] with n = s.s, the shape shared by the stereographic
 // projection and the exponential map. f and g are evaluated at n = s.s by the caller.
 Quat radial(const Taylor3& f, const Taylor3& g, const Vec3& s, const Vec3& ds, const Vec3& dds);

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "attitude/quaternion_jet.hpp"
+#include "attitude/quaternion_jet3.hpp"
 
 namespace omnitraj {
 
@@ -61,6 +62,38 @@ void StereographicMap::backward_cached(const AttitudeCache& cache, const Vec3& s
                                        Vec3& g_ds, Vec3& g_dds) const {
   jet::radial_pass_backward(cache.get<jet::RadialPass>(), s, ds, dds, gR, g_omega, g_omega_dot,
                             g_s, g_ds, g_dds);
+}
+
+namespace {
+
+// scalars() one derivative further: g'''' = 48 a^5.
+void scalars4(const Vec3& s, jet3::Taylor4& f, jet3::Taylor4& g) {
+  const double a = 1.0 / (1.0 + s.squaredNorm());
+  const double a2 = a * a, a3 = a2 * a, a4 = a3 * a, a5 = a4 * a;
+  g = {2.0 * a, -2.0 * a2, 4.0 * a3, -12.0 * a4, 48.0 * a5};
+  f = {1.0 - g.f0, -g.f1, -g.f2, -g.f3, -g.f4};
+}
+
+}  // namespace
+
+void StereographicMap::forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                    const Vec3& ddds, AttitudeState& out,
+                                    Vec3& omega_ddot) const {
+  jet3::Taylor4 f, g;
+  scalars4(s, f, g);
+  jet3::to_state(jet3::radial(f, g, s, ds, dds, ddds), out, omega_ddot);
+}
+
+void StereographicMap::backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                     const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
+                                     const Vec3& g_omega_dot, const Vec3& g_omega_ddot,
+                                     Vec3& g_s, Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) const {
+  jet3::Taylor4 f, g;
+  scalars4(s, f, g);
+  jet3::Quat gq;
+  jet3::to_state_backward(jet3::radial(f, g, s, ds, dds, ddds), gR, g_omega, g_omega_dot,
+                          g_omega_ddot, gq);
+  jet3::radial_backward(f, g, s, ds, dds, ddds, gq, g_s, g_ds, g_dds, g_ddds);
 }
 
 double StereographicMap::angular_speed_bound(const Vec3& s, const Vec3& ds) const {
