@@ -27,6 +27,7 @@ unsigned needs_of(const std::vector<Term>& terms) {
   unsigned needs = 0;
   for (const Term& t : terms)
     if (t.enabled) needs |= t.penalty->needs();
+  if (needs & kNeedAngularJerk) needs |= kNeedAngularAcceleration;
   if (needs & kNeedAngularAcceleration) needs |= kNeedAngularVelocity;
   if (needs & kNeedAngularVelocity) needs |= kNeedAttitude;
   return needs;
@@ -96,6 +97,13 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
         throw InputError(file, ts.field + ".type", e.what() + plugin_hint);
       }
     }
+    // Checked for every term, enabled or not: set_enabled may switch it on later.
+    if ((term.penalty->needs() & kNeedAngularJerk) && !m.attitude->has_angular_jerk())
+      throw InputError(file, ts.field + ".type",
+                       fmt::format("the term '{}' reads the angular jerk, which the attitude map "
+                                   "'{}' does not give (has_angular_jerk() is false); use a "
+                                   "built-in map (settings.attitude_map)",
+                                   ts.type, m.attitude->name()));
     m.terms.push_back(std::move(term));
   }
   m.needs = needs_of(m.terms);

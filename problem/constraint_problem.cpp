@@ -12,7 +12,8 @@ namespace {
 constexpr int kMaxDeriv = 5;    // z .. z''' plus one more for d/dT
 
 bool reads_attitude(unsigned needs) {
-  return (needs & (kNeedAttitude | kNeedAngularVelocity | kNeedAngularAcceleration)) != 0;
+  return (needs & (kNeedAttitude | kNeedAngularVelocity | kNeedAngularAcceleration |
+                   kNeedAngularJerk)) != 0;
 }
 
 }  // namespace
@@ -38,7 +39,8 @@ ConstraintProblem::ConstraintProblem(const ProblemModel& model)
     unsigned needs = t.penalty->needs();
     term_attitude_[k] = reads_attitude(needs);
     attitude_ = attitude_ || term_attitude_[k];
-    if (needs & kNeedJerk) deriv_ = 3;
+    if (needs & (kNeedJerk | kNeedAngularJerk)) deriv_ = 3;  // omega_ddot reads sigma(3)
+    angular_jerk_ = angular_jerk_ || (needs & kNeedAngularJerk) != 0;
   }
   if (attitude_) deriv_ = std::max(deriv_, 2);  // omega_dot reads sigma''
 
@@ -198,9 +200,15 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
     st.v = z[1].head<3>().transpose();
     st.a = z[2].head<3>().transpose();
     st.j = z[3].head<3>().transpose();
-    if (attitude_) {
+    if (attitude_ && angular_jerk_) {  // the third order, recomputed in the reverse pass
+      model_.attitude->forward_jerk(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
+                                    z[2].tail<3>().transpose(), z[3].tail<3>().transpose(), att,
+                                    st.omega_ddot);
+    } else if (attitude_) {
       model_.attitude->forward_cached(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
                                       z[2].tail<3>().transpose(), att, cache_);
+    }
+    if (attitude_) {
       st.q = att.q;
       st.R = att.R;
       st.omega = att.omega;
@@ -234,10 +242,19 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
         gz[3] << g.j.transpose(), 0.0, 0.0, 0.0;
         if (term_attitude_[k]) {
           Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
-          model_.attitude->backward_cached(cache_, z[0].tail<3>().transpose(),
-                                           z[1].tail<3>().transpose(),
-                                           z[2].tail<3>().transpose(), g.R, g.omega,
-                                           g.omega_dot, gs, gds, gdds);
+          if (angular_jerk_) {
+            Vec3 gddds = Vec3::Zero();
+            model_.attitude->backward_jerk(
+                z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
+                z[2].tail<3>().transpose(), z[3].tail<3>().transpose(), g.R, g.omega,
+                g.omega_dot, g.omega_ddot, gs, gds, gdds, gddds);
+            gz[3].tail<3>() = gddds.transpose();
+          } else {
+            model_.attitude->backward_cached(cache_, z[0].tail<3>().transpose(),
+                                             z[1].tail<3>().transpose(),
+                                             z[2].tail<3>().transpose(), g.R, g.omega,
+                                             g.omega_dot, gs, gds, gdds);
+          }
           gz[0].tail<3>() = gs.transpose();
           gz[1].tail<3>() = gds.transpose();
           gz[2].tail<3>() = gdds.transpose();

@@ -64,6 +64,7 @@ class ConstraintProblem final : public ConstrainedObjective {
   int n_ = 0, order_ = 0, pieces_ = 0, kappa_ = 0;
   int deriv_ = 2;            // highest state derivative the constraint terms read
   bool attitude_ = false;    // some constraint term reads R / omega / omega_dot
+  bool angular_jerk_ = false;  // some constraint term reads omega_ddot (the third order)
   std::vector<int> terms_;   // enabled terms with residuals
   std::vector<bool> term_attitude_;  // per model term: its rows have sigma columns
   std::vector<int> max_residuals_;   // per model term: largest residual count at one sample

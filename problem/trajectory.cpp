@@ -1,6 +1,7 @@
 #include "problem/trajectory.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "problem/piece_sampler.hpp"
 
@@ -73,6 +74,15 @@ SampleState Trajectory::sample(double t) const {
   s.R = f.R;
   s.omega = f.angular_velocity;
   s.omega_dot = f.angular_acceleration;
+  if (attitude_->has_angular_jerk()) {
+    AttitudeState a;
+    const int i = s.piece;
+    attitude_->forward_jerk(derivative(i, local, 0).tail<3>(), derivative(i, local, 1).tail<3>(),
+                            derivative(i, local, 2).tail<3>(), derivative(i, local, 3).tail<3>(),
+                            a, s.omega_ddot);
+  } else {
+    s.omega_ddot.setConstant(std::numeric_limits<double>::quiet_NaN());  // the map lacks it
+  }
   return s;
 }
 

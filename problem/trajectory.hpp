@@ -31,7 +31,8 @@ class Trajectory {
 
   // t is clamped to [0, duration()].
   FlatState state(double t) const;
-  // The same instant as the state a penalty term sees.
+  // The same instant as the state a penalty term sees (omega_ddot is NaN when the attitude map
+  // does not give the angular jerk).
   SampleState sample(double t) const;
   // Which piece holds time t, and the local time within it.
   int locate(double t, double* local) const;

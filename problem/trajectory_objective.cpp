@@ -20,7 +20,8 @@ double angular_speed_of(const void* p) {
 }
 
 bool reads_attitude(unsigned needs) {
-  return (needs & (kNeedAttitude | kNeedAngularVelocity | kNeedAngularAcceleration)) != 0;
+  return (needs & (kNeedAttitude | kNeedAngularVelocity | kNeedAngularAcceleration |
+                   kNeedAngularJerk)) != 0;
 }
 
 }  // namespace
@@ -45,7 +46,7 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
   term_reads_attitude_.assign(model.terms.size(), false);
   for (std::size_t k = 0; k < model.terms.size(); ++k) {
     const unsigned needs = model.terms[k].penalty->needs();
-    if (needs & kNeedJerk) deriv_ = 3;
+    if (needs & (kNeedJerk | kNeedAngularJerk)) deriv_ = 3;  // omega_ddot reads sigma(3)
     if (!reads_attitude(needs)) continue;
     term_reads_attitude_[k] = true;
     attitude_terms_.push_back(k);
@@ -189,6 +190,8 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
   const std::size_t nterms = m.terms.size();
   const std::size_t stride = static_cast<std::size_t>(m.layout.pieces);
   const bool needs_attitude = reads_attitude(m.needs);  // of the terms enabled now
+  // The third order (no cache: only terms on rates of the torque read it).
+  const bool angular_jerk = (m.needs & kNeedAngularJerk) != 0;
   for (int i = begin; i < end; ++i) {
     const double T = T_[i], t0 = start_[i];
     double* piece_terms = piece_terms_.data() + i * nterms;
@@ -225,8 +228,12 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
           }
       }
       if (needs_attitude && !attitude) ++scratch.without_attitude;
+      const Vec3 ddds = angular_jerk ? Vec3(z3.row(j).tail<3>().transpose()) : Vec3::Zero();
       if (attitude) {
-        m.attitude->forward_cached(s, ds, dds, att, cache);
+        if (angular_jerk)
+          m.attitude->forward_jerk(s, ds, dds, ddds, att, st.omega_ddot);
+        else
+          m.attitude->forward_cached(s, ds, dds, att, cache);
         st.q = att.q;
         st.R = att.R;
         st.omega = att.omega;
@@ -254,8 +261,15 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
       gz[3] << grad.j.transpose(), 0.0, 0.0, 0.0;
       if (attitude) {
         Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
-        m.attitude->backward_cached(cache, s, ds, dds, grad.R, grad.omega, grad.omega_dot, gs,
-                                    gds, gdds);
+        if (angular_jerk) {
+          Vec3 gddds = Vec3::Zero();
+          m.attitude->backward_jerk(s, ds, dds, ddds, grad.R, grad.omega, grad.omega_dot,
+                                    grad.omega_ddot, gs, gds, gdds, gddds);
+          gz[3].tail<3>() = gddds.transpose();
+        } else {
+          m.attitude->backward_cached(cache, s, ds, dds, grad.R, grad.omega, grad.omega_dot, gs,
+                                      gds, gdds);
+        }
         gz[0].tail<3>() = gs.transpose();
         gz[1].tail<3>() = gds.transpose();
         gz[2].tail<3>() = gdds.transpose();

@@ -3,10 +3,10 @@
 // needed). A term is checked where the planner uses it, on "flat points" (position, attitude
 // parameter and their derivatives, as the core samples them):
 //  - its state gradient, field by field (p, v, a, j, R as a free 3x3 matrix, omega,
-//    omega_dot), against central differences of its value;
-//  - the same gradient pushed through the chosen attitude map's backward(), against central
-//    differences in sigma, sigma' and sigma'' (this also catches a term that reads q, which has
-//    no gradient);
+//    omega_dot, omega_ddot), against central differences of its value;
+//  - the same gradient pushed through the chosen attitude map's backward() (backward_jerk()
+//    for a term that reads omega_ddot), against central differences in sigma, sigma', sigma''
+//    (and sigma''') (this also catches a term that reads q, which has no gradient);
 //  - its residual rows (the hard-constrained form), if it has residuals;
 //  - the rest of the contract: f finite and >= 0; f independent of `scale`; the gradient
 //    ADDED to grad, not written over it; zero gradient where f = 0; no state field read that
@@ -54,6 +54,7 @@ struct FlatPoint {
   int piece = 0, polytope = 0;
   Vec3 p = Vec3::Zero(), v = Vec3::Zero(), a = Vec3::Zero(), j = Vec3::Zero();
   Vec3 sigma = Vec3::Zero(), dsigma = Vec3::Zero(), ddsigma = Vec3::Zero();
+  Vec3 dddsigma = Vec3::Zero();  // for omega_ddot
 };
 
 struct GradientCheckOptions {
@@ -96,14 +97,15 @@ struct TermCheck {
 
 namespace gradient_check_detail {
 
-constexpr int kStateFields = 27;
+constexpr int kStateFields = 30;
 
 inline const char* state_field_name(int k, char* buf, std::size_t n) {
   static const char* vec[] = {"p", "v", "a", "j"};
   if (k < 12) std::snprintf(buf, n, "%s[%d]", vec[k / 3], k % 3);
   else if (k < 21) std::snprintf(buf, n, "R[%d][%d]", (k - 12) / 3, (k - 12) % 3);
   else if (k < 24) std::snprintf(buf, n, "omega[%d]", k - 21);
-  else std::snprintf(buf, n, "omega_dot[%d]", k - 24);
+  else if (k < 27) std::snprintf(buf, n, "omega_dot[%d]", k - 24);
+  else std::snprintf(buf, n, "omega_ddot[%d]", k - 27);
   return buf;
 }
 inline std::string state_field(int k) {
@@ -117,7 +119,8 @@ inline double& field(SampleState& s, int k) {
   if (k < 12) return s.j[k - 9];
   if (k < 21) return s.R((k - 12) / 3, (k - 12) % 3);
   if (k < 24) return s.omega[k - 21];
-  return s.omega_dot[k - 24];
+  if (k < 27) return s.omega_dot[k - 24];
+  return s.omega_ddot[k - 27];
 }
 inline double field(const StateGradient& g, int k) {
   if (k < 3) return g.p[k];
@@ -126,7 +129,8 @@ inline double field(const StateGradient& g, int k) {
   if (k < 12) return g.j[k - 9];
   if (k < 21) return g.R((k - 12) / 3, (k - 12) % 3);
   if (k < 24) return g.omega[k - 21];
-  return g.omega_dot[k - 24];
+  if (k < 27) return g.omega_dot[k - 24];
+  return g.omega_ddot[k - 27];
 }
 inline double& field(StateGradient& g, int k) {
   if (k < 3) return g.p[k];
@@ -135,18 +139,20 @@ inline double& field(StateGradient& g, int k) {
   if (k < 12) return g.j[k - 9];
   if (k < 21) return g.R((k - 12) / 3, (k - 12) % 3);
   if (k < 24) return g.omega[k - 21];
-  return g.omega_dot[k - 24];
+  if (k < 27) return g.omega_dot[k - 24];
+  return g.omega_ddot[k - 27];
 }
 inline std::string sigma_field(int k) {
-  static const char* name[] = {"sigma", "sigma'", "sigma''"};
+  static const char* name[] = {"sigma", "sigma'", "sigma''", "sigma'''"};
   return fmt::format("{}[{}]", name[k / 3], k % 3);
 }
 inline double& sigma_input(FlatPoint& x, int k) {
-  Vec3& v = k < 3 ? x.sigma : k < 6 ? x.dsigma : x.ddsigma;
+  Vec3& v = k < 3 ? x.sigma : k < 6 ? x.dsigma : k < 9 ? x.ddsigma : x.dddsigma;
   return v[k % 3];
 }
 
 inline unsigned closure(unsigned needs) {
+  if (needs & kNeedAngularJerk) needs |= kNeedAngularAcceleration;
   if (needs & kNeedAngularAcceleration) needs |= kNeedAngularVelocity;
   if (needs & kNeedAngularVelocity) needs |= kNeedAttitude;
   return needs;
@@ -249,6 +255,12 @@ inline SampleState state_at(const FlatPoint& x, const AttitudeMap& map) {
   s.R = att.R;
   s.omega = att.omega;
   s.omega_dot = att.omega_dot;
+  if (map.has_angular_jerk()) {
+    AttitudeState third;
+    map.forward_jerk(x.sigma, x.dsigma, x.ddsigma, x.dddsigma, third, s.omega_ddot);
+  } else {
+    s.omega_ddot.setConstant(std::numeric_limits<double>::quiet_NaN());  // the map lacks it
+  }
   return s;
 }
 
@@ -285,6 +297,7 @@ inline std::vector<FlatPoint> points_along(const Trajectory& traj, int n,
     x.sigma = z[0].tail<3>();
     x.dsigma = z[1].tail<3>();
     x.ddsigma = z[2].tail<3>();
+    x.dddsigma = z[3].tail<3>();
     out.push_back(x);
   }
   return out;
@@ -318,6 +331,7 @@ inline std::vector<FlatPoint> random_points(const std::vector<FlatPoint>& around
     x.sigma = map.from_quaternion(q, x.sigma);
     x.dsigma = gauss(lambda);
     x.ddsigma = gauss(3 * lambda);
+    x.dddsigma = gauss(10 * lambda);
     out.push_back(x);
   }
   return out;
@@ -376,7 +390,8 @@ inline TermCheck check_term(const std::string& name, const Penalty& term, const 
       const Hidden hidden[] = {{kNeedJerk, "j (kNeedJerk)"},
                                {kNeedAttitude, "q or R (kNeedAttitude)"},
                                {kNeedAngularVelocity, "omega (kNeedAngularVelocity)"},
-                               {kNeedAngularAcceleration, "omega_dot (kNeedAngularAcceleration)"}};
+                               {kNeedAngularAcceleration, "omega_dot (kNeedAngularAcceleration)"},
+                               {kNeedAngularJerk, "omega_ddot (kNeedAngularJerk)"}};
       for (const auto& h : hidden) {
         if (needs & h.need) continue;
         SampleState t = s;
@@ -384,6 +399,7 @@ inline TermCheck check_term(const std::string& name, const Penalty& term, const 
         if (h.need == kNeedAttitude) t.q.setConstant(nan), t.R.setConstant(nan);
         if (h.need == kNeedAngularVelocity) t.omega.setConstant(nan);
         if (h.need == kNeedAngularAcceleration) t.omega_dot.setConstant(nan);
+        if (h.need == kNeedAngularJerk) t.omega_ddot.setConstant(nan);
         if (!(value(t) == f))
           d::add_fault(out, std::string("reads ") + h.what + ", which needs() does not declare, at " +
                                 x.label);
@@ -453,12 +469,19 @@ inline TermCheck check_term(const std::string& name, const Penalty& term, const 
 
     // Through the attitude map: what the planner actually differentiates.
     if (needs & kNeedAttitude) {
-      Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
-      map.backward(x.sigma, x.dsigma, x.ddsigma, g.R / scale, g.omega / scale,
-                   g.omega_dot / scale, gs, gds, gdds);
+      Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero(), gddds = Vec3::Zero();
+      const bool third = (needs & kNeedAngularJerk) != 0;  // the planner refuses it otherwise
+      if (third)
+        map.backward_jerk(x.sigma, x.dsigma, x.ddsigma, x.dddsigma, g.R / scale, g.omega / scale,
+                          g.omega_dot / scale, g.omega_ddot / scale, gs, gds, gdds, gddds);
+      else
+        map.backward(x.sigma, x.dsigma, x.ddsigma, g.R / scale, g.omega / scale,
+                     g.omega_dot / scale, gs, gds, gdds);
       std::vector<double> a9 = {gs[0], gs[1], gs[2], gds[0], gds[1], gds[2], gdds[0], gdds[1], gdds[2]};
-      std::vector<std::optional<double>> n9(9);
-      for (int k = 0; k < 9; ++k) {
+      if (third) a9.insert(a9.end(), {gddds[0], gddds[1], gddds[2]});
+      const int inputs = static_cast<int>(a9.size());
+      std::vector<std::optional<double>> n9(inputs);
+      for (int k = 0; k < inputs; ++k) {
         FlatPoint y = x;
         n9[k] = d::closest_estimate(
             [&](double u) { d::sigma_input(y, k) = u; return value(state_at(y, map)); },

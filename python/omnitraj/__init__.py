@@ -58,10 +58,10 @@ class Penalty(_abc.ABC):
     (shape N x 3, mass, inertia, gravity, corridor and shrunk as lists of (A, b), safety_margin).
 
     needs      which state fields beyond p, v, a it reads: any of "attitude" (q, R),
-               "angular_velocity", "angular_acceleration", "jerk"
+               "angular_velocity", "angular_acceleration", "jerk", "angular_jerk" (omega_ddot)
     evaluate(state) -> (f, {field: df/dfield})  the integrand f >= 0, 0 where the constraint
                holds, and its gradient for the fields it reads: "p", "v", "a", "j" (3),
-               "R" (3 x 3), "omega", "omega_dot" (3)
+               "R" (3 x 3), "omega", "omega_dot", "omega_ddot" (3)
     violation(state) -> float  the worst violation in `unit` (<= 0 when satisfied)
     unit, limit  the violation's unit, and the limit it is judged against as a fraction (0:
                absolute, like the corridor's metres)

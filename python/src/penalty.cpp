@@ -57,10 +57,11 @@ unsigned needs_of(const py::object& instance, const std::string& name) {
     else if (s == "angular_velocity") bits |= kNeedAngularVelocity;
     else if (s == "angular_acceleration") bits |= kNeedAngularAcceleration;
     else if (s == "jerk") bits |= kNeedJerk;
+    else if (s == "angular_jerk") bits |= kNeedAngularJerk;
     else
       throw InputError("", "penalty " + name + ".needs",
                        fmt::format("unknown need '{}' (known: attitude, angular_velocity, "
-                                   "angular_acceleration, jerk)", s));
+                                   "angular_acceleration, jerk, angular_jerk)", s));
   }
   return bits;
 }
@@ -71,7 +72,9 @@ struct Field {
   int rows, cols;
 };
 constexpr Field kFields[] = {{"p", 3, 1}, {"v", 3, 1}, {"a", 3, 1}, {"j", 3, 1},
-                             {"R", 3, 3}, {"omega", 3, 1}, {"omega_dot", 3, 1}};
+                             {"R", 3, 3}, {"omega", 3, 1}, {"omega_dot", 3, 1},
+                             {"omega_ddot", 3, 1}};
+constexpr int kFieldCount = static_cast<int>(sizeof kFields / sizeof kFields[0]);
 
 double* field_data(StateGradient& g, int k) {
   switch (k) {
@@ -81,7 +84,8 @@ double* field_data(StateGradient& g, int k) {
     case 3: return g.j.data();
     case 4: return g.R.data();
     case 5: return g.omega.data();
-    default: return g.omega_dot.data();
+    case 6: return g.omega_dot.data();
+    default: return g.omega_ddot.data();
   }
 }
 
@@ -174,11 +178,11 @@ class PythonTerm final : public Penalty {
     for (const auto& [key, value] : g) {
       const std::string k = py::str(key);
       int field = -1;
-      for (int i = 0; i < 7; ++i)
+      for (int i = 0; i < kFieldCount; ++i)
         if (k == kFields[i].key) field = i;
       if (field < 0)
         fail(s, fmt::format("returned an unknown gradient field '{}' (known: p, v, a, j, R, "
-                            "omega, omega_dot)", k));
+                            "omega, omega_dot, omega_ddot)", k));
       if (kFields[field].cols == 3) {
         const Mat3 d = value.cast<Mat3>();
         if (!d.allFinite()) fail(s, fmt::format("returned a gradient '{}' that is not finite", k));
@@ -220,7 +224,9 @@ void add_penalty(py::module_& m) {
       .def_readonly("R", &SampleState::R, "body -> world; only when it needs 'attitude'")
       .def_readonly("omega", &SampleState::omega, "only when it needs 'angular_velocity'")
       .def_readonly("omega_dot", &SampleState::omega_dot,
-                    "only when it needs 'angular_acceleration'");
+                    "only when it needs 'angular_acceleration'")
+      .def_readonly("omega_ddot", &SampleState::omega_ddot,
+                    "angular jerk; only when it needs 'angular_jerk'");
 
   m.def(
       "_register_penalty",

@@ -1,7 +1,8 @@
 """Penalty terms written in Python: one that binds (a ceiling over every body vertex) is held
 on dense samples of the planned trajectory and passes the gradient checker; a wrong gradient
-fails it; a term that raises, returns NaN or asks for an unknown field stops with an
-InputError naming it, never a crash.
+fails it; a term on the angular jerk (the attitude map's third order) is checked too; a term
+that raises, returns NaN or asks for an unknown field stops with an InputError naming it, never
+a crash.
 """
 import os
 
@@ -96,11 +97,30 @@ class UnknownNeed(Ceiling):
     needs = ("attitude", "temperature")
 
 
+class AngularJerk(omnitraj.Penalty):
+    """|omega''| <= max: a term on the attitude map's third order"""
+    needs = ("angular_jerk",)
+    unit = "rad/s^3"
+
+    def __init__(self, params, context):
+        super().__init__(params, context)
+        self.max = params["max"]
+
+    def evaluate(self, s):
+        over = float(s.omega_ddot @ s.omega_ddot) - self.max ** 2
+        if over <= 0.0:
+            return 0.0, {}
+        return over ** 3, {"omega_ddot": 6.0 * over ** 2 * s.omega_ddot}
+
+    def violation(self, s):
+        return float(np.linalg.norm(s.omega_ddot)) - self.max
+
+
 for name, cls in [("ceiling", Ceiling), ("wrong_ceiling", WrongCeiling),
                   ("ceiling_constraints", CeilingConstraints),
                   ("wrong_constraints", WrongConstraints),
                   ("raising_ceiling", Raises), ("nan_term", NotANumber),
-                  ("unknown_need", UnknownNeed)]:
+                  ("unknown_need", UnknownNeed), ("angular_jerk_limit", AngularJerk)]:
     if name not in {e["name"] for e in omnitraj.penalties()}:
         omnitraj.register_penalty(name, cls)
 
@@ -131,6 +151,16 @@ def test_a_python_term_is_held_and_passes_the_checker():
     report = omnitraj.check(problem, along=16, random=16)
     assert report["ok"], report
     assert report["terms"]["ceiling"]["exercised"]
+
+
+def test_a_term_on_the_angular_jerk_passes_the_checker_and_plans():
+    problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
+    problem.add_term("angular_jerk_limit", 1e3, max=0.05)
+    report = omnitraj.check(problem, along=16, random=16)
+    assert report["ok"], report
+    assert report["terms"]["angular_jerk_limit"]["exercised"]
+    result = omnitraj.plan(problem)
+    assert "angular_jerk_limit" in result.violations
 
 
 def test_a_wrong_gradient_fails_the_checker():
