@@ -11,6 +11,7 @@
 #include "io/json_file.hpp"
 #include "state/actuators.hpp"
 #include "io/json_vector.hpp"
+#include "penalties/body_wrench.hpp"
 
 namespace omnitraj {
 namespace {
@@ -150,7 +151,13 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
     }
     j["rotor_limits"] = {{"thrust_range", thrust}};
     if (!tilt.empty()) j["rotor_limits"]["tilt_range"] = tilt;
+    if (!tilt.empty() && model.spec.vehicle.actuators.tilt_rate_limit > 0.0)
+      j["rotor_limits"]["tilt_rate_limit"] = model.spec.vehicle.actuators.tilt_rate_limit;
   }
+  // Tilt rates need the rates of the force and torque, hence the map's angular jerk.
+  const bool tilt_rates =
+      allocation && allocation->tilting() && traj.attitude_map().has_angular_jerk();
+  const RigidBody body{model.spec.vehicle.mass, model.spec.vehicle.inertia, model.spec.gravity};
   for (int k = 0; k <= n; ++k) {
     const double t = k == n ? T : k * dt;
     FlatState f = traj.state(t);
@@ -170,6 +177,11 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
       const RotorCommands c = allocation->allocate(f.force, f.torque);
       samples.back()["rotor_thrust"] = c.thrust;
       if (!c.tilt.empty()) samples.back()["rotor_tilt"] = c.tilt;
+      if (tilt_rates) {
+        const SampleState st = traj.sample(t);
+        samples.back()["rotor_tilt_rate"] = allocation->tilt_rates(
+            f.force, f.torque, body_force_rate(body, st), body_torque_rate(body, st));
+      }
     }
   }
   j["samples"] = samples;

@@ -3,7 +3,7 @@
 // and torque
 //   tau_b = w_b x (J w_b) + J dw_b,  w_b = R^T omega,  dw_b = R^T omega_dot,
 // with their vector-Jacobian products, for the terms that limit them (R as a free 3x3 matrix,
-// like every state gradient).
+// like every state gradient), and the same for their time derivatives.
 #pragma once
 
 #include "penalties/penalty.hpp"
@@ -29,5 +29,18 @@ Vec3 body_torque(const RigidBody& body, const SampleState& s);
 // ADDS (d tau_b / d state)^T w to grad (fields R, omega and omega_dot).
 void add_body_torque_vjp(const RigidBody& body, const SampleState& s, const Vec3& w,
                          StateGradient& grad);
+
+// Their time derivatives, for limits on rates of the rotors (R' = [omega]x R, world omega):
+//   f_b' = m R^T (j - omega x (a - g)),
+//   tau_b' = dw_b x J w_b + w_b x J dw_b + J ddw_b,  ddw_b = R^T (omega_ddot - omega x omega_dot).
+Vec3 body_force_rate(const RigidBody& body, const SampleState& s);
+// ADDS (d f_b' / d state)^T w to grad (fields a, j, R and omega).
+void add_body_force_rate_vjp(const RigidBody& body, const SampleState& s, const Vec3& w,
+                             StateGradient& grad);
+
+Vec3 body_torque_rate(const RigidBody& body, const SampleState& s);
+// ADDS (d tau_b' / d state)^T w to grad (fields R, omega, omega_dot and omega_ddot).
+void add_body_torque_rate_vjp(const RigidBody& body, const SampleState& s, const Vec3& w,
+                              StateGradient& grad);
 
 }  // namespace omnitraj

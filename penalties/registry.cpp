@@ -13,6 +13,7 @@
 #include "penalties/penalty.hpp"
 #include "penalties/rotor_limits.hpp"
 #include "penalties/tilt_limit.hpp"
+#include "penalties/tilt_rate.hpp"
 
 namespace omnitraj {
 namespace {
@@ -204,6 +205,36 @@ void register_rotor_limits(PenaltyRegistry& registry) {
       "every rotor's tilt angle (minimum-norm allocation of the body wrench) within "
       "[min, max] (rad, in [-pi, pi]; default each rotor's [tilt_min, tilt_max]; tilt-rotors "
       "only)");
+  registry.add(
+      "tilt_rate",
+      [need_actuators](const Params& p, const PenaltyContext& ctx) -> std::unique_ptr<Penalty> {
+        p.allow_only({"max"});
+        need_actuators(p, ctx, "tilt_rate");
+        const Actuators& rotors = ctx.vehicle.actuators;
+        if (std::none_of(rotors.rotors.begin(), rotors.rotors.end(),
+                         [](const Rotor& r) { return r.tilting; }))
+          p.fail("type", "tilt_rate needs tilting rotors, but vehicle.actuators" +
+                             (rotors.preset.empty() ? std::string()
+                                                    : " (preset " + rotors.preset + ")") +
+                             " has fixed-tilt rotors");
+        double max = rotors.tilt_rate_limit;
+        if (p.has("max")) {
+          max = p.required_number("max");
+          if (!(max > 0.0) || !std::isfinite(max))
+            p.fail("max", "must be a positive number of rad/s (got " + number_text(max) + ")");
+        } else if (!(max > 0.0)) {
+          p.fail("type",
+                 "tilt_rate needs a limit: vehicle.actuators.tilt_rate_limit is 0 (none); set "
+                 "it, or give the term a 'max' (rad/s)");
+        }
+        try {
+          return std::make_unique<TiltRateLimit>(RigidBody::of(ctx), rotors, max);
+        } catch (const std::invalid_argument& e) {
+          p.fail("type", std::string("tilt_rate: vehicle.actuators.") + e.what());
+        }
+      },
+      "every rotor's tilt rate (of the minimum-norm allocation; it reads the angular jerk) "
+      "within [-max, max] (rad/s; default vehicle.actuators.tilt_rate_limit; tilt-rotors only)");
 }
 
 }  // namespace

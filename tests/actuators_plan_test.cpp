@@ -4,6 +4,7 @@
 // it with the term. The thrusts and tilts are checked by an allocation written here from the
 // written problem's rotors and each written sample's force and torque, not by the planner's.
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include <Eigen/QR>
@@ -196,6 +197,64 @@ TEST(ActuatorsPlan, AFastClimbExceedsALowThrustLimitWithoutTheTermAndKeepsItWith
   // With the ideal wrench (no rotors in the loop) nothing saturates.
   o.motors = false;
   EXPECT_FALSE(simulate(*off.flight, without, o).motors);
+}
+
+// The tilt rates of the written samples, by central differences of the tilts allocated above
+// (unwrapped) over the evenly spaced samples (the last, shorter interval is left out), and the
+// largest difference from the file's own rotor_tilt_rate.
+struct Rates {
+  double worst = 0.0, file_gap = 0.0;
+};
+Rates tilt_rates_written(const Allocated& a, const json& trajectory) {
+  const json& samples = trajectory["samples"];
+  const double kPi = 3.14159265358979323846;
+  Rates out;
+  for (std::size_t k = 1; k + 2 < samples.size(); ++k) {
+    const double dt = samples[k + 1]["t"].get<double>() - samples[k - 1]["t"].get<double>();
+    for (std::size_t i = 0; i < a.tilt[k].size(); ++i) {
+      double d = a.tilt[k + 1][i] - a.tilt[k - 1][i];
+      d -= 2.0 * kPi * std::round(d / (2.0 * kPi));
+      const double rate = d / dt;
+      out.worst = std::max(out.worst, std::abs(rate));
+      out.file_gap = std::max(out.file_gap,
+                              std::abs(rate - samples[k]["rotor_tilt_rate"][i].get<double>()));
+    }
+  }
+  return out;
+}
+
+// Through the slot rolled by about 90 degrees, the tilt-rotor's tilts turn fast; with a tilt
+// rate limit of 0.5 rad/s they exceed it without `tilt_rate` and keep it with the term (checked
+// on the written samples by differences of the tilts allocated here).
+TEST(ActuatorsPlan, ATiltRateLimitIsExceededWithoutTheTermAndKeptWithIt) {
+  const double limit = 0.5;
+  ProblemSpec without = slot_problem();
+  without.vehicle.actuators = parse_problem([&] {
+    json doc = problem_to_json(without);
+    doc["vehicle"]["actuators"] = {{"preset", "tilt_rotor_hexarotor"}, {"tilt_rate_limit", limit}};
+    return doc;
+  }(), "slot", "").vehicle.actuators;
+  without.add_term("rotor_thrust", 1e3);
+  ProblemSpec with = without;
+  with.add_term("tilt_rate", 1e3);
+
+  const Planned off = plan(without);
+  const Allocated a_off = allocate_written(off.problem, off.trajectory);
+  const Rates r_off = tilt_rates_written(a_off, off.trajectory);
+  EXPECT_TRUE(off.verified);
+  EXPECT_GT(r_off.worst, 1.3 * limit) << "without the term the tilts should turn faster";
+  EXPECT_LT(r_off.file_gap, 0.02 * std::max(1.0, r_off.worst)) << "the file's tilt rates";
+  EXPECT_EQ(off.trajectory["rotor_limits"]["tilt_rate_limit"].get<double>(), limit);
+
+  const Planned on = plan(with);
+  const Allocated a_on = allocate_written(on.problem, on.trajectory);
+  const Rates r_on = tilt_rates_written(a_on, on.trajectory);
+  EXPECT_TRUE(on.verified);
+  EXPECT_LE(r_on.worst, 1.05 * limit + 0.01) << "within the check's 5 % (and the differences')";
+  EXPECT_LT(r_on.file_gap, 0.02);
+  EXPECT_LE(a_on.worst_over, 0.0) << "a thrust outside [0, 15] N";
+  std::printf("tilt rate without the term %.3f rad/s, with it %.3f (limit %.1f)\n", r_off.worst,
+              r_on.worst, limit);
 }
 
 }  // namespace

@@ -127,7 +127,7 @@ TEST_F(CliTest, ListJsonHasEveryBuiltIn) {
 
 // ---------------------------------------------------------------- examples and settings
 
-// examples/*.json are the built-in scenarios exactly (regenerate them with
+// examples/SCENARIO.json are the built-in scenarios exactly (regenerate them with
 // `omnitraj demo --scenario X --out DIR` when a scenario changes), and each plans to exit 0.
 TEST_F(CliTest, ExamplesAreTheScenariosAndPlan) {
   for (const std::string name : scenario_names()) {
@@ -146,6 +146,28 @@ TEST_F(CliTest, ExamplesAreTheScenariosAndPlan) {
     EXPECT_EQ(t["format"], "omnitraj-trajectory/1");
     EXPECT_EQ(t["verified"], true) << name;
   }
+}
+
+// examples/slot_tilt_rotor.json (the slot on the tilt-rotor preset with a 0.5 rad/s tilt rate
+// limit and the rotor terms) plans verified, its samples carry the rotors' tilt rates within
+// the check's 5 %, and `check` passes every term's gradient, tilt_rate's among them.
+TEST_F(CliTest, TheTiltRotorExamplePlansWithinItsTiltRateAndChecks) {
+  const fs::path path = source_dir() / "examples" / "slot_tilt_rotor.json";
+  TempDir dir;
+  const CliRun r = run_omnitraj("plan " + quote(path.string()) + " -o " + quote(dir.file("t.json")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("tilt_rate"), std::string::npos) << r.out;
+  const json t = json::parse(slurp(dir.file("t.json")));
+  EXPECT_EQ(t["verified"], true);
+  EXPECT_EQ(t["rotor_limits"]["tilt_rate_limit"], 0.5);
+  double worst = 0.0;
+  for (const json& s : t["samples"])
+    for (const json& rate : s["rotor_tilt_rate"]) worst = std::max(worst, std::abs(rate.get<double>()));
+  EXPECT_GT(worst, 0.4) << "the limit should bind";
+  EXPECT_LE(worst, 0.5 * 1.05);
+  const CliRun c = run_omnitraj("check " + quote(path.string()));
+  EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
+  EXPECT_NE(c.out.find("tilt_rate                ok"), std::string::npos) << c.out;
 }
 
 // settings.attitude_map and settings.solver in the file are used; the flags override them.

@@ -1,7 +1,8 @@
 // The rotor terms rotor_thrust and tilt_angle (penalties/rotor_limits): their state gradients
 // and residual rows against central differences on both presets where the limits are
 // violated, their values against hover worked out by hand and against Allocation::allocate,
-// their refusals, and that evaluating them allocates nothing (alone and in the objective).
+// their refusals, and that evaluating them allocates nothing (alone and in the objective, there
+// with tilt_rate too, whose own checks are in tilt_rate_test.cpp).
 // This binary counts allocations (support/allocation_counter.hpp, included once, here).
 #include <gtest/gtest.h>
 
@@ -544,7 +545,7 @@ TEST(RotorTermAllocations, EvaluateViolationAndResidualsAllocateNothing) {
   }
 }
 
-// In the objective too, both terms active (tests/objective_alloc_test.cpp's slot has no
+// In the objective too, both terms and tilt_rate active (tests/objective_alloc_test.cpp's slot has no
 // actuators, so it cannot hold them).
 TEST(RotorTermAllocations, ObjectiveWithTheTermsAllocatesNothing) {
 #ifndef OMNITRAJ_COUNTS_NEW
@@ -559,6 +560,7 @@ TEST(RotorTermAllocations, ObjectiveWithTheTermsAllocatesNothing) {
     for (Rotor& r : spec.vehicle.actuators.rotors) r.f_max = 3.4;  // hover needs 3.27 N
     spec.add_term("rotor_thrust", 1e3);
     spec.add_term("tilt_angle", 1e3, {{"min", -0.05}, {"max", 0.05}});
+    spec.add_term("tilt_rate", 1e3, {{"max", 0.05}});  // the third-order attitude path too
     Planner planner(spec);
     TrajectoryObjective& f = planner.objective();
     std::vector<VecX> points;
@@ -574,8 +576,9 @@ TEST(RotorTermAllocations, ObjectiveWithTheTermsAllocatesNothing) {
     f.evaluate(points[0], g);  // the warm-up
     const auto& parts = f.parts().terms;
     ASSERT_EQ(parts.size(), spec.penalties.size());
-    EXPECT_GT(parts[parts.size() - 2], 0.0) << "rotor_thrust inactive";
-    EXPECT_GT(parts[parts.size() - 1], 0.0) << "tilt_angle inactive";
+    EXPECT_GT(parts[parts.size() - 3], 0.0) << "rotor_thrust inactive";
+    EXPECT_GT(parts[parts.size() - 2], 0.0) << "tilt_angle inactive";
+    EXPECT_GT(parts[parts.size() - 1], 0.0) << "tilt_rate inactive";
     double sum = 0.0;
     const Counts before = now();
     for (int repeat = 0; repeat < 2; ++repeat)

@@ -9,8 +9,8 @@ Writes into DIR:
   attitude.png  roll, pitch and yaw (Z-Y-X Euler angles of the attitude) over time
   top_view.png  obstacles, corridor polytopes, path, trajectory and the body seen from above
   view_3d.png   the same in 3-D
-  rotors.png    (with vehicle.actuators) every rotor's thrust and, for a tilt-rotor, tilt over
-                time against their ranges (the trajectory file's rotor_limits)
+  rotors.png    (with vehicle.actuators) every rotor's thrust and, for a tilt-rotor, tilt and
+                tilt rate over time against their ranges (the trajectory file's rotor_limits)
 
 Needs numpy and matplotlib (Debian: sudo apt-get install python3-matplotlib); when the
 python3 that runs it lacks them, it re-runs itself with /usr/bin/python3 (plot_support.py). Reads the
@@ -201,7 +201,7 @@ def plot_attitude(traj, out):
 
 
 def plot_rotors(traj, out):
-    """Thrust (and tilt) per rotor against the ranges the trajectory file states."""
+    """Thrust (and tilt and tilt rate) per rotor against the ranges the trajectory file states."""
     s = traj["samples"]
     limits = traj.get("rotor_limits")
     if not s or "rotor_thrust" not in s[0] or not limits:
@@ -209,8 +209,9 @@ def plot_rotors(traj, out):
     t = np.array([x["t"] for x in s])
     thrust = np.array([x["rotor_thrust"] for x in s], float)
     tilting = "rotor_tilt" in s[0]
-    fig, axes = plt.subplots(2 if tilting else 1, 1, figsize=(8, 5.5 if tilting else 3.4),
-                             sharex=True, squeeze=False)
+    rates = "rotor_tilt_rate" in s[0]
+    rows = 1 + tilting + rates
+    fig, axes = plt.subplots(rows, 1, figsize=(8, 1.0 + 2.4 * rows), sharex=True, squeeze=False)
     ax = axes[0][0]
     for i in range(thrust.shape[1]):
         ax.plot(t, thrust[:, i], lw=1.0, label=f"rotor {i}")
@@ -230,6 +231,16 @@ def plot_rotors(traj, out):
         for v in (min(r[0] for r in limits["tilt_range"]), max(r[1] for r in limits["tilt_range"])):
             ax.axhline(math.degrees(v), color="tab:red", ls="--", lw=1.0)
         ax.set_ylabel("tilt (deg)")
+        ax.grid(alpha=0.3)
+    if rates:
+        rate = np.array([x["rotor_tilt_rate"] for x in s], float)
+        ax = axes[-1][0]
+        for i in range(rate.shape[1]):
+            ax.plot(t, rate[:, i], lw=1.0)
+        if "tilt_rate_limit" in limits:
+            for v in (-limits["tilt_rate_limit"], limits["tilt_rate_limit"]):
+                ax.axhline(v, color="tab:red", ls="--", lw=1.0)
+        ax.set_ylabel("tilt rate (rad/s)")
         ax.grid(alpha=0.3)
     axes[-1][0].set_xlabel("time (s)")
     fig.suptitle("Rotors: minimum-norm allocation of the body wrench (ranges dashed)")

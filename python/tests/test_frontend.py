@@ -79,11 +79,12 @@ def test_the_ablation_example_runs(tmp_path):
     r = subprocess.run([sys.executable, script, "--out", str(tmp_path), "--suite", "2",
                         "--binary", BINARY], capture_output=True, text=True, env=os.environ)
     assert r.returncode == 0, r.stderr
-    assert "6 problems x 3 attitude maps" in r.stdout, r.stdout
+    examples = [f for f in os.listdir(os.path.join(SOURCE, "examples")) if f.endswith(".json")]
+    assert f"{len(examples) + 2} problems x 3 attitude maps" in r.stdout, r.stdout
     for m in ("stereographic", "euler_zyx", "lie_algebra"):
         assert m in r.stdout
     rows = [json.loads(line) for line in open(tmp_path / "rows.jsonl")]
-    assert len(rows) == 18 and all("solve_time_ms" in row for row in rows)
+    assert len(rows) == 3 * (len(examples) + 2) and all("solve_time_ms" in row for row in rows)
     try:
         import matplotlib  # noqa: F401
     except ImportError:

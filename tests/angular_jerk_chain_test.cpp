@@ -1,0 +1,169 @@
+// The core's chain rule through sigma''' (kNeedAngularJerk, the tilt_rate term): the penalty
+// form's gradient and the constrained form's Jacobian against central differences, for every
+// attitude map; and the planner's refusal of such a term with a map that does not give the
+// angular jerk.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "attitude/attitude_map.hpp"
+#include "core/error.hpp"
+#include "io/problem_reader.hpp"
+#include "io/problem_writer.hpp"
+#include "planner/planner.hpp"
+#include "plugins/builtins.hpp"
+#include "problem/constraint_problem.hpp"
+#include "problem/scenarios.hpp"
+#include "verify/finite_difference.hpp"
+
+namespace omnitraj {
+namespace {
+
+using nlohmann::json;
+
+// The slot with the tilt-rotor preset and only the energy, the time and a tight tilt_rate
+// (0.2 rad/s, so that the perturbed guess violates it), for attitude map `map`.
+ProblemSpec tilt_rate_problem(const std::string& map, int order) {
+  register_builtins();
+  const ProblemSpec slot = slot_problem();
+  json doc = problem_to_json(slot);
+  doc["vehicle"]["actuators"] = "tilt_rotor_hexarotor";
+  ProblemSpec spec = parse_problem(doc, "slot", "");
+  spec.settings.attitude_map = map;
+  spec.settings.order = order;
+  spec.settings.samples_per_piece = 4;
+  for (TermSpec& t : spec.penalties) t.enabled = false;
+  spec.add_term("tilt_rate", 1.0).params["max"] = 0.2;
+  return spec;
+}
+
+VecX perturbed_guess(Planner& planner, unsigned seed) {
+  VecX x = planner.initial_guess();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  for (int i = 0; i < x.size(); ++i) x[i] += noise(rng);
+  return x;
+}
+
+class AngularJerkChain : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AngularJerkChain, PenaltyFormGradientMatchesCentralDifferences) {
+  for (int order : {3, 4}) {
+    Planner planner(tilt_rate_problem(GetParam(), order));
+    TrajectoryObjective& f = planner.objective();
+    const VecX x = perturbed_guess(planner, 5);
+    VecX g(x.size()), scratch(x.size());
+    const double f0 = f.evaluate(x, g);
+    ASSERT_GT(f.parts().terms.back(), 0.0) << "the tilt rate should be violated here";
+    int resolved = 0;
+    for (int i = 0; i < x.size(); ++i) {
+      const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
+      auto along = [&](double v) {
+        VecX y = x;
+        y[i] = v;
+        return f.evaluate(y, scratch);
+      };
+      const double fd = testing::five_point(along, x[i], h);
+      // As objective_test: a few ulps of |f| per value through the stencil's weights.
+      const double rounding = 6 * std::numeric_limits<double>::epsilon() * std::abs(f0) / h;
+      const double scale = std::max({1.0, std::abs(fd), std::abs(g[i])});
+      EXPECT_LT(std::abs(fd - g[i]), 1e-5 * scale + rounding)
+          << GetParam() << " s = " << order << ", variable " << i << ": " << g[i] << " vs " << fd;
+      if (rounding < 1e-4 * scale) ++resolved;
+    }
+    EXPECT_GE(resolved, 0.7 * x.size());
+  }
+}
+
+TEST_P(AngularJerkChain, ConstrainedFormJacobianMatchesCentralDifferences) {
+  Planner planner(tilt_rate_problem(GetParam(), 4));
+  ConstraintProblem problem(planner.model());
+  const int n = problem.dimension(), m = problem.constraint_count();
+  ASSERT_GT(m, 0);
+  const VecX x = perturbed_guess(planner, 7);
+  std::vector<double> values(problem.jacobian_columns().size());
+  VecX c0(m);
+  ASSERT_TRUE(problem.constraints(x, c0, values.data()));
+  ASSERT_GT(c0.maxCoeff(), 0.0) << "some tilt rate should exceed 0.2 rad/s here";
+  MatX J = MatX::Zero(m, n);
+  const auto& start = problem.jacobian_row_start();
+  const auto& cols = problem.jacobian_columns();
+  for (int r = 0; r < m; ++r)
+    for (int e = start[r]; e < start[r + 1]; ++e) J(r, cols[e]) = values[e];
+  for (int i = 0; i < n; ++i) {
+    const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
+    auto at = [&](double v) {
+      VecX y = x;
+      y[i] = v;
+      VecX out(m);
+      EXPECT_TRUE(problem.constraints(y, out, nullptr));
+      return out;
+    };
+    const VecX fd =
+        (8.0 * (at(x[i] + h) - at(x[i] - h)) - (at(x[i] + 2 * h) - at(x[i] - 2 * h))) / (12 * h);
+    for (int r = 0; r < m; ++r)
+      ASSERT_LT(testing::relative_error(J(r, i), fd[r]), 1e-5)
+          << GetParam() << " row " << r << " column " << i << ": " << J(r, i) << " vs " << fd[r];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMap, AngularJerkChain,
+                         ::testing::Values("stereographic", "euler_zyx", "lie_algebra"),
+                         [](const auto& info) { return info.param; });
+
+// A map of a user's that gives no third order: the stereographic map's second order only.
+class SecondOrderOnly final : public AttitudeMap {
+ public:
+  std::string name() const override { return "second_order_only"; }
+  std::string description() const override { return "test: no angular jerk"; }
+  void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
+               AttitudeState& out) const override {
+    inner_->forward(s, ds, dds, out);
+  }
+  void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+                const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
+                Vec3& g_dds) const override {
+    inner_->backward(s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  }
+  Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override {
+    return inner_->from_quaternion(q, near);
+  }
+
+ private:
+  std::unique_ptr<AttitudeMap> inner_ = attitude_maps().create("stereographic");
+};
+
+TEST(AngularJerk, AMapWithoutItIsRefusedForTheTermEvenDisabled) {
+  register_builtins();
+  if (!attitude_maps().contains("second_order_only"))
+    attitude_maps().add(
+        "second_order_only", [] { return std::unique_ptr<AttitudeMap>(new SecondOrderOnly); },
+        "test");
+  ProblemSpec spec = tilt_rate_problem("second_order_only", 4);
+  try {
+    Planner planner(spec);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("penalties["), std::string::npos) << m;
+    EXPECT_NE(m.find("].type: the term 'tilt_rate' reads the angular jerk, which the attitude map "
+                     "'second_order_only' does not give"),
+              std::string::npos)
+        << m;
+  }
+  spec.penalties.back().enabled = false;  // set_enabled could switch it on later
+  EXPECT_THROW(Planner{spec}, InputError);
+  spec.penalties.pop_back();  // without the term the map plans as any other
+  for (TermSpec& t : spec.penalties) t.enabled = true;
+  Planner planner(spec);
+  EXPECT_NO_THROW(planner.plan());
+}
+
+}  // namespace
+}  // namespace omnitraj
