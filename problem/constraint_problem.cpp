@@ -39,7 +39,7 @@ ConstraintProblem::ConstraintProblem(const ProblemModel& model)
     unsigned needs = t.penalty->needs();
     term_attitude_[k] = reads_attitude(needs);
     attitude_ = attitude_ || term_attitude_[k];
-    if (needs & (kNeedJerk | kNeedAngularJerk)) deriv_ = 3;  // omega_ddot reads sigma(3)
+    if (needs & (kNeedJerk | kNeedAngularJerk)) deriv_ = 3;  // omega_ddot reads sigma'''
     angular_jerk_ = angular_jerk_ || (needs & kNeedAngularJerk) != 0;
   }
   if (attitude_) deriv_ = std::max(deriv_, 2);  // omega_dot reads sigma''

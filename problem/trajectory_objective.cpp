@@ -46,7 +46,7 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
   term_reads_attitude_.assign(model.terms.size(), false);
   for (std::size_t k = 0; k < model.terms.size(); ++k) {
     const unsigned needs = model.terms[k].penalty->needs();
-    if (needs & (kNeedJerk | kNeedAngularJerk)) deriv_ = 3;  // omega_ddot reads sigma(3)
+    if (needs & (kNeedJerk | kNeedAngularJerk)) deriv_ = 3;  // omega_ddot reads sigma'''
     if (!reads_attitude(needs)) continue;
     term_reads_attitude_[k] = true;
     attitude_terms_.push_back(k);

@@ -22,6 +22,8 @@
 #include "problem/scenarios.hpp"
 #include "verify/finite_difference.hpp"
 
+#include "support/dense_jacobian.hpp"
+
 namespace omnitraj {
 namespace {
 
@@ -87,15 +89,10 @@ TEST_P(AngularJerkChain, ConstrainedFormJacobianMatchesCentralDifferences) {
   const int n = problem.dimension(), m = problem.constraint_count();
   ASSERT_GT(m, 0);
   const VecX x = perturbed_guess(planner, 7);
-  std::vector<double> values(problem.jacobian_columns().size());
-  VecX c0(m);
-  ASSERT_TRUE(problem.constraints(x, c0, values.data()));
+  VecX c0;
+  MatX J;
+  testing::dense_jacobian(problem, x, c0, J);
   ASSERT_GT(c0.maxCoeff(), 0.0) << "some tilt rate should exceed 0.2 rad/s here";
-  MatX J = MatX::Zero(m, n);
-  const auto& start = problem.jacobian_row_start();
-  const auto& cols = problem.jacobian_columns();
-  for (int r = 0; r < m; ++r)
-    for (int e = start[r]; e < start[r + 1]; ++e) J(r, cols[e]) = values[e];
   for (int i = 0; i < n; ++i) {
     const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
     auto at = [&](double v) {

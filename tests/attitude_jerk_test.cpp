@@ -16,28 +16,15 @@
 #include "attitude/lie_algebra.hpp"
 #include "attitude/quaternion_jet3.hpp"
 
+#include "support/builtin_maps.hpp"
+
 namespace omnitraj {
 namespace {
 
-AttitudeMapRegistry& builtin() {
-  static AttitudeMapRegistry* registry = [] {
-    auto* r = new AttitudeMapRegistry("attitude map");
-    register_builtin_attitude_maps(*r);
-    return r;
-  }();
-  return *registry;
-}
-
-std::vector<std::string> map_names() {
-  std::vector<std::string> names;
-  for (const auto& e : builtin().entries()) names.push_back(e.name);
-  return names;
-}
-
-Vec3 random_vec(std::mt19937& rng, double scale = 1.0) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return scale * Vec3(n(rng), n(rng), n(rng));
-}
+using testing::builtin;
+using testing::central_difference;
+using testing::map_names;
+using testing::random_vec;
 
 // Zero and tiny (the exponential map's series), both sides of its switch to the closed form
 // (|phi| = 3), near gimbal lock, a 2 pi shell, far out (the stereographic pole), and random.
@@ -50,12 +37,6 @@ std::vector<Vec3> test_points() {
                            30.0 * dir()};
   for (int i = 0; i < 6; ++i) pts.push_back(random_vec(rng));
   return pts;
-}
-
-// 4th-order central difference.
-template <class F>
-auto central_difference(F f, double h) -> decltype(f(0.0)) {
-  return (-f(2 * h) + 8.0 * f(h) - 8.0 * f(-h) + f(-2 * h)) / (12.0 * h);
 }
 
 using In = Eigen::Matrix<double, 12, 1>;   // sigma, sigma', sigma'', sigma'''
@@ -200,23 +181,16 @@ TEST(LieAlgebraJerk, FourthDerivativesOfTheScalars) {
     EXPECT_EQ(c.f3, c3.f3);
     EXPECT_EQ(s.f3, s3.f3);
     EXPECT_EQ(s.f0, s3.f0);
-    const double h = 1e-4;
-    const double dc3 = central_difference(
-        [&](double e) {
+    // Both third derivatives at once.
+    const Eigen::Vector2d d3 = central_difference(
+        [&](double e) -> Eigen::Vector2d {
           jet::Taylor3 a, b;
           LieAlgebraMap::scalars(n + e, a, b);
-          return a.f3;
+          return {a.f3, b.f3};
         },
-        h);
-    const double ds3 = central_difference(
-        [&](double e) {
-          jet::Taylor3 a, b;
-          LieAlgebraMap::scalars(n + e, a, b);
-          return b.f3;
-        },
-        h);
-    EXPECT_NEAR(c.f4, dc3, 1e-9 * std::max(1e-3, std::abs(c.f4))) << "n = " << n;
-    EXPECT_NEAR(s.f4, ds3, 1e-9 * std::max(1e-3, std::abs(s.f4))) << "n = " << n;
+        1e-4);
+    EXPECT_NEAR(c.f4, d3[0], 1e-9 * std::max(1e-3, std::abs(c.f4))) << "n = " << n;
+    EXPECT_NEAR(s.f4, d3[1], 1e-9 * std::max(1e-3, std::abs(s.f4))) << "n = " << n;
   }
   // At n = 0 from the series: s'''' = 4! / (2 * 4^4 * 9!) (the x^4 term of sin(u)/u is u^8/9!).
   jet3::Taylor4 c, s;

@@ -13,6 +13,8 @@
 #include "attitude/lie_algebra.hpp"
 #include "attitude/quaternion_jet.hpp"
 
+#include "support/builtin_maps.hpp"
+
 // forward and backward run per sample in the planner's hot loop and must not touch the heap.
 // Every allocation (operator new and Eigen's alike) ends in malloc; on glibc this program's
 // malloc replaces the library's and forwards to its internal entry point. Not under sanitizers,
@@ -41,25 +43,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-AttitudeMapRegistry& builtin() {
-  static AttitudeMapRegistry* registry = [] {
-    auto* r = new AttitudeMapRegistry("attitude map");
-    register_builtin_attitude_maps(*r);
-    return r;
-  }();
-  return *registry;
-}
-
-std::vector<std::string> map_names() {
-  std::vector<std::string> names;
-  for (const auto& e : builtin().entries()) names.push_back(e.name);
-  return names;
-}
-
-Vec3 random_vec(std::mt19937& rng, double scale = 1.0) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return scale * Vec3(n(rng), n(rng), n(rng));
-}
+using testing::builtin;
+using testing::central_difference;
+using testing::map_names;
+using testing::random_vec;
 
 Vec3 random_dir(std::mt19937& rng) { return random_vec(rng).normalized(); }
 
@@ -98,12 +85,6 @@ Out forward_stacked(const AttitudeMap& map, const In& x) {
   AttitudeState st;
   map.forward(x.head<3>(), x.segment<3>(3), x.tail<3>(), st);
   return stack(st);
-}
-
-// 4th-order central difference of a vector function of one variable.
-template <class F>
-auto central_difference(F f, double h) -> decltype(f(0.0)) {
-  return (-f(2 * h) + 8.0 * f(h) - 8.0 * f(-h) + f(-2 * h)) / (12.0 * h);
 }
 
 Mat3 reference_rotation(const Vec4& q) {

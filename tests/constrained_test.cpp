@@ -17,6 +17,8 @@
 #include "problem/scenarios.hpp"
 #include "verify/finite_difference.hpp"
 
+#include "support/dense_jacobian.hpp"
+
 namespace omnitraj {
 namespace {
 
@@ -143,17 +145,7 @@ struct Case {
   int order;
 };
 
-void dense_jacobian(ConstraintProblem& problem, const VecX& x, VecX& c, MatX& J) {
-  const int m = problem.constraint_count(), n = problem.dimension();
-  std::vector<double> values(problem.jacobian_columns().size());
-  c.resize(m);
-  ASSERT_TRUE(problem.constraints(x, c, values.data()));
-  J = MatX::Zero(m, n);
-  const auto& start = problem.jacobian_row_start();
-  const auto& cols = problem.jacobian_columns();
-  for (int r = 0; r < m; ++r)
-    for (int e = start[r]; e < start[r + 1]; ++e) J(r, cols[e]) = values[e];
-}
+using testing::dense_jacobian;
 
 class ConstrainedForm : public ::testing::TestWithParam<Case> {};
 

@@ -25,6 +25,7 @@
 #include "verify/gradient_checker.hpp"
 
 #include "support/allocation_counter.hpp"
+#include "support/rotor_fixture.hpp"
 #include "support/state_fields.hpp"
 
 namespace omnitraj {
@@ -36,31 +37,7 @@ using testing::zero_gradient;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The default 2 kg vehicle with a preset's rotors ("" = none). `skew` makes the inertia
-// non-diagonal, so that a transposed J in the torque's VJP would show.
-struct Fixture {
-  explicit Fixture(const std::string& preset, bool skew = false) {
-    register_builtins();
-    vehicle = paper_vehicle();
-    if (skew) vehicle.inertia << 0.06, 0.004, -0.002, 0.004, 0.07, 0.003, -0.002, 0.003, 0.1;
-    if (!preset.empty()) vehicle.actuators = actuator_preset(preset);
-    const PolytopeSpec b = box(Vec3(-1, -1, 0), Vec3(1, 1, 2));
-    given = {*make_polytope(b.A, b.b).polytope};
-    shrunk = {*shrink(given[0], 0.03).polytope};
-  }
-  std::unique_ptr<Penalty> make(const std::string& type, json params) const {
-    params["type"] = type;
-    const PenaltyContext ctx{vehicle, 9.81, given, shrunk, 0.03};
-    return penalties().create(type, Params(params, "test.json", "penalties[0]"), ctx);
-  }
-  RigidBody body() const { return RigidBody{vehicle.mass, vehicle.inertia, 9.81}; }
-  // The allocation's own thrusts and tilts at s.
-  RotorCommands allocate(const SampleState& s) const {
-    return Allocation(vehicle.actuators).allocate(body_force(body(), s), body_torque(body(), s));
-  }
-  Vehicle vehicle;
-  std::vector<ConvexPolytope> given, shrunk;
-};
+using Fixture = testing::RotorFixture;
 
 SampleState random_state(std::mt19937& rng, double scale) {
   std::normal_distribution<double> n(0.0, scale);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "penalties/body_wrench.hpp"
@@ -21,6 +22,7 @@
 #include "verify/finite_difference.hpp"
 #include "verify/gradient_checker.hpp"
 
+#include "support/rotor_fixture.hpp"
 #include "support/state_fields.hpp"
 
 namespace omnitraj {
@@ -33,26 +35,13 @@ using testing::zero_gradient;
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The paper's 2 kg vehicle with a non-diagonal inertia (a transposed J would show) and the
-// tilt-rotor preset, or another preset, or none ("").
-struct Fixture {
-  explicit Fixture(const std::string& preset = "tilt_rotor_hexarotor", bool skew = true) {
-    register_builtins();
-    vehicle = paper_vehicle();
-    if (skew) vehicle.inertia << 0.06, 0.004, -0.002, 0.004, 0.07, 0.003, -0.002, 0.003, 0.1;
-    if (!preset.empty()) vehicle.actuators = actuator_preset(preset);
-    const PolytopeSpec b = box(Vec3(-1, -1, 0), Vec3(1, 1, 2));
-    given = {*make_polytope(b.A, b.b).polytope};
-    shrunk = {*shrink(given[0], 0.03).polytope};
-  }
+// The tilt-rotor preset with a non-diagonal inertia unless said otherwise; terms by name.
+struct Fixture : testing::RotorFixture {
+  explicit Fixture(const std::string& preset = "tilt_rotor_hexarotor", bool skew = true)
+      : RotorFixture(preset, skew) {}
   std::unique_ptr<Penalty> make(json params) const {
-    params["type"] = "tilt_rate";
-    const PenaltyContext ctx{vehicle, 9.81, given, shrunk, 0.03};
-    return penalties().create("tilt_rate", Params(params, "test.json", "penalties[0]"), ctx);
+    return RotorFixture::make("tilt_rate", std::move(params));
   }
-  RigidBody body() const { return RigidBody{vehicle.mass, vehicle.inertia, 9.81}; }
-  Vehicle vehicle;
-  std::vector<ConvexPolytope> given, shrunk;
 };
 
 // A flight: quartic position and attitude parameter in time, the attitude through `map`'s
@@ -169,8 +158,7 @@ TEST(BodyWrenchRate, VectorJacobianProductsMatchDifferencesFieldByField) {
 
 // The smallest thrust of the allocation at s: near zero the tilt turns as 1/T.
 double least_thrust(const Fixture& fx, const SampleState& s) {
-  const RotorCommands c =
-      Allocation(fx.vehicle.actuators).allocate(body_force(fx.body(), s), body_torque(fx.body(), s));
+  const RotorCommands c = fx.allocate(s);
   return *std::min_element(c.thrust.begin(), c.thrust.end());
 }
 

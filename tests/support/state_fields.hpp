@@ -1,5 +1,5 @@
 // Every scalar of a sampled state that a term may read, by index (p, v, a, j, R row by row,
-// omega, omega_dot: 27 in all), for finite-difference checks of state gradients. The indexing
+// omega, omega_dot, omega_ddot: 30 in all), for finite-difference checks of state gradients. The indexing
 // is the gradient checker's own (verify/gradient_checker.hpp), so the tests perturb exactly
 // what the checker that plugin authors use perturbs.
 #pragma once
