@@ -32,24 +32,24 @@ struct SeriesCoefficients {
 };
 constexpr SeriesCoefficients kSeries;
 
-// S and its first four derivatives at x.
-void bessel_scalars(double x, double& C, double S[5]) {
+// S and its first K = 3 or 4 derivatives at x, S[0 .. K] (the fourth only for the angular
+// jerk: the second-order path, which every evaluation takes, does not pay for it).
+template <int K>
+void bessel_scalars(double x, double& C, double* S) {
+  static_assert(K == 3 || K == 4, "S up to the third or fourth derivative");
   if (x < kSeriesEnd) {
-    // Horner for the polynomial and its first three derivatives at once; p_k holds the
-    // k-th derivative divided by k!.
-    double p0 = kSeries.s[kTerms - 1], p1 = 0.0, p2 = 0.0, p3 = 0.0, p4 = 0.0;
+    // Horner for the polynomial and its first K derivatives at once; p[k] holds the k-th
+    // derivative divided by k!.
+    double p[K + 1] = {kSeries.s[kTerms - 1]};
     for (int m = kTerms - 2; m >= 0; --m) {
-      p4 = p4 * x + p3;
-      p3 = p3 * x + p2;
-      p2 = p2 * x + p1;
-      p1 = p1 * x + p0;
-      p0 = p0 * x + kSeries.s[m];
+      for (int k = K; k > 0; --k) p[k] = p[k] * x + p[k - 1];
+      p[0] = p[0] * x + kSeries.s[m];
     }
-    S[0] = p0;
-    S[1] = p1;
-    S[2] = 2.0 * p2;
-    S[3] = 6.0 * p3;
-    S[4] = 24.0 * p4;
+    double factorial = 1.0;
+    for (int k = 0; k <= K; ++k) {
+      if (k > 1) factorial *= k;
+      S[k] = factorial * p[k];
+    }
     C = std::cos(std::sqrt(x));
     return;
   }
@@ -63,18 +63,20 @@ void bessel_scalars(double x, double& C, double S[5]) {
   S[1] = -0.5 * j1 * iu;
   S[2] = 0.25 * j2 * iu2;
   S[3] = -0.125 * j3 * iu2 * iu;
-  // j_4 cancels more (about 3.5 digits at u = 1.5); only the angular jerk's reverse reads it.
-  const double j4 = (105.0 * iu2 * iu2 - 45.0 * iu2 + 1.0) * sn * iu -
-                    (105.0 * iu2 - 10.0) * cs * iu2;
-  S[4] = 0.0625 * j4 * iu2 * iu2;
+  if constexpr (K == 4) {
+    // j_4 cancels more: about 3.5 digits at u = 1.5.
+    const double j4 = (105.0 * iu2 * iu2 - 45.0 * iu2 + 1.0) * sn * iu -
+                      (105.0 * iu2 - 10.0) * cs * iu2;
+    S[4] = 0.0625 * j4 * iu2 * iu2;
+  }
   C = cs;
 }
 
 }  // namespace
 
 void LieAlgebraMap::scalars(double n, jet::Taylor3& c, jet::Taylor3& s) {
-  double C, S[5];
-  bessel_scalars(0.25 * n, C, S);
+  double C, S[4];
+  bessel_scalars<3>(0.25 * n, C, S);
   // d/dn = (1/4) d/dx.
   c = {C, -S[0] / 8.0, -S[1] / 32.0, -S[2] / 128.0};
   s = {S[0] / 2.0, S[1] / 8.0, S[2] / 32.0, S[3] / 128.0};
@@ -82,7 +84,7 @@ void LieAlgebraMap::scalars(double n, jet::Taylor3& c, jet::Taylor3& s) {
 
 void LieAlgebraMap::scalars4(double n, jet3::Taylor4& c, jet3::Taylor4& s) {
   double C, S[5];
-  bessel_scalars(0.25 * n, C, S);
+  bessel_scalars<4>(0.25 * n, C, S);
   c = {C, -S[0] / 8.0, -S[1] / 32.0, -S[2] / 128.0, -S[3] / 512.0};
   s = {S[0] / 2.0, S[1] / 8.0, S[2] / 32.0, S[3] / 128.0, S[4] / 512.0};
 }
