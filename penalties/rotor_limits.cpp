@@ -103,6 +103,7 @@ double RotorLimit::violation(const SampleState& s) const {
   double worst = -std::numeric_limits<double>::infinity();
   for (const Row& r : rotors_) {
     const double q = quantity(r, w, nullptr);
+    if (std::isnan(q)) return q;  // never "inside" (std::max would drop it)
     worst = std::max({worst, q - r.upper, r.lower - q});
   }
   return worst;

@@ -42,7 +42,8 @@ void TiltRateLimit::add_vjp(const SampleState& s, const Vec6& g, const Vec6& g_r
 double TiltRateLimit::rate_of(const Row& r, const Wrench& w, Vec6* d_w, Vec6* d_dw) const {
   const double u = r.u.dot(w.w), v = r.v.dot(w.w);
   const double T2 = u * u + v * v;
-  if (!(std::sqrt(T2) > Allocation::kZeroThrust)) {
+  // (A NaN wrench falls through, so that the rate and the violation are NaN, never "inside".)
+  if (T2 <= Allocation::kZeroThrust * Allocation::kZeroThrust) {
     if (d_w) d_w->setZero(), d_dw->setZero();
     return 0.0;
   }
@@ -79,7 +80,11 @@ double TiltRateLimit::evaluate(const SampleState& s, double scale, StateGradient
 double TiltRateLimit::violation(const SampleState& s) const {
   const Wrench w = wrench(s);
   double worst = -std::numeric_limits<double>::infinity();
-  for (const Row& r : rows_) worst = std::max(worst, std::abs(rate_of(r, w, nullptr, nullptr)) - max_);
+  for (const Row& r : rows_) {
+    const double excess = std::abs(rate_of(r, w, nullptr, nullptr)) - max_;
+    if (std::isnan(excess)) return excess;  // std::max would drop it
+    worst = std::max(worst, excess);
+  }
   return worst;
 }
 

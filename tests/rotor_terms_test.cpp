@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <utility>
@@ -398,6 +399,20 @@ std::string error_of(const Fixture& fx, const std::string& type, json params) {
     return e.what();
   }
   return "(no error)";
+}
+
+// A NaN in the state is never "inside" the limits.
+TEST(RotorTerms, ANotANumberStateIsNeverWithinTheLimits) {
+  for (const char* preset : {"fixed_tilt_hexarotor", "tilt_rotor_hexarotor"}) {
+    const Fixture fx(preset);
+    SampleState s = hover();
+    s.a.x() = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(std::isnan(fx.make("rotor_thrust", json::object())->violation(s))) << preset;
+  }
+  const Fixture fx("tilt_rotor_hexarotor");
+  SampleState s = hover();
+  s.omega_dot.y() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(fx.make("tilt_angle", json::object())->violation(s)));
 }
 
 TEST(RotorTerms, RefuseAVehicleWithoutActuators) {

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -280,6 +281,19 @@ TEST(TiltRate, ZeroAtZeroThrust) {
   EXPECT_EQ(term->evaluate(s, 1.0, g), 0.0);
   for (int k = 0; k < kStateFields; ++k) EXPECT_EQ(field(g, k), 0.0) << k;
   EXPECT_DOUBLE_EQ(term->violation(s), -0.1);
+}
+
+// A NaN in the state (omega_ddot from a map without the third order, say) is never "inside".
+TEST(TiltRate, ANotANumberStateIsNeverWithinTheLimit) {
+  const Fixture fx;
+  auto term = fx.make({{"max", 1.0}});
+  std::mt19937 rng(9);
+  SampleState s = random_state(rng, 0.3);
+  s.omega_ddot.setConstant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(std::isnan(term->violation(s)));
+  s = random_state(rng, 0.3);
+  s.a.setConstant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_TRUE(std::isnan(term->violation(s)));
 }
 
 std::string error_of(const Fixture& fx, json params) {
