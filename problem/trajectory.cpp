@@ -60,29 +60,31 @@ FlatState Trajectory::state(double t) const {
 }
 
 SampleState Trajectory::sample(double t) const {
-  const FlatState f = state(t);
   double local = 0.0;
   SampleState s;
-  s.t = f.t;
+  s.t = std::clamp(t, 0.0, total_);
   s.piece = locate(t, &local);
   s.polytope = piece_polytope_[s.piece];
-  s.p = f.position;
-  s.v = f.velocity;
-  s.a = f.acceleration;
-  s.j = f.jerk;
-  s.q = f.attitude;
-  s.R = f.R;
-  s.omega = f.angular_velocity;
-  s.omega_dot = f.angular_acceleration;
+  const Vec6 z0 = derivative(s.piece, local, 0), z1 = derivative(s.piece, local, 1),
+             z2 = derivative(s.piece, local, 2), z3 = derivative(s.piece, local, 3);
+  s.p = z0.head<3>();
+  s.v = z1.head<3>();
+  s.a = z2.head<3>();
+  s.j = z3.head<3>();
+  // One pass of the map: its third order gives the same q, R, omega and omega_dot as
+  // forward() (tests/attitude_jerk_test.cpp) and omega_ddot besides.
+  AttitudeState a;
   if (attitude_->has_angular_jerk()) {
-    AttitudeState a;
-    const int i = s.piece;
-    attitude_->forward_jerk(derivative(i, local, 0).tail<3>(), derivative(i, local, 1).tail<3>(),
-                            derivative(i, local, 2).tail<3>(), derivative(i, local, 3).tail<3>(),
-                            a, s.omega_ddot);
+    attitude_->forward_jerk(z0.tail<3>(), z1.tail<3>(), z2.tail<3>(), z3.tail<3>(), a,
+                            s.omega_ddot);
   } else {
+    attitude_->forward(z0.tail<3>(), z1.tail<3>(), z2.tail<3>(), a);
     s.omega_ddot.setConstant(std::numeric_limits<double>::quiet_NaN());  // the map lacks it
   }
+  s.q = a.q;
+  s.R = a.R;
+  s.omega = a.omega;
+  s.omega_dot = a.omega_dot;
   return s;
 }
 
