@@ -23,6 +23,60 @@ void for_each_end_row(int s, int pieces, int i, F&& f) {
   }
 }
 
+// The four triangular sweeps of the banded solves with the column count fixed at compile
+// time. The rows of X alias one another, so the generic loops must store row i after every
+// term; here row i lives in registers for the whole sum. The operations and their order are
+// those of the generic loops, so the results are the same bits.
+// B is the banded LU (row r, column c at B[r * w + c - r + band]).
+template <int C>
+void solve_fixed(const double* B, int n, int band, double* X) {
+  const int w = 2 * band + 1;
+  for (int i = 0; i < n; ++i) {  // L (unit lower)
+    const double* li = B + static_cast<size_t>(i) * w + band - i;
+    double acc[C];
+    for (int c = 0; c < C; ++c) acc[c] = X[i * C + c];
+    for (int j = std::max(0, i - band); j < i; ++j)
+      for (int c = 0; c < C; ++c) acc[c] -= li[j] * X[j * C + c];
+    for (int c = 0; c < C; ++c) X[i * C + c] = acc[c];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // U
+    const double* ui = B + static_cast<size_t>(i) * w + band - i;
+    const int last = std::min(n - 1, i + band);
+    double acc[C];
+    for (int c = 0; c < C; ++c) acc[c] = X[i * C + c];
+    for (int j = i + 1; j <= last; ++j)
+      for (int c = 0; c < C; ++c) acc[c] -= ui[j] * X[j * C + c];
+    const double inv = 1.0 / ui[i];
+    for (int c = 0; c < C; ++c) X[i * C + c] = acc[c] * inv;
+  }
+}
+
+template <int C>
+void solve_transposed_fixed(const double* B, int n, int band, double* X) {
+  const int w = 2 * band + 1;
+  const auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band]; };
+  for (int i = 0; i < n; ++i) {  // U^T (lower)
+    double acc[C];
+    for (int c = 0; c < C; ++c) acc[c] = X[i * C + c];
+    for (int j = std::max(0, i - band); j < i; ++j) {
+      const double u = at(j, i);
+      for (int c = 0; c < C; ++c) acc[c] -= u * X[j * C + c];
+    }
+    const double inv = 1.0 / at(i, i);
+    for (int c = 0; c < C; ++c) X[i * C + c] = acc[c] * inv;
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T (unit upper)
+    const int last = std::min(n - 1, i + band);
+    double acc[C];
+    for (int c = 0; c < C; ++c) acc[c] = X[i * C + c];
+    for (int j = i + 1; j <= last; ++j) {
+      const double l = at(j, i);
+      for (int c = 0; c < C; ++c) acc[c] -= l * X[j * C + c];
+    }
+    for (int c = 0; c < C; ++c) X[i * C + c] = acc[c];
+  }
+}
+
 }  // namespace
 
 // All end derivatives 1 .. 2s-1 of piece i in one pass: der[d][column].
@@ -124,6 +178,7 @@ void Minco::factorise() {
 // so the inner loops are short and vectorise.
 void Minco::solve_in_place(RowMat& x) const {
   const int m = static_cast<int>(x.cols()), w = 2 * band_ + 1;
+  if (m == 6) return solve_fixed<6>(lu_.data(), n_, band_, x.data());  // z = [p; sigma]
   double* X = x.data();
   const double* B = lu_.data();
   for (int i = 0; i < n_; ++i) {
@@ -152,6 +207,7 @@ void Minco::solve_in_place(RowMat& x) const {
 void Minco::solve_transposed_in_place(RowMat& x) const {
   // A^T = U^T L^T: forward with U^T (lower), then backward with L^T (unit upper).
   const int m = static_cast<int>(x.cols()), w = 2 * band_ + 1;
+  if (m == 6) return solve_transposed_fixed<6>(lu_.data(), n_, band_, x.data());
   double* X = x.data();
   const double* B = lu_.data();
   auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band_]; };

@@ -204,6 +204,26 @@ TEST_P(MincoTest, ExplicitEnergyGradientMatchesDifferencesInCoefficients) {
   }
 }
 
+TEST_P(MincoTest, ColumnCountsGiveTheSameColumns) {
+  // Six columns take compile-time-width solves, other counts the generic loops: the first
+  // three columns of a six-column problem must be those of the same three-column problem,
+  // coefficients and the gradient through c(q, T) alike, to the last bit (same operations).
+  const auto [s, M] = GetParam();
+  minco.generate(points, T);
+  RowMat gc = W, gq;
+  VecX gT = VecX::Zero(M);
+  minco.propagate(gc, gT, gq);
+  Minco three;
+  three.configure(s, M, 3);
+  three.set_boundary(head.leftCols(3), tail.leftCols(3));
+  three.generate(points.leftCols(3), T);
+  RowMat gc3 = W.leftCols(3), gq3;
+  VecX gT3 = VecX::Zero(M);
+  three.propagate(gc3, gT3, gq3);
+  EXPECT_EQ(three.coefficients(), minco.coefficients().leftCols(3));
+  EXPECT_EQ(gq3, gq.leftCols(3));
+}
+
 INSTANTIATE_TEST_SUITE_P(Orders, MincoTest,
                          ::testing::Values(Case{2, 1}, Case{2, 4}, Case{3, 1}, Case{3, 3},
                                            Case{3, 7}, Case{4, 1}, Case{4, 2}, Case{4, 6}),
