@@ -108,13 +108,19 @@ void PiecePool::run_erased(int pieces, Balance* balance, Call call, void* block)
     std::lock_guard<std::mutex> lock(mutex_);
     call_ = call, block_ = block, pieces_ = pieces, blocks_ = blocks;
     error_ = nullptr;
-    pending_ = blocks - 1;
+    pending_.store(blocks - 1, std::memory_order_relaxed);
     generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   run_block(0);
+  // The other blocks usually end within microseconds of this one: spin for them before
+  // sleeping, since a futex wake-up of this thread can cost as much as a block.
+  const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+  while (pending_.load(std::memory_order_acquire) != 0 &&
+         std::chrono::steady_clock::now() < spin_until)
+    std::this_thread::yield();
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return pending_ == 0; });
+  done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
@@ -135,8 +141,12 @@ void PiecePool::work(int worker) {
     lock.unlock();
     if (worker < blocks) {
       run_block(worker);
-      lock.lock();
-      if (--pending_ == 0) done_.notify_one();
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        // Through the mutex, so that a caller that found blocks pending and is about to
+        // sleep is asleep before the notification.
+        { std::lock_guard<std::mutex> sync(mutex_); }
+        done_.notify_one();
+      }
     }
   }
 }

@@ -75,7 +75,7 @@ class PiecePool {
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   std::atomic<unsigned> generation_{0};
-  int pending_ = 0;       // blocks not finished in this run (under mutex_)
+  std::atomic<int> pending_{0};  // blocks not finished in this run
   bool stop_ = false;
   // The run in progress (written before generation_ moves on): block w is
   // [bounds_[w], bounds_[w + 1]); its time goes to seconds_[w] when seconds_ is set.
