@@ -5,6 +5,8 @@
 // the loop stops when the bounds agree to `tolerance` (absolute, m) or after `max_iterations`.
 #pragma once
 
+#include <limits>
+
 #include "core/types.hpp"
 
 namespace omnitraj {
@@ -23,10 +25,14 @@ namespace gjk_detail {
 Vec3 reduce_simplex(Vec3* points, int& n, bool& inside);
 }  // namespace gjk_detail
 
-// support_a(d), support_b(d): a point of the set maximising d . x.
+// support_a(d), support_b(d): a point of the set maximising d . x. A caller that needs the
+// distance only below `stop_above` (a nearest-obstacle search) can stop the loop once the lower
+// bound, which only rises, reaches it: the result then says only that the distance is at least
+// that much.
 template <class SupportA, class SupportB>
 GjkResult gjk_distance(const SupportA& support_a, const SupportB& support_b,
-                       double tolerance = 1e-9, int max_iterations = 100) {
+                       double tolerance = 1e-9, int max_iterations = 100,
+                       double stop_above = std::numeric_limits<double>::infinity()) {
   GjkResult r;
   Vec3 simplex[4];
   int n = 1;
@@ -42,7 +48,7 @@ GjkResult gjk_distance(const SupportA& support_a, const SupportB& support_b,
     }
     const Vec3 w = support_a(-v) - support_b(v);
     lower = std::max(lower, v.dot(w) / vn);
-    if (vn - lower <= tolerance) break;
+    if (vn - lower <= tolerance || lower >= stop_above) break;
     bool repeated = false;
     for (int i = 0; i < n; ++i) repeated = repeated || (simplex[i] - w).squaredNorm() < 1e-28;
     if (repeated) break;

@@ -62,8 +62,9 @@ double MapChecker::clearance(const Vec3& p, const Mat3& R, int* nearest) const {
     // Cheap bound first: centre's distance less the body's radius.
     const double rough = (o.project(p) - p).norm() - body_radius_;
     if (rough >= best) continue;
+    // Only a distance below `best` matters: GJK may stop once its lower bound reaches it.
     const GjkResult g = gjk_distance(body_support, [&o](const Vec3& d) { return o.support(d); },
-                                     1e-7, 200);
+                                     1e-7, 200, best);
     if (g.lower < best) best = g.lower, who = o.source;
   }
   if (nearest) *nearest = who;

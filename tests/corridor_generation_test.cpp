@@ -83,6 +83,34 @@ TEST(Gjk, CurvedSolidsAgainstClosedForms) {
   EXPECT_EQ(e.lower, 0.0);
 }
 
+TEST(Gjk, StopAboveKeepsTheBoundsAndTheNearDistances) {
+  // A cube and a cylinder at random offsets (curved: many iterations to converge). With
+  // stop_above the loop may end early, but only where the distance is at least stop_above,
+  // and the lower bound stays a lower bound; nearer pairs converge as without it.
+  ConvexObstacle cyl;
+  cyl.kind = ConvexObstacle::Kind::cylinder;
+  cyl.a = Vec3(0, 0, 0), cyl.b = Vec3(0, 0, 2), cyl.radius = 0.5;
+  const auto sup = [&cyl](const Vec3& d) { return cyl.support(d); };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  int stopped_early = 0;
+  for (int n = 0; n < 300; ++n) {
+    const Vec3 lo(u(rng), u(rng), u(rng) + 1.0), hi = lo + Vec3(0.4, 0.3, 0.2);
+    const GjkResult full = gjk_distance(box_support(lo, hi), sup, 1e-7, 200);
+    const double stop = 0.6;
+    const GjkResult cut = gjk_distance(box_support(lo, hi), sup, 1e-7, 200, stop);
+    EXPECT_LE(cut.lower, full.upper + 1e-12) << n;
+    if (full.lower < stop - 1e-6) {
+      EXPECT_EQ(cut.lower, full.lower) << n;
+      EXPECT_EQ(cut.iterations, full.iterations) << n;
+    } else {
+      EXPECT_GE(cut.lower, std::min(stop, full.lower) - 1e-6) << n;
+      stopped_early += cut.iterations < full.iterations;
+    }
+  }
+  EXPECT_GT(stopped_early, 10);  // the option did something
+}
+
 TEST(ConvexCover, CapsulesContainTheTorus) {
   ObstacleMap m;
   m.lo = Vec3(-5, -5, -5), m.hi = Vec3(5, 5, 5);
