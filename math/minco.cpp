@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace omnitraj {
 namespace {
@@ -86,13 +87,22 @@ void Minco::end_derivatives(int i, double (*der)[16]) const {
   pw[0] = 1.0;
   for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
   const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
-  for (int d = 1; d < two_s; ++d) {
-    for (int k = 0; k < cols_; ++k) der[d][k] = 0.0;
-    for (int n = d; n < two_s; ++n) {
-      const double f = falling_[d][n] * pw[n - d];
-      for (int k = 0; k < cols_; ++k) der[d][k] += f * ci[n * cols_ + k];
+  const auto sums = [&](auto columns) {
+    const int cols = decltype(columns)::value > 0 ? decltype(columns)::value : cols_;
+    for (int d = 1; d < two_s; ++d) {
+      double acc[16];  // in registers: der may alias c as far as the compiler knows
+      for (int k = 0; k < cols; ++k) acc[k] = 0.0;
+      for (int n = d; n < two_s; ++n) {
+        const double f = falling_[d][n] * pw[n - d];
+        for (int k = 0; k < cols; ++k) acc[k] += f * ci[n * cols + k];
+      }
+      for (int k = 0; k < cols; ++k) der[d][k] = acc[k];
     }
-  }
+  };
+  if (cols_ == 6)
+    sums(std::integral_constant<int, 6>{});
+  else
+    sums(std::integral_constant<int, 0>{});
 }
 
 void Minco::configure(int order, int pieces, int columns) {
@@ -249,38 +259,62 @@ void Minco::generate(const RowMat& points, const VecX& durations) {
 // e = a + b - 2s + 1.
 // Piece i's energy; with gc and gT, also ADDS its gradient (its rows of gc, gT[i]), from the
 // same powers and quadrature weights.
-double Minco::piece_energy(int i, RowMat* gc, VecX* gT) const {
-  const int s = s_, two_s = 2 * s_;
-  double pw[2 * kMaxTerms];
+namespace {
+
+// Piece i's energy and gradient (see Minco::piece_energy) with `cols` fixed at compile time
+// when C > 0: gc's rows may alias c's as far as the compiler knows, so with a run-time count
+// every gradient update reloads. The operations and their order are the same for any C.
+template <int C>
+double piece_energy_impl(int s, int cols_run, const double (*falling)[16], double T,
+                         const double* ci, double* gi, double* gTi) {
+  const int cols = C > 0 ? C : cols_run, two_s = 2 * s;
+  double pw[32];
   pw[0] = 1.0;
-  for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T_[i];
-  const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
-  double* gi = gc ? gc->data() + static_cast<size_t>(two_s * i) * cols_ : nullptr;
+  for (int e = 1; e < two_s; ++e) pw[e] = pw[e - 1] * T;
   double J = 0.0;
-  for (int a = s; a < two_s; ++a)
+  for (int a = s; a < two_s; ++a) {
+    const double* ca = ci + a * cols;
+    double ga[16];
+    if (gi)
+      for (int k = 0; k < cols; ++k) ga[k] = gi[a * cols + k];
     for (int b = s; b < two_s; ++b) {
       const int e = a + b - two_s + 1;
-      const double q = falling_[s][a] * falling_[s][b] * pw[e] / e;
+      const double q = falling[s][a] * falling[s][b] * pw[e] / e;
+      const double* cb = ci + b * cols;
       double dot = 0.0;
-      for (int k = 0; k < cols_; ++k) dot += ci[a * cols_ + k] * ci[b * cols_ + k];
+      for (int k = 0; k < cols; ++k) dot += ca[k] * cb[k];
       J += q * dot;
       if (gi) {
-        const double q2 = 2.0 * falling_[s][a] * falling_[s][b] * pw[e] / e;
-        for (int k = 0; k < cols_; ++k) gi[a * cols_ + k] += q2 * ci[b * cols_ + k];
+        const double q2 = 2.0 * falling[s][a] * falling[s][b] * pw[e] / e;
+        for (int k = 0; k < cols; ++k) ga[k] += q2 * cb[k];
       }
     }
-  if (gT) {
+    if (gi)
+      for (int k = 0; k < cols; ++k) gi[a * cols + k] = ga[k];
+  }
+  if (gTi) {
     // d/dT of int_0^T |z^(s)|^2 = |z^(s)(T)|^2.
     double z[16] = {0.0};
     for (int n = s; n < two_s; ++n) {
-      const double f = falling_[s][n] * pw[n - s];
-      for (int k = 0; k < cols_; ++k) z[k] += f * ci[n * cols_ + k];
+      const double f = falling[s][n] * pw[n - s];
+      for (int k = 0; k < cols; ++k) z[k] += f * ci[n * cols + k];
     }
     double sq = 0.0;
-    for (int k = 0; k < cols_; ++k) sq += z[k] * z[k];
-    (*gT)[i] += sq;
+    for (int k = 0; k < cols; ++k) sq += z[k] * z[k];
+    *gTi += sq;
   }
   return J;
+}
+
+}  // namespace
+
+double Minco::piece_energy(int i, RowMat* gc, VecX* gT) const {
+  const int two_s = 2 * s_;
+  const double* ci = c_.data() + static_cast<size_t>(two_s * i) * cols_;
+  double* gi = gc ? gc->data() + static_cast<size_t>(two_s * i) * cols_ : nullptr;
+  double* gTi = gT ? gT->data() + i : nullptr;
+  if (cols_ == 6) return piece_energy_impl<6>(s_, 6, falling_, T_[i], ci, gi, gTi);
+  return piece_energy_impl<0>(s_, cols_, falling_, T_[i], ci, gi, gTi);
 }
 
 // In piece order, as callers that split the pieces sum them.
