@@ -109,13 +109,26 @@ SolverSummary NloptSlsqpSolver::solve_constrained(ConstrainedObjective& f, VecX&
         if (m > 0)
           opt.add_inequality_mconstraint(&constraints, &context,
                                          std::vector<double>(m, f.constraint_tolerance()));
-        opt.set_ftol_rel(options.function_tolerance);
-        opt.set_ftol_abs(options.function_tolerance);
-        if (std::isfinite(options.time_limit)) opt.set_maxtime(options.time_limit);
-        opt.set_maxeval(max_evaluations(options));
         std::vector<double> xv(x.data(), x.data() + x.size());
         double f_opt = 0.0;
-        return opt.optimize(xv, f_opt);
+        // SLSQP's ftol compares successive costs: near a constrained minimum the cost can stop
+        // falling while the last of the violation is still being removed, and NLopt then
+        // reports FTOL_REACHED at an infeasible point. Such a run resumes from there with a
+        // 100 times tighter ftol (twice at most), within what is left of the limits.
+        double ftol = options.function_tolerance;
+        for (int attempt = 0;; ++attempt) {
+          opt.set_ftol_rel(ftol);
+          opt.set_ftol_abs(ftol);
+          if (std::isfinite(options.time_limit))
+            opt.set_maxtime(std::max(1e-3, options.time_limit - tracked.elapsed_s()));
+          opt.set_maxeval(std::max(1, max_evaluations(options) - tracked.evaluations()));
+          const nlopt::result code = opt.optimize(xv, f_opt);
+          if (code != nlopt::FTOL_REACHED || m == 0 || tracked.best_feasible() || attempt == 2 ||
+              tracked.should_stop() || tracked.time_up() ||
+              tracked.evaluations() >= max_evaluations(options))
+            return code;
+          ftol *= 1e-2;
+        }
       },
       &error);
   tracked.finish(summary, x);  // rethrows an exception from the objective or the constraints
