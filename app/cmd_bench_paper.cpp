@@ -136,6 +136,7 @@ nlohmann::json run_one(const BenchArgs& a, std::uint64_t seed) {
   row["t_map_check_ms"] = ms(t5, t6);
   row["t_total_ms"] = fr.frontend_ms() + fr.t_corridor_ms + t_opt;
   row["duration"] = result.trajectory.duration();
+  row["cost"] = result.cost.total;  // at unit weights: the problem's own objective
   row["limits_ok"] = result.usable();
   row["collision_free"] = report.collision_free;
   row["min_clearance_m"] = report.min_clearance;
@@ -169,6 +170,10 @@ Run add_bench_paper_command(CLI::App& bench) {
   cmd->add_option("--threads", a->front.settings.threads,
                   "settings.threads of the generated problems (0 = one per core)")
       ->capture_default_str();
+  cmd->add_option("--inner-waypoints", a->front.settings.inner_waypoints,
+                  "settings.inner_waypoints of the generated problems: free or hull (the "
+                  "paper's)")
+      ->capture_default_str();
   cmd->add_option("--solver", a->solver, "solver backend (default: the problem's, lbfgs)");
   cmd->add_option("--attitude-map", a->attitude_map, "attitude map (default: stereographic)");
   cmd->add_flag("-q,--quiet", a->quiet, "print only the summary");
@@ -189,6 +194,10 @@ Run add_bench_paper_command(CLI::App& bench) {
       throw InputError("", "--function-tolerance", "must be >= 0");
     if (a->front.settings.threads < 0 || a->front.settings.threads > 1024)
       throw InputError("", "--threads", "must be in [0, 1024]");
+    if (a->front.settings.inner_waypoints != "free" && a->front.settings.inner_waypoints != "hull")
+      throw InputError("", "--inner-waypoints",
+                       fmt::format("must be free or hull (got '{}')",
+                                   a->front.settings.inner_waypoints));
     if (!a->jsonl.empty()) check_output_path(a->jsonl, "--jsonl");
     std::string rows;  // written at the end, atomically (never a half file)
     std::cout << fmt::format(

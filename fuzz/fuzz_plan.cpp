@@ -121,6 +121,7 @@ ProblemSpec tiny_problem(FuzzedDataProvider& in) {
   S.max_iterations = in.ConsumeIntegralInRange(1, 25);
   S.time_limit = 0.3;
   S.memory = in.ConsumeIntegralInRange(1, 16);
+  S.inner_waypoints = in.ConsumeBool() ? "hull" : "free";  // last: older inputs read the same
   return spec;
 }
 

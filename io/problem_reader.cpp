@@ -421,6 +421,7 @@ const SettingRule kSettingRules[] = {
     int_rule("memory", &Settings::memory, 1, 1024),
     // 0 switches the |xi| conditioning term off; the objective is invariant to |xi| anyway.
     real_rule("waypoint_norm_weight", Kind::non_negative, &Settings::waypoint_norm_weight),
+    name_rule("inner_waypoints", &Settings::inner_waypoints),  // "free" or "hull", below
     real_rule("constraint_tolerance", Kind::positive, &Settings::constraint_tolerance),
     real_rule("check_corridor_tolerance", Kind::positive, &Settings::check_corridor_tolerance),
     real_rule("check_limit_tolerance", Kind::positive, &Settings::check_limit_tolerance),
@@ -475,6 +476,9 @@ Settings read_settings(const Reader& r, const json& doc) {
       case Kind::name: s.*rule.string_member = r.name(*x, fk); break;
     }
   }
+  if (s.inner_waypoints != "free" && s.inner_waypoints != "hull")
+    r.fail("settings.inner_waypoints",
+           "must be \"free\" or \"hull\" (got \"" + s.inner_waypoints + "\")");
   return s;
 }
 

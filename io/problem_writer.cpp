@@ -69,8 +69,9 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
                    {"constraint_tolerance", S.constraint_tolerance},
                    {"check_corridor_tolerance", S.check_corridor_tolerance},
                    {"check_limit_tolerance", S.check_limit_tolerance}};
-  // The feasibility loop's keys and threads only when they are not the defaults, so that the
-  // files written before they existed (examples/, suites) stay byte for byte as they were.
+  // The feasibility loop's keys, threads and inner_waypoints only when they are not the
+  // defaults, so that the files written before they existed (examples/, suites) stay byte for
+  // byte as they were.
   const Settings defaults;
   if (S.feasibility_rounds != defaults.feasibility_rounds)
     j["settings"]["feasibility_rounds"] = S.feasibility_rounds;
@@ -79,6 +80,8 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
   if (S.feasibility_time != defaults.feasibility_time)
     j["settings"]["feasibility_time"] = S.feasibility_time;
   if (S.threads != defaults.threads) j["settings"]["threads"] = S.threads;
+  if (S.inner_waypoints != defaults.inner_waypoints)
+    j["settings"]["inner_waypoints"] = S.inner_waypoints;
   return j;
 }
 

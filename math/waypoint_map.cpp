@@ -167,7 +167,14 @@ HullMap::HullMap(std::vector<Vec3> vertices) : vertices_(std::move(vertices)) {
     if (!v.allFinite()) throw std::invalid_argument("HullMap: a vertex is not finite");
 }
 
+HullMap HullMap::free_point() {
+  HullMap h;
+  h.free_ = true;
+  return h;
+}
+
 Vec3 HullMap::forward(const double* xi) const {
+  if (free_) return Vec3(xi[0], xi[1], xi[2]);
   double s = 0.0;
   Vec3 q = Vec3::Zero();
   for (int i = 0; i < dimension(); ++i) {
@@ -180,6 +187,10 @@ Vec3 HullMap::forward(const double* xi) const {
 
 // q = sum_i xi_i^2 v_i / s with s = |xi|^2, so dq/dxi_j = (2 xi_j / s) (v_j - q).
 void HullMap::backward(const double* xi, const Vec3& gq, double* gxi) const {
+  if (free_) {
+    for (int a = 0; a < 3; ++a) gxi[a] += gq[a];
+    return;
+  }
   double s = 0.0;
   Vec3 q = Vec3::Zero();
   for (int i = 0; i < dimension(); ++i) {
@@ -191,6 +202,10 @@ void HullMap::backward(const double* xi, const Vec3& gq, double* gxi) const {
   const double gq_q = gq.dot(q);
   for (int i = 0; i < dimension(); ++i)
     gxi[i] += 2.0 * xi[i] / s * (gq.dot(vertices_[i]) - gq_q);
+}
+
+double HullMap::regulariser(const double* xi, double weight, double* gxi) const {
+  return free_ ? 0.0 : norm_penalty(xi, dimension(), weight, gxi);
 }
 
 double HullMap::norm_penalty(const double* xi, int n, double weight, double* gxi) {
@@ -209,6 +224,7 @@ double HullMap::norm_penalty(const double* xi, int n, double weight, double* gxi
 // point = (r + a c) / (1 + a), so lambda = (lambda_r + a / n) / (1 + a) > 0 everywhere.
 VecX HullMap::inverse(const Vec3& point) const {
   if (!point.allFinite()) throw std::invalid_argument("HullMap::inverse: point is not finite");
+  if (free_) return VecX(point);
   const int n = dimension();
   Vec3 c = Vec3::Zero();
   for (const Vec3& v : vertices_) c += v;

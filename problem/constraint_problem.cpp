@@ -123,7 +123,7 @@ double ConstraintProblem::evaluate(const VecX& x, VecX& g) {
     const double* xi = x.data() + L.xi_offset[j];
     double* gxi = g.data() + L.xi_offset[j];
     L.hulls[j].backward(xi, gq_.row(j).head<3>().transpose(), gxi);
-    f += HullMap::norm_penalty(xi, L.hulls[j].dimension(), S.waypoint_norm_weight, gxi);
+    f += L.hulls[j].regulariser(xi, S.waypoint_norm_weight, gxi);
     g.segment<3>(L.sigma_offset + 3 * j) = gq_.row(j).tail<3>().transpose();
   }
   for (int i = 0; i < pieces_; ++i)

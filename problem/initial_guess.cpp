@@ -117,6 +117,20 @@ Vec4 fitting_attitude(const ConvexPolytope& P, const std::vector<Vec3>& shape, c
   return out <= 0.0 ? q : best;
 }
 
+// A free joint's start a little off the initial path: 1e-3 of its clearance from the region's
+// planes, along the j-th direction of a Fibonacci sphere (fixed, so plans are repeatable). On
+// a straight path through a symmetric term (a clearance around a point on the line, say) the
+// gradient has no sideways part, and joints that start exactly on the line never leave it.
+// The hull map's curved metric breaks that symmetry by itself; a free joint needs the nudge.
+Vec3 nudge(int j, const ConvexPolytope& region, const Vec3& point) {
+  const double size = 1e-3 * std::max(0.0, inner_slack(region, point));
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  const double z = 1.0 - 2.0 * std::fmod((j + 0.5) * golden, 1.0);
+  const double phi = 2.0 * M_PI * std::fmod(j * golden * golden, 1.0);
+  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  return size * Vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
 }  // namespace
 
 VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angular_speed) {
@@ -143,7 +157,8 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
     for (int p = 0; p < pieces_in[k]; ++p) L.piece_polytope.push_back(k);
     for (int p = 1; p < pieces_in[k]; ++p) {
       joints.push_back(path[k] + (path[k + 1] - path[k]) * (double(p) / pieces_in[k]));
-      L.hulls.emplace_back(C.shrunk[k].vertices);
+      L.hulls.push_back(S.inner_waypoints == "hull" ? HullMap(C.shrunk[k].vertices)
+                                                    : HullMap::free_point());
       joint_region.push_back(&C.shrunk[k]);
     }
     if (k + 1 < N) {
@@ -174,6 +189,8 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   std::vector<Vec4> q_at{m.spec.start.attitude.normalized()};
   for (int j = 0; j + 1 < M; ++j) {
     x.segment(L.xi_offset[j], L.hulls[j].dimension()) = L.hulls[j].inverse(joints[j]);
+    if (L.hulls[j].is_free())
+      x.segment<3>(L.xi_offset[j]) += nudge(j, *joint_region[j], joints[j]);
     const double u = arc.back() > 1e-12 ? arc[j + 1] / total : double(j + 1) / M;
     const Vec4 guess = slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
     const Vec4 q = fitting_attitude(*joint_region[j], m.spec.vehicle.shape, joints[j], guess,

@@ -75,6 +75,10 @@ struct Settings {
   double function_tolerance = 1e-5;      // relative decrease over 3 iterations (see docs)
   int memory = 16;                       // L-BFGS history
   double waypoint_norm_weight = 1.0;     // keeps |xi| near 1, see math/waypoint_map.hpp
+  // The joints inside one polytope: "free" (plain positions; the corridor term keeps the body
+  // inside there, as at every sample) or "hull" (the paper's: convex weights over the
+  // polytope's vertices). Joints in an overlap always take the overlap's hull.
+  std::string inner_waypoints = "free";
   // Hard-constrained form only: the largest residual max_k c_k that counts as feasible, in
   // the residuals' own units (m, m/s, ...; see docs/solvers.md).
   double constraint_tolerance = 1e-4;

@@ -112,8 +112,7 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
     const double* xi = x.data() + L.xi_offset[j];
     double* gxi = g.data() + L.xi_offset[j];
     L.hulls[j].backward(xi, gq_.row(j).head<3>().transpose(), gxi);
-    parts_.regulariser +=
-        HullMap::norm_penalty(xi, L.hulls[j].dimension(), S.waypoint_norm_weight, gxi);
+    parts_.regulariser += L.hulls[j].regulariser(xi, S.waypoint_norm_weight, gxi);
     g.segment<3>(L.sigma_offset + 3 * j) = gq_.row(j).tail<3>().transpose();
   }
   for (int i = 0; i < L.pieces; ++i)

@@ -223,11 +223,11 @@ Rates tilt_rates_written(const Allocated& a, const json& trajectory) {
   return out;
 }
 
-// Through the slot rolled by about 90 degrees, the tilt-rotor's tilts turn fast; with a tilt
-// rate limit of 0.5 rad/s they exceed it without `tilt_rate` and keep it with the term (checked
-// on the written samples by differences of the tilts allocated here).
+// Through the slot rolled by about 90 degrees, the tilt-rotor's tilts turn fast (about 0.55
+// rad/s); with a tilt rate limit of 0.35 rad/s they exceed it without `tilt_rate` and keep it
+// with the term (checked on the written samples by differences of the tilts allocated here).
 TEST(ActuatorsPlan, ATiltRateLimitIsExceededWithoutTheTermAndKeptWithIt) {
-  const double limit = 0.5;
+  const double limit = 0.35;
   ProblemSpec without = slot_problem();
   without.vehicle.actuators = parse_problem([&] {
     json doc = problem_to_json(without);
@@ -253,7 +253,7 @@ TEST(ActuatorsPlan, ATiltRateLimitIsExceededWithoutTheTermAndKeptWithIt) {
   EXPECT_LE(r_on.worst, 1.05 * limit + 0.01) << "within the check's 5 % (and the differences')";
   EXPECT_LT(r_on.file_gap, 0.02);
   EXPECT_LE(a_on.worst_over, 0.0) << "a thrust outside [0, 15] N";
-  std::printf("tilt rate without the term %.3f rad/s, with it %.3f (limit %.1f)\n", r_off.worst,
+  std::printf("tilt rate without the term %.3f rad/s, with it %.3f (limit %.2f)\n", r_off.worst,
               r_on.worst, limit);
 }
 

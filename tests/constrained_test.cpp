@@ -143,6 +143,7 @@ struct Case {
   const char* scenario;
   const char* map;
   int order;
+  const char* inner_waypoints = "free";  // settings.inner_waypoints: "free" or "hull" (xi)
 };
 
 using testing::dense_jacobian;
@@ -155,6 +156,7 @@ TEST_P(ConstrainedForm, JacobianAndCostGradientMatchCentralDifferences) {
   spec.settings.attitude_map = c.map;
   spec.settings.order = c.order;
   spec.settings.samples_per_piece = 4;
+  spec.settings.inner_waypoints = c.inner_waypoints;
   Planner planner(spec);
   ConstraintProblem problem(planner.model());
   const DecisionLayout& L = planner.model().layout;
@@ -236,10 +238,11 @@ INSTANTIATE_TEST_SUITE_P(
     MapsAndOrders, ConstrainedForm,
     ::testing::Values(Case{"slot", "stereographic", 4}, Case{"slot", "lie_algebra", 4},
                       Case{"slot", "euler_zyx", 4}, Case{"tilted_slot", "stereographic", 3},
-                      Case{"open_space", "lie_algebra", 3}),
+                      Case{"open_space", "lie_algebra", 3},
+                      Case{"slot", "stereographic", 4, "hull"}),
     [](const auto& info) {
       return std::string(info.param.scenario) + "_" + info.param.map + "_s" +
-             std::to_string(info.param.order);
+             std::to_string(info.param.order) + "_" + info.param.inner_waypoints;
     });
 
 TEST(ConstrainedForm, SamplesSkipFixedEndsAndRowsCountEveryTerm) {

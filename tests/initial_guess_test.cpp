@@ -28,6 +28,43 @@ TEST(InitialGuess, PiecesFollowTheDocumentedRule) {
   EXPECT_TRUE(planner.model().warnings.empty());
 }
 
+TEST(InitialGuess, InnerJointsAreFreeOrHullsAndOverlapJointsAlwaysHulls) {
+  // settings.inner_waypoints: a joint inside one polytope is a plain position ("free", the
+  // default) or the polytope's hull map ("hull"); a joint in an overlap is its hull either
+  // way. The free joints start within 1e-3 of their clearance of the initial path's point.
+  for (const char* mode : {"free", "hull"}) {
+    SCOPED_TRACE(mode);
+    ProblemSpec spec = slot_problem();
+    spec.settings.inner_waypoints = mode;
+    Planner planner(spec);
+    const ProblemModel& m = planner.model();
+    const DecisionLayout& L = m.layout;
+    const VecX x = planner.initial_guess();
+    int inner = 0, overlap = 0;
+    for (int j = 0; j + 1 < L.pieces; ++j) {
+      const bool in_overlap = L.piece_polytope[j] != L.piece_polytope[j + 1];
+      const HullMap& h = L.hulls[j];
+      const Vec3 q = h.forward(x.data() + L.xi_offset[j]);
+      if (in_overlap) {
+        ++overlap;
+        EXPECT_FALSE(h.is_free()) << "joint " << j;
+        EXPECT_EQ(h.vertices(), m.corridor.overlaps[L.piece_polytope[j]].vertices);
+      } else {
+        ++inner;
+        EXPECT_EQ(h.is_free(), std::string(mode) == "free") << "joint " << j;
+        const ConvexPolytope& P = m.corridor.shrunk[L.piece_polytope[j]];
+        if (!h.is_free()) EXPECT_EQ(h.vertices(), P.vertices);
+        EXPECT_LT(P.signed_distance(q), 0.0) << "joint " << j << " starts inside";
+      }
+      // The blocks of x follow one another: each joint's xi as long as its map needs.
+      const int next = j + 2 < L.pieces ? L.xi_offset[j + 1] : L.sigma_offset;
+      EXPECT_EQ(next - L.xi_offset[j], h.dimension()) << "joint " << j;
+    }
+    EXPECT_GT(inner, 0);
+    EXPECT_GT(overlap, 0);
+  }
+}
+
 TEST(InitialGuess, BodyIsTurnedToFitTheSlotAtTheOverlapJoints) {
   // The slot: polytope 0 is the free space, polytope 1 the slot, so the layout has a joint
   // between a piece in 0 and the next one in 1 (asserted, so that the test cannot pass on a

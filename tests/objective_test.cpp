@@ -18,6 +18,7 @@ struct Case {
   const char* scenario;
   const char* map;
   int order;
+  const char* inner_waypoints = "free";  // settings.inner_waypoints: "free" or "hull" (xi)
 };
 
 // only < 0: every term; else only term `only` (plus energy and time). The initial guess is
@@ -28,6 +29,7 @@ double worst_gradient_error(const Case& c, int only, double noise_sd) {
   spec.settings.attitude_map = c.map;
   spec.settings.order = c.order;
   spec.settings.samples_per_piece = 8;
+  spec.settings.inner_waypoints = c.inner_waypoints;
   if (only >= 0)
     for (int k = 0; k < static_cast<int>(spec.penalties.size()); ++k)
       spec.penalties[k].enabled = (k == only);
@@ -59,6 +61,7 @@ double worst_gradient_error(const Case& c, int only, double noise_sd) {
   f0 = f.evaluate(x, g);
   double worst = 0.0;
   int resolved = 0;  // variables where the rounding allowance is below 1e-4 relative
+  int counted = 0;   // of those the count is over
   for (int i = 0; i < x.size(); ++i) {
     const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
     auto along = [&](double xi) {
@@ -77,14 +80,17 @@ double worst_gradient_error(const Case& c, int only, double noise_sd) {
     const double err = std::abs(fd - g[i]);
     EXPECT_LT(err, tolerance) << "variable " << i << ": analytic " << g[i] << " vs " << fd
                               << " (f = " << f0 << ", rounding allowance " << rounding << ")";
-    if (rounding < 1e-4 * scale) ++resolved;
     worst = std::max(worst, err / scale);
+    const bool attitude = i >= L.sigma_offset && i < L.tau_offset;
+    if (attitude && !corridor_reachable) continue;  // see below
+    ++counted;
+    if (rounding < 1e-4 * scale) ++resolved;
   }
   // The rounding allowance must not swallow the check: for most entries a gradient error of
-  // 1e-4 relative fails it. (In open space, sped up until the limits bind, |f| is so large
-  // that a quarter of the slopes are below its rounding; DirectionalDerivativesMatch covers
-  // those.)
-  EXPECT_GE(resolved, 0.7 * x.size()) << resolved << " of " << x.size() << " resolved";
+  // 1e-4 relative fails it. (In open space, sped up until the limits bind, |f| is about 1e11,
+  // and the attitude joints' slopes, about 1e2, are all below its rounding: they are left out
+  // of the count, and DirectionalDerivativesMatch covers them.)
+  EXPECT_GE(resolved, 0.7 * counted) << resolved << " of " << counted << " resolved";
   return worst;
 }
 
@@ -101,6 +107,7 @@ TEST_P(ObjectiveGradient, DirectionalDerivativesMatch) {
   ProblemSpec spec = scenario(c.scenario);
   spec.settings.attitude_map = c.map;
   spec.settings.order = c.order;
+  spec.settings.inner_waypoints = c.inner_waypoints;
   Planner planner(spec);
   TrajectoryObjective& f = planner.objective();
   std::mt19937 rng(5);
@@ -208,10 +215,13 @@ INSTANTIATE_TEST_SUITE_P(
     AllMaps, ObjectiveGradient,
     ::testing::Values(Case{"slot", "stereographic", 4}, Case{"slot", "euler_zyx", 4},
                       Case{"slot", "lie_algebra", 4}, Case{"tilted_slot", "stereographic", 3},
-                      Case{"open_space", "lie_algebra", 3}, Case{"open_space", "euler_zyx", 2}),
+                      Case{"open_space", "lie_algebra", 3}, Case{"open_space", "euler_zyx", 2},
+                      // The paper's joints inside a polytope: convex weights xi (the hull map).
+                      Case{"slot", "stereographic", 4, "hull"},
+                      Case{"open_space", "lie_algebra", 3, "hull"}),
     [](const auto& info) {
       return std::string(info.param.scenario) + "_" + info.param.map + "_s" +
-             std::to_string(info.param.order);
+             std::to_string(info.param.order) + "_" + info.param.inner_waypoints;
     });
 
 }  // namespace

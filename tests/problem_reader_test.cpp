@@ -109,7 +109,8 @@ json full_problem() {
                    {"waypoint_norm_weight", 0.0},
                    {"constraint_tolerance", 1e-3},
                    {"check_corridor_tolerance", 0.02},
-                   {"check_limit_tolerance", 0.1}};
+                   {"check_limit_tolerance", 0.1},
+                   {"inner_waypoints", "hull"}};
   return j;
 }
 
@@ -137,6 +138,7 @@ void expect_same_settings(const Settings& a, const Settings& b) {
   EXPECT_EQ(a.constraint_tolerance, b.constraint_tolerance);
   EXPECT_EQ(a.check_corridor_tolerance, b.check_corridor_tolerance);
   EXPECT_EQ(a.check_limit_tolerance, b.check_limit_tolerance);
+  EXPECT_EQ(a.inner_waypoints, b.inner_waypoints);
 }
 
 void expect_same_boundary(const BoundaryState& a, const BoundaryState& b) {
@@ -225,6 +227,7 @@ TEST(ProblemReader, FullFileBecomesExactlyTheExpectedSpec) {
   want.constraint_tolerance = 1e-3;
   want.check_corridor_tolerance = 0.02;
   want.check_limit_tolerance = 0.1;
+  want.inner_waypoints = "hull";
   expect_same_settings(s.settings, want);
 }
 
@@ -367,7 +370,7 @@ std::string known_boundary = "acceleration, angular_velocity, attitude, jerk, po
 std::string known_settings =
     "attitude_map, check_corridor_tolerance, check_limit_tolerance, constraint_tolerance, "
     "feasibility_growth, feasibility_rounds, feasibility_time, "
-    "function_tolerance, gradient_tolerance, max_iterations, memory, "
+    "function_tolerance, gradient_tolerance, inner_waypoints, max_iterations, memory, "
     "min_pieces_per_polytope, order, piece_length, safety_margin, samples_per_piece, solver, "
     "threads, time_limit, time_weight, waypoint_norm_weight";
 const double kInf = std::numeric_limits<double>::infinity();
@@ -536,6 +539,10 @@ std::vector<BadInput> bad_inputs() {
        "settings.max_iterations", "must be >= 1 (got 0)"},
       {"max_iterations beyond int", [](json& j) { j["settings"]["max_iterations"] = 1e10; },
        "settings.max_iterations", "must be >= 1 (got 10000000000.0)"},
+      {"inner_waypoints unknown", [](json& j) { j["settings"]["inner_waypoints"] = "convex"; },
+       "settings.inner_waypoints", "must be \"free\" or \"hull\" (got \"convex\")"},
+      {"inner_waypoints not a name", [](json& j) { j["settings"]["inner_waypoints"] = 1; },
+       "settings.inner_waypoints", "must be a string (got number)"},
       {"min_pieces_per_polytope 0",
        [](json& j) { j["settings"]["min_pieces_per_polytope"] = 0; },
        "settings.min_pieces_per_polytope", "must be between 1 and 1000 (got 0)"},

@@ -310,6 +310,34 @@ TEST(HullMap, InverseOfOutsidePointsIsTheNearestHullPoint) {
   }
 }
 
+TEST(HullMap, AFreePointIsTheIdentityWithoutARegulariser) {
+  const HullMap free = HullMap::free_point();
+  EXPECT_TRUE(free.is_free());
+  EXPECT_FALSE(HullMap(cube_vertices(1.0)).is_free());
+  EXPECT_EQ(free.dimension(), 3);
+  EXPECT_TRUE(free.vertices().empty());
+  const double xi[3] = {0.3, -2.0, 7.5};
+  EXPECT_EQ(free.forward(xi), Vec3(0.3, -2.0, 7.5));
+  // backward ADDS gq (dq/dxi is the identity).
+  double g[3] = {1.0, 2.0, 3.0};
+  free.backward(xi, Vec3(0.5, -0.25, 4.0), g);
+  EXPECT_EQ(Vec3(g[0], g[1], g[2]), Vec3(1.5, 1.75, 7.0));
+  // Any point, inside a polytope or not, is its own preimage.
+  const VecX back = free.inverse(Vec3(-4.0, 1e3, 0.125));
+  ASSERT_EQ(back.size(), 3);
+  EXPECT_EQ(Vec3(back[0], back[1], back[2]), Vec3(-4.0, 1e3, 0.125));
+  // No |xi| term: the position is the variable itself. A hull's regulariser is norm_penalty.
+  double gr[3] = {0.0, 0.0, 0.0};
+  EXPECT_EQ(free.regulariser(xi, 10.0, gr), 0.0);
+  EXPECT_EQ(Vec3(gr[0], gr[1], gr[2]), Vec3::Zero());
+  const HullMap cube(cube_vertices(1.0));
+  VecX w = VecX::Constant(cube.dimension(), 0.5), gw = VecX::Zero(cube.dimension()),
+       gn = VecX::Zero(cube.dimension());
+  EXPECT_EQ(cube.regulariser(w.data(), 2.0, gw.data()),
+            HullMap::norm_penalty(w.data(), cube.dimension(), 2.0, gn.data()));
+  EXPECT_EQ(gw, gn);
+}
+
 TEST(HullMap, RejectsBadInput) {
   EXPECT_THROW(HullMap(std::vector<Vec3>{}), std::invalid_argument);
   EXPECT_THROW(HullMap({Vec3(0, 0, std::nan(""))}), std::invalid_argument);
