@@ -25,6 +25,9 @@ bool project_face(const Vec3* const* y, Eigen::Vector4d& lambda, Vec3& x) {
 
 }  // namespace
 
+// Every non-empty subset of the simplex is a face; the nearest point of the simplex is the
+// affine projection of the origin onto the face whose barycentric weights are all positive,
+// of least norm. At most 15 faces with at most 3x3 solves: simple and robust.
 Vec3 reduce_simplex(Vec3* points, int& n, bool& inside) {
   inside = false;
   double best = std::numeric_limits<double>::infinity();

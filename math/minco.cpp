@@ -255,15 +255,14 @@ void Minco::generate(const RowMat& points, const VecX& durations) {
   solve_in_place(c_);
 }
 
-// int_0^T beta_a^(s) beta_b^(s) dt = f_a f_b T^e / e with f = falling_factorial(., s),
-// e = a + b - 2s + 1.
-// Piece i's energy; with gc and gT, also ADDS its gradient (its rows of gc, gT[i]), from the
-// same powers and quadrature weights.
 namespace {
 
-// Piece i's energy and gradient (see Minco::piece_energy) with `cols` fixed at compile time
-// when C > 0: gc's rows may alias c's as far as the compiler knows, so with a run-time count
-// every gradient update reloads. The operations and their order are the same for any C.
+// int_0^T beta_a^(s) beta_b^(s) dt = f_a f_b T^e / e with f = falling_factorial(., s),
+// e = a + b - 2s + 1.
+// Piece i's energy; with gi and gTi, also ADDS its gradient (its rows of gc, gT[i]), from the
+// same powers and quadrature weights. `cols` is fixed at compile time when C > 0: gc's rows
+// may alias c's as far as the compiler knows, so with a run-time count every gradient update
+// went through memory. The operations and their order are the same for any C.
 template <int C>
 double piece_energy_impl(int s, int cols_run, const double (*falling)[16], double T,
                          const double* ci, double* gi, double* gTi) {

@@ -3,8 +3,9 @@
 //
 // Piece rule: the initial path runs start -> centre of overlap 0 -> ... -> goal, one segment per
 // polytope; polytope k gets max(min_pieces_per_polytope, ceil(segment length / piece_length))
-// pieces. Joints inside polytope k start evenly along its segment; the joint that ends it lies
-// in its overlap with polytope k+1. Attitudes start on the slerp from the start to the goal
+// pieces. Joints inside polytope k start evenly along its segment (free positions, nudged 1e-3
+// of their clearance off it, or with inner_waypoints "hull" the hull map of k's vertices); the
+// joint that ends it lies in its overlap with polytope k+1 (always that overlap's hull map). Attitudes start on the slerp from the start to the goal
 // attitude (by path length), turned where the body would not fit at that joint (about one
 // body axis, then two, in 15 degree steps up to 90, then by a finer search: initial_guess.cpp),
 // each turned into sigma on the branch nearest the previous one; durations from the segment

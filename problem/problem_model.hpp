@@ -25,8 +25,9 @@ struct Term {
 };
 
 // x = [xi_1 .. xi_{M-1} | sigma_1 .. sigma_{M-1} | tau_1 .. tau_M]: joint j's position is
-// hulls[j].forward(xi_j) (inside its polytope or the overlap of two), its attitude parameter
-// sigma_j is free, and piece i lasts time_map::forward(tau_i).
+// hulls[j].forward(xi_j) (in the overlap of two polytopes a hull map; inside one, xi_j itself
+// unless settings.inner_waypoints is "hull"), its attitude parameter sigma_j is free, and
+// piece i lasts time_map::forward(tau_i).
 struct DecisionLayout {
   int pieces = 0;
   std::vector<int> piece_polytope;  // M: which corridor polytope each piece must stay in

@@ -64,6 +64,10 @@ inline ProblemSpec corridor_problem(int pieces, const std::string& attitude_map,
   p.settings.attitude_map = attitude_map;
   p.settings.piece_length = 1.6;
   p.settings.min_pieces_per_polytope = 2;
+  // Every joint a hull map (the default frees the inner ones): the workload, and the xi
+  // perturbation of the objective benchmark, as measured since 2026-12-16, so that the
+  // tables in bench/README.md stay comparable.
+  p.settings.inner_waypoints = "hull";
   const Vec3 half(kBoxLength / 2, kHalfWidth, kHalfHeight);
   for (int k = 0; k < boxes; ++k)
     p.corridor.push_back(chamfered_box(box_centre(k), half, kChamfer, k));
