@@ -31,30 +31,43 @@ TEST(InitialGuess, PiecesFollowTheDocumentedRule) {
 TEST(InitialGuess, InnerJointsAreFreeOrHullsAndOverlapJointsAlwaysHulls) {
   // settings.inner_waypoints: a joint inside one polytope is a plain position ("free", the
   // default) or the polytope's hull map ("hull"); a joint in an overlap is its hull either
-  // way. The free joints start within 1e-3 of their clearance of the initial path's point.
-  for (const char* mode : {"free", "hull"}) {
-    SCOPED_TRACE(mode);
-    ProblemSpec spec = slot_problem();
-    spec.settings.inner_waypoints = mode;
-    Planner planner(spec);
-    const ProblemModel& m = planner.model();
+  // way. A free joint starts off the hull's start point (the point on the initial path) by
+  // more than nothing and at most 1e-3 of its clearance there.
+  ProblemSpec spec = slot_problem();
+  spec.settings.inner_waypoints = "hull";
+  const Planner hull(spec);
+  spec.settings.inner_waypoints = "free";
+  const Planner free(spec);
+  const VecX xh = hull.initial_guess(), xf = free.initial_guess();
+  for (const Planner* planner : {&hull, &free}) {
+    const bool is_free = planner == &free;
+    SCOPED_TRACE(is_free ? "free" : "hull");
+    const ProblemModel& m = planner->model();
     const DecisionLayout& L = m.layout;
-    const VecX x = planner.initial_guess();
+    const DecisionLayout& H = hull.model().layout;
+    ASSERT_EQ(L.pieces, H.pieces);
+    const VecX& x = is_free ? xf : xh;
     int inner = 0, overlap = 0;
     for (int j = 0; j + 1 < L.pieces; ++j) {
       const bool in_overlap = L.piece_polytope[j] != L.piece_polytope[j + 1];
       const HullMap& h = L.hulls[j];
       const Vec3 q = h.forward(x.data() + L.xi_offset[j]);
+      const Vec3 on_path = H.hulls[j].forward(xh.data() + H.xi_offset[j]);
       if (in_overlap) {
         ++overlap;
         EXPECT_FALSE(h.is_free()) << "joint " << j;
         EXPECT_EQ(h.vertices(), m.corridor.overlaps[L.piece_polytope[j]].vertices);
+        EXPECT_EQ(q, on_path) << "joint " << j;
       } else {
         ++inner;
-        EXPECT_EQ(h.is_free(), std::string(mode) == "free") << "joint " << j;
+        EXPECT_EQ(h.is_free(), is_free) << "joint " << j;
         const ConvexPolytope& P = m.corridor.shrunk[L.piece_polytope[j]];
-        if (!h.is_free()) EXPECT_EQ(h.vertices(), P.vertices);
+        if (!is_free) EXPECT_EQ(h.vertices(), P.vertices);
         EXPECT_LT(P.signed_distance(q), 0.0) << "joint " << j << " starts inside";
+        if (is_free) {
+          EXPECT_GT((q - on_path).norm(), 0.0) << "joint " << j;
+          EXPECT_LE((q - on_path).norm(), 1e-3 * inner_slack(P, on_path) + 1e-9) << j;
+        }
       }
       // The blocks of x follow one another: each joint's xi as long as its map needs.
       const int next = j + 2 < L.pieces ? L.xi_offset[j + 1] : L.sigma_offset;

@@ -61,7 +61,7 @@ double worst_gradient_error(const Case& c, int only, double noise_sd) {
   f0 = f.evaluate(x, g);
   double worst = 0.0;
   int resolved = 0;  // variables where the rounding allowance is below 1e-4 relative
-  int counted = 0;   // of those the count is over
+  int counted = 0;   // the variables that fraction is taken over
   for (int i = 0; i < x.size(); ++i) {
     const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
     auto along = [&](double xi) {
