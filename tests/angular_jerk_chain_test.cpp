@@ -95,15 +95,7 @@ TEST_P(AngularJerkChain, ConstrainedFormJacobianMatchesCentralDifferences) {
   ASSERT_GT(c0.maxCoeff(), 0.0) << "some tilt rate should exceed 0.2 rad/s here";
   for (int i = 0; i < n; ++i) {
     const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
-    auto at = [&](double v) {
-      VecX y = x;
-      y[i] = v;
-      VecX out(m);
-      EXPECT_TRUE(problem.constraints(y, out, nullptr));
-      return out;
-    };
-    const VecX fd =
-        (8.0 * (at(x[i] + h) - at(x[i] - h)) - (at(x[i] + 2 * h) - at(x[i] - 2 * h))) / (12 * h);
+    const VecX fd = testing::difference_column(problem, x, i, h);
     for (int r = 0; r < m; ++r)
       ASSERT_LT(testing::relative_error(J(r, i), fd[r]), 1e-5)
           << GetParam() << " row " << r << " column " << i << ": " << J(r, i) << " vs " << fd[r];

@@ -54,10 +54,7 @@ Out forward_stacked(const AttitudeMap& map, const In& x) {
 class AttitudeJerkTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override { map_ = builtin().create(GetParam()); }
-  // As in attitude_maps_test: the stereographic map varies on the scale |s| far out.
-  double sigma_step(const Vec3& s) const {
-    return 1e-3 * (GetParam() == "stereographic" ? std::max(1.0, s.norm()) : 1.0);
-  }
+  double sigma_step(const Vec3& s) const { return testing::sigma_step(GetParam(), s); }
   std::unique_ptr<AttitudeMap> map_;
 };
 

@@ -106,12 +106,7 @@ class AttitudeMapTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override { map_ = builtin().create(GetParam()); }
 
-  // A finite-difference step for sigma at s. Far from the origin the stereographic map varies on
-  // the length scale |s| (q depends on s / |s|^2 there), so its step grows with |s| to keep the
-  // rounding error of the difference small; the angle-based maps vary on the scale of 1 rad.
-  double sigma_step(const Vec3& s) const {
-    return 1e-3 * (GetParam() == "stereographic" ? std::max(1.0, s.norm()) : 1.0);
-  }
+  double sigma_step(const Vec3& s) const { return testing::sigma_step(GetParam(), s); }
 
   std::unique_ptr<AttitudeMap> map_;
 };

@@ -189,19 +189,10 @@ TEST_P(ConstrainedForm, JacobianAndCostGradientMatchCentralDifferences) {
   MatX J;
   dense_jacobian(problem, x, c0, J);
   double worst = 0.0;
-  VecX cp(m), scratch(m);
   for (int i = 0; i < n; ++i) {
     const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
     // All rows at once: the five-point stencil on the vector of residuals.
-    auto at = [&](double v) {
-      VecX y = x;
-      y[i] = v;
-      VecX out(m);
-      EXPECT_TRUE(problem.constraints(y, out, nullptr));
-      return out;
-    };
-    const VecX fd =
-        (8.0 * (at(x[i] + h) - at(x[i] - h)) - (at(x[i] + 2 * h) - at(x[i] - 2 * h))) / (12 * h);
+    const VecX fd = testing::difference_column(problem, x, i, h);
     for (int r = 0; r < m; ++r) {
       const double e = relative_error(J(r, i), fd[r]);
       worst = std::max(worst, e);
