@@ -25,11 +25,12 @@ void PieceSampler::configure(int order, int kappa, int highest) {
         table_[index(k, j, n)] = falling_factorial(n, k) * ap;
     }
   z_.assign(static_cast<std::size_t>(highest + 1), Block::Zero(kappa + 1, 6));
-  gz_.assign(static_cast<std::size_t>(highest), Block::Zero(kappa + 1, 6));
+  gz_.assign(static_cast<std::size_t>(highest) + 1, Block::Zero(kappa + 1, 6));
   active_.reserve(static_cast<std::size_t>(kappa + 1));
 }
 
 void PieceSampler::sample(const double* c, double T) {
+  c_ = c;
   powers_[0] = 1.0;
   for (int e = 1; e < n_; ++e) powers_[e] = powers_[e - 1] * T;
   const int S = kappa_ + 1;
@@ -48,24 +49,26 @@ void PieceSampler::sample(const double* c, double T) {
 }
 
 void PieceSampler::set_adjoint(int j, const Row6* gz) {
-  for (int k = 0; k < highest_; ++k) gz_[static_cast<std::size_t>(k)].row(j) = gz[k];
+  for (int k = 0; k <= highest_; ++k) gz_[static_cast<std::size_t>(k)].row(j) = gz[k];
   active_.push_back(j);
 }
 
+// With D_kn = sum_j B_k(j, n) gz_k(j), dL/dc_n = sum_k T^(n-k) D_kn. The sample times move
+// with T: d z^(k)(alpha_j T) / dT = sum_n (n-k) B_k(j, n) T^(n-k-1) c_n, so that part of dL/dT
+// is sum_k sum_n (n-k) T^(n-k-1) c_n . D_kn, from the sums dL/dc needs anyway (no z^(k+1)).
 double PieceSampler::add_adjoint(double* gc) {
   double dT = 0.0;
-  for (int k = 0; k < highest_; ++k) {
+  for (int k = 0; k <= highest_; ++k) {
     const Block& G = gz_[static_cast<std::size_t>(k)];
-    const Block& Z1 = z_[static_cast<std::size_t>(k) + 1];
-    // dL/d(T^(n-k) c_n) = sum_j B_k(j, n) gz_k(j), then the T^(n-k) factor once per row.
     Row6 d[16];
     for (int n = k; n < n_; ++n) d[n].setZero();
     for (int j : active_) {
       const Row6 g = G.row(j);
       const double* b = table_.data() + index(k, j, 0);
       for (int n = k; n < n_; ++n) d[n] += b[n] * g;
-      dT += alpha(j) * g.dot(Z1.row(j));
     }
+    for (int n = k + 1; n < n_; ++n)
+      dT += (n - k) * powers_[n - k - 1] * d[n].dot(Eigen::Map<const Row6>(c_ + 6 * n));
     for (int n = k; n < n_; ++n) Eigen::Map<Row6>(gc + 6 * n) += powers_[n - k] * d[n];
   }
   active_.clear();

@@ -20,7 +20,7 @@ class PieceSampler {
   using Row6 = Eigen::Matrix<double, 1, 6>;
   using Block = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;  // samples x 6
 
-  static constexpr int kMaxDerivative = 4;  // up to z'''' (jerk, and one more for d/dT)
+  static constexpr int kMaxDerivative = 4;  // up to z'''' (the constrained form's d/dT)
 
   // order s (2s coefficients per column), kappa >= 1 intervals (kappa + 1 samples), and the
   // highest derivative sample() computes (<= kMaxDerivative).
@@ -42,9 +42,10 @@ class PieceSampler {
   }
 
   // The adjoint of the last sample(): set_adjoint(j, gz) records dL/dz^(k) at sample j for
-  // k = 0 .. highest - 1 (gz[k]); a sample may be set once per piece. add_adjoint() then ADDS
+  // k = 0 .. highest (gz[k]); a sample may be set once per piece. add_adjoint() then ADDS
   // dL/dc into gc (2s rows of 6), returns the part of dL/dT that comes through the sample
-  // times, sum_j alpha_j sum_k gz_k(j) . z^(k+1)(j), and forgets the recorded samples.
+  // times, sum_j alpha_j sum_k gz_k(j) . z^(k+1)(j), and forgets the recorded samples. (It
+  // takes that from the coefficients, so no derivative beyond those the terms read is sampled.)
   void set_adjoint(int j, const Row6* gz);
   double add_adjoint(double* gc);
 
@@ -55,9 +56,10 @@ class PieceSampler {
 
   int n_ = 0, kappa_ = 1, highest_ = 0;
   std::vector<double> table_;  // B_k(j, n), k-major, then j, then n
+  const double* c_ = nullptr;  // the coefficients of the last sample()
   double powers_[16] = {};     // T^0 .. T^(2s-1) of the last sample()
   std::vector<Block> z_;       // highest + 1 blocks
-  std::vector<Block> gz_;      // highest blocks (adjoints of z .. z^(highest-1))
+  std::vector<Block> gz_;      // highest + 1 blocks (adjoints of z .. z^(highest))
   std::vector<int> active_;    // samples with a recorded adjoint, in the order set
 };
 

@@ -51,12 +51,13 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
     term_reads_attitude_[k] = true;
     attitude_terms_.push_back(k);
   }
-  // One sampler and scratch per thread; z up to one derivative beyond what the terms read.
+  // One sampler and scratch per thread; z up to the highest derivative the terms read.
   // Each Scratch starts on its own cache line (AttitudeCache is 64-aligned): threads never
   // write to a line another one writes to.
   scratch_.resize(static_cast<std::size_t>(pool_.threads()));
   for (Scratch& sc : scratch_) {
-    sc.sampler.configure(s, model.spec.settings.samples_per_piece, deriv_ + 1);
+    sc.sampler.configure(s, model.spec.settings.samples_per_piece, deriv_);
+    sc.state.j.setZero();  // stays 0 when no term reads the jerk (it is not sampled then)
     sc.refused.fill(0);
   }
   refused_.assign(model.terms.size(), 0);
@@ -203,7 +204,7 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
     const auto& z0 = sampler.z(0);
     const auto& z1 = sampler.z(1);
     const auto& z2 = sampler.z(2);
-    const auto& z3 = sampler.z(3);  // highest >= 3
+    const auto& z3 = sampler.z(deriv_);  // z''' when a term reads it (deriv_ = 3)
     double gTi = 0.0;
     for (int j = 0; j <= kappa; ++j) {
       const double w = ((j == 0 || j == kappa) ? 0.5 : 1.0) * T / kappa;
@@ -211,7 +212,7 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
       st.p = z0.row(j).head<3>().transpose();
       st.v = z1.row(j).head<3>().transpose();
       st.a = z2.row(j).head<3>().transpose();
-      st.j = z3.row(j).head<3>().transpose();
+      if (deriv_ >= 3) st.j = z3.row(j).head<3>().transpose();
       const Vec3 s = z0.row(j).tail<3>().transpose(), ds = z1.row(j).tail<3>().transpose(),
                  dds = z2.row(j).tail<3>().transpose();
       bool attitude = needs_attitude;

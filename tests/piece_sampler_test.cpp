@@ -24,17 +24,17 @@ class PieceSamplerTest : public ::testing::TestWithParam<Case> {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     c.resize(static_cast<std::size_t>(12 * k.order));
     for (double& v : c) v = u(rng);
-    W.resize(static_cast<std::size_t>(k.highest * (k.kappa + 1)));
+    W.resize(static_cast<std::size_t>((k.highest + 1) * (k.kappa + 1)));
     for (Row6& w : W) w = Row6::Random();
   }
 
-  // L = sum over the samples j with j % 3 != 1 and k < highest of W(k, j) . z^(k)(alpha_j T).
+  // L = sum over the samples j with j % 3 != 1 and k <= highest of W(k, j) . z^(k)(alpha_j T).
   double cost(const std::vector<double>& coeffs, double T) const {
     const Case k = GetParam();
     double L = 0.0;
     for (int j = 0; j <= k.kappa; ++j) {
       if (j % 3 == 1) continue;
-      for (int d = 0; d < k.highest; ++d)
+      for (int d = 0; d <= k.highest; ++d)
         L += W[d * (k.kappa + 1) + j].dot(
             piece_derivative(coeffs.data(), k.order, (static_cast<double>(j) / k.kappa) * T, d));
     }
@@ -74,8 +74,8 @@ TEST_P(PieceSamplerTest, AdjointMatchesCentralDifferences) {
     sampler.sample(c.data(), T);
     for (int j = 0; j <= k.kappa; ++j) {
       if (j % 3 == 1) continue;
-      Row6 gz[PieceSampler::kMaxDerivative];
-      for (int d = 0; d < k.highest; ++d) gz[d] = W[d * (k.kappa + 1) + j];
+      Row6 gz[PieceSampler::kMaxDerivative + 1];
+      for (int d = 0; d <= k.highest; ++d) gz[d] = W[d * (k.kappa + 1) + j];
       sampler.set_adjoint(j, gz);
     }
     dT = sampler.add_adjoint(gc.data());
