@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "attitude/quaternion_jet.hpp"
 #include "attitude/quaternion_jet3.hpp"
 
 namespace omnitraj {
@@ -15,41 +14,6 @@ constexpr double kTwoPi = 2.0 * kPi;
 // Below this |cos(pitch)| roll and yaw are numerically one angle; from_quaternion then keeps
 // roll at the caller's value (the attitude error this costs is of order this number).
 constexpr double kGimbalLock = 1e-9;
-
-// The elementary rotation about body axis `axis` (0 = x, 1 = y, 2 = z) by the angle jet `a`:
-// [cos(a/2), sin(a/2) e_axis], each a composition with the half angle.
-struct Elementary {
-  jet::Scalar h;            // a / 2
-  jet::Taylor3 cos_h, sin_h;
-  jet::Quat q;
-};
-
-Elementary elementary(int axis, double a, double da, double dda) {
-  Elementary e;
-  e.h = {0.5 * a, 0.5 * da, 0.5 * dda};
-  const double c = std::cos(e.h.v), s = std::sin(e.h.v);
-  e.cos_h = {c, -s, -c, s};
-  e.sin_h = {s, c, -s, -c};
-  const jet::Scalar C = jet::compose(e.cos_h, e.h), S = jet::compose(e.sin_h, e.h);
-  e.q.v[0] = C.v;
-  e.q.d[0] = C.d;
-  e.q.dd[0] = C.dd;
-  e.q.v[axis + 1] = S.v;
-  e.q.d[axis + 1] = S.d;
-  e.q.dd[axis + 1] = S.dd;
-  return e;
-}
-
-// Adds the adjoint of the angle jet (a, a', a'') given the adjoint of e.q.
-void elementary_backward(int axis, const Elementary& e, const jet::Quat& gq, double& ga,
-                         double& gda, double& gdda) {
-  jet::Scalar gh;
-  jet::compose_backward(e.cos_h, e.h, {gq.v[0], gq.d[0], gq.dd[0]}, gh);
-  jet::compose_backward(e.sin_h, e.h, {gq.v[axis + 1], gq.d[axis + 1], gq.dd[axis + 1]}, gh);
-  ga += 0.5 * gh.v;
-  gda += 0.5 * gh.d;
-  gdda += 0.5 * gh.dd;
-}
 
 // The angle equal to `a` modulo 2 pi nearest `target`.
 double wrap_near(double a, double target) {
@@ -65,27 +29,74 @@ std::string EulerZyxMap::description() const {
 
 namespace {
 
-// What backward needs of forward: the three elementary rotations and the products.
+// The second order in closed form. With e1 = Rz(yaw) Ry(pitch) e_x, e2 = Rz(yaw) e_y and
+// e3 = e_z, the world angular velocity is omega = roll' e1 + pitch' e2 + yaw' e3, so
+//   omega_dot = roll'' e1 + pitch'' e2 + yaw'' e3
+//             + roll' (pitch' de1/dpitch + yaw' de1/dyaw) + pitch' yaw' de2/dyaw,
+// and dR/d(angle) = [e]x R for the matching axis e, so the adjoint of R reaches the angles as
+// e . axial(gR R^T). (A jet of the three elementary quaternions and their products gives the
+// same numbers at several times the work.)
 struct Forward {
-  Elementary e[3];  // about x (roll), y (pitch), z (yaw)
-  jet::Quat zy, q;  // qz (x) qy, and q = zy (x) qx
+  Mat3 R;
+  double cp, sp, cy, sy;  // cos and sin of pitch and yaw
 };
 
-void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw) {
-  for (int axis = 0; axis < 3; ++axis)
-    fw.e[axis] = elementary(axis, s[axis], ds[axis], dds[axis]);
-  fw.zy = jet::qmul(fw.e[2].q, fw.e[1].q);
-  fw.q = jet::qmul(fw.zy, fw.e[0].q);
+void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw,
+                  AttitudeState& out) {
+  // q = qz(yaw) (x) qy(pitch) (x) qx(roll), from the half angles.
+  const double cr = std::cos(0.5 * s[0]), sr = std::sin(0.5 * s[0]);
+  const double cph = std::cos(0.5 * s[1]), sph = std::sin(0.5 * s[1]);
+  const double cyh = std::cos(0.5 * s[2]), syh = std::sin(0.5 * s[2]);
+  const double w = cr * cph * cyh + sr * sph * syh, x = sr * cph * cyh - cr * sph * syh,
+               y = cr * sph * cyh + sr * cph * syh, z = cr * cph * syh - sr * sph * cyh;
+  out.q << w, x, y, z;
+  // The homogeneous form of R(q), as jet::to_state writes it for the other maps.
+  fw.R << w * w + x * x - y * y - z * z, 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
+      2.0 * (x * y + w * z), w * w - x * x + y * y - z * z, 2.0 * (y * z - w * x),
+      2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z;
+  out.R = fw.R;
+  // The full angles from the half ones.
+  const double cp = cph * cph - sph * sph, sp = 2.0 * sph * cph;
+  const double cy = cyh * cyh - syh * syh, sy = 2.0 * syh * cyh;
+  fw.cp = cp, fw.sp = sp, fw.cy = cy, fw.sy = sy;
+  const Vec3 e1(cp * cy, cp * sy, -sp), e2(-sy, cy, 0.0);
+  const Vec3 e1p(-sp * cy, -sp * sy, -cp), e1y(-cp * sy, cp * cy, 0.0), e2y(-cy, -sy, 0.0);
+  out.omega = ds[0] * e1 + ds[1] * e2;
+  out.omega[2] += ds[2];
+  out.omega_dot = dds[0] * e1 + dds[1] * e2 + ds[0] * (ds[1] * e1p + ds[2] * e1y) +
+                  (ds[1] * ds[2]) * e2y;
+  out.omega_dot[2] += dds[2];
 }
 
-void backward_from(const Forward& fw, const Mat3& gR, const Vec3& g_omega,
-                   const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds, Vec3& g_dds) {
-  jet::Quat gq, gzy, ge[3];
-  jet::to_state_backward(fw.q, gR, g_omega, g_omega_dot, gq);
-  jet::qmul_backward(fw.zy, fw.e[0].q, gq, gzy, ge[0]);
-  jet::qmul_backward(fw.e[2].q, fw.e[1].q, gzy, ge[2], ge[1]);
-  for (int axis = 0; axis < 3; ++axis)
-    elementary_backward(axis, fw.e[axis], ge[axis], g_s[axis], g_ds[axis], g_dds[axis]);
+void backward_from(const Forward& fw, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+                   const Vec3& gw, const Vec3& gd, Vec3& g_s, Vec3& g_ds, Vec3& g_dds) {
+  const double cp = fw.cp, sp = fw.sp, cy = fw.cy, sy = fw.sy;
+  const Vec3 e1(cp * cy, cp * sy, -sp), e2(-sy, cy, 0.0);
+  const Vec3 e1p(-sp * cy, -sp * sy, -cp), e1y(-cp * sy, cp * cy, 0.0), e2y(-cy, -sy, 0.0);
+  // Second derivatives: d2e1/dpitch2 = -e1, d2e2/dyaw2 = -e2.
+  const Vec3 e1py(sp * sy, -sp * cy, 0.0), e1yy(-cp * cy, -cp * sy, 0.0);
+  const double r = ds[0], p = ds[1], y = ds[2];
+
+  // omega_dot's linear part in the second derivatives.
+  g_dds[0] += gd.dot(e1);
+  g_dds[1] += gd.dot(e2);
+  g_dds[2] += gd[2];
+  // The rates: omega is linear in them, omega_dot bilinear.
+  g_ds[0] += gw.dot(e1) + gd.dot(p * e1p + y * e1y);
+  g_ds[1] += gw.dot(e2) + gd.dot(r * e1p + y * e2y);
+  g_ds[2] += gw[2] + gd.dot(r * e1y + p * e2y);
+  // The angles through omega and omega_dot (which do not depend on roll) ...
+  g_s[1] += gw.dot(r * e1p) + gd.dot(dds[0] * e1p - (r * p) * e1 + (r * y) * e1py);
+  g_s[2] += gw.dot(r * e1y + p * e2y) +
+            gd.dot(dds[0] * e1y + dds[1] * e2y + (r * p) * e1py + (r * y) * e1yy - (p * y) * e2);
+  // ... and through R: axial(gR R^T), whose entries are differences of row products.
+  const Mat3& R = fw.R;
+  const Vec3 a(gR.row(2).dot(R.row(1)) - gR.row(1).dot(R.row(2)),
+               gR.row(0).dot(R.row(2)) - gR.row(2).dot(R.row(0)),
+               gR.row(1).dot(R.row(0)) - gR.row(0).dot(R.row(1)));
+  g_s[0] += e1.dot(a);
+  g_s[1] += e2.dot(a);
+  g_s[2] += a[2];
 }
 
 }  // namespace
@@ -93,31 +104,30 @@ void backward_from(const Forward& fw, const Mat3& gR, const Vec3& g_omega,
 void EulerZyxMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
                           AttitudeState& out) const {
   Forward fw;
-  forward_into(s, ds, dds, fw);
-  jet::to_state(fw.q, out);
+  forward_into(s, ds, dds, fw, out);
 }
 
 void EulerZyxMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                            const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
                            Vec3& g_dds) const {
   Forward fw;
-  forward_into(s, ds, dds, fw);
-  backward_from(fw, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  AttitudeState unused;
+  forward_into(s, ds, dds, fw, unused);
+  backward_from(fw, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
 void EulerZyxMap::forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                  AttitudeState& out, AttitudeCache& cache) const {
   Forward fw;
-  forward_into(s, ds, dds, fw);
-  jet::to_state(fw.q, out);
+  forward_into(s, ds, dds, fw, out);
   cache.put(fw);
 }
 
-void EulerZyxMap::backward_cached(const AttitudeCache& cache, const Vec3& /*s*/,
-                                  const Vec3& /*ds*/, const Vec3& /*dds*/, const Mat3& gR,
-                                  const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                                  Vec3& g_ds, Vec3& g_dds) const {
-  backward_from(cache.get<Forward>(), gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+void EulerZyxMap::backward_cached(const AttitudeCache& cache, const Vec3& /*s*/, const Vec3& ds,
+                                  const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
+                                  const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
+                                  Vec3& g_dds) const {
+  backward_from(cache.get<Forward>(), ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
 namespace {
