@@ -26,7 +26,7 @@ void PieceSampler::configure(int order, int kappa, int highest) {
     }
   z_.assign(static_cast<std::size_t>(highest + 1), Block::Zero(kappa + 1, 6));
   gz_.assign(static_cast<std::size_t>(highest) + 1, Block::Zero(kappa + 1, 6));
-  active_.reserve(static_cast<std::size_t>(kappa + 1));
+  for (std::vector<int>& a : active_) a.clear(), a.reserve(static_cast<std::size_t>(kappa + 1));
 }
 
 void PieceSampler::sample(const double* c, double T) {
@@ -48,9 +48,14 @@ void PieceSampler::sample(const double* c, double T) {
   }
 }
 
+// A zero row adds nothing to any sum below, so only the nonzero ones are kept: a sample where
+// one limit is active has a nonzero adjoint in one or two derivatives only.
 void PieceSampler::set_adjoint(int j, const Row6* gz) {
-  for (int k = 0; k <= highest_; ++k) gz_[static_cast<std::size_t>(k)].row(j) = gz[k];
-  active_.push_back(j);
+  for (int k = 0; k <= highest_; ++k) {
+    if ((gz[k].array() == 0.0).all()) continue;
+    gz_[static_cast<std::size_t>(k)].row(j) = gz[k];
+    active_[static_cast<std::size_t>(k)].push_back(j);
+  }
 }
 
 // With D_kn = sum_j B_k(j, n) gz_k(j), dL/dc_n = sum_k T^(n-k) D_kn. The sample times move
@@ -59,10 +64,12 @@ void PieceSampler::set_adjoint(int j, const Row6* gz) {
 double PieceSampler::add_adjoint(double* gc) {
   double dT = 0.0;
   for (int k = 0; k <= highest_; ++k) {
+    std::vector<int>& active = active_[static_cast<std::size_t>(k)];
+    if (active.empty()) continue;
     const Block& G = gz_[static_cast<std::size_t>(k)];
     Row6 d[16];
     for (int n = k; n < n_; ++n) d[n].setZero();
-    for (int j : active_) {
+    for (int j : active) {
       const Row6 g = G.row(j);
       const double* b = table_.data() + index(k, j, 0);
       for (int n = k; n < n_; ++n) d[n] += b[n] * g;
@@ -70,8 +77,8 @@ double PieceSampler::add_adjoint(double* gc) {
     for (int n = k + 1; n < n_; ++n)
       dT += (n - k) * powers_[n - k - 1] * d[n].dot(Eigen::Map<const Row6>(c_ + 6 * n));
     for (int n = k; n < n_; ++n) Eigen::Map<Row6>(gc + 6 * n) += powers_[n - k] * d[n];
+    active.clear();
   }
-  active_.clear();
   return dT;
 }
 

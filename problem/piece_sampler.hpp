@@ -60,7 +60,8 @@ class PieceSampler {
   double powers_[16] = {};     // T^0 .. T^(2s-1) of the last sample()
   std::vector<Block> z_;       // highest + 1 blocks
   std::vector<Block> gz_;      // highest + 1 blocks (adjoints of z .. z^(highest))
-  std::vector<int> active_;    // samples with a recorded adjoint, in the order set
+  // Per derivative, the samples with a nonzero recorded adjoint, in the order set.
+  std::vector<int> active_[kMaxDerivative + 1];
 };
 
 // z^(k) of one piece at local time t (any t, not only the sample fractions): for Trajectory

@@ -26,6 +26,8 @@ class PieceSamplerTest : public ::testing::TestWithParam<Case> {
     for (double& v : c) v = u(rng);
     W.resize(static_cast<std::size_t>((k.highest + 1) * (k.kappa + 1)));
     for (Row6& w : W) w = Row6::Random();
+    // Some rows zero, as where one limit alone is active: the sampler skips those.
+    for (std::size_t r = 0; r < W.size(); r += 4) W[r].setZero();
   }
 
   // L = sum over the samples j with j % 3 != 1 and k <= highest of W(k, j) . z^(k)(alpha_j T).
