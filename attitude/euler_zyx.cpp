@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "attitude/quaternion_jet.hpp"
 #include "attitude/quaternion_jet3.hpp"
 
 namespace omnitraj {
@@ -50,10 +51,7 @@ void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw,
   const double w = cr * cph * cyh + sr * sph * syh, x = sr * cph * cyh - cr * sph * syh,
                y = cr * sph * cyh + sr * cph * syh, z = cr * cph * syh - sr * sph * cyh;
   out.q << w, x, y, z;
-  // The homogeneous form of R(q), as jet::to_state writes it for the other maps.
-  fw.R << w * w + x * x - y * y - z * z, 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
-      2.0 * (x * y + w * z), w * w - x * x + y * y - z * z, 2.0 * (y * z - w * x),
-      2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z;
+  fw.R = jet::rotation(out.q);  // as jet::to_state writes it for the other maps
   out.R = fw.R;
   // The full angles from the half ones.
   const double cp = cph * cph - sph * sph, sp = 2.0 * sph * cph;

@@ -33,21 +33,6 @@ void radial_backward(const Taylor3& f, const Taylor3& g, const Vec3& s, const Ve
   self_dot_backward(s, ds, dds, gn, g_s, g_ds, g_dds);
 }
 
-namespace {
-
-// The homogeneous form R = (w^2 - v.v) I + 2 v v^T + 2 w [v]x: equal to the usual matrix on
-// unit quaternions, and quadratic, so its adjoint is short.
-Mat3 rotation(const Vec4& q) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  Mat3 R;
-  R << w * w + x * x - y * y - z * z, 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
-      2.0 * (x * y + w * z), w * w - x * x + y * y - z * z, 2.0 * (y * z - w * x),
-      2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z;
-  return R;
-}
-
-}  // namespace
-
 void to_state(const Quat& q, AttitudeState& out) {
   out.q = q.v;
   out.R = rotation(q.v);
@@ -57,13 +42,7 @@ void to_state(const Quat& q, AttitudeState& out) {
 
 void to_state_backward(const Quat& q, const Mat3& gR, const Vec3& g_omega,
                        const Vec3& g_omega_dot, Quat& gq) {
-  const double w = q.v[0];
-  const Vec3 v = q.v.tail<3>();
-  const double tr = gR.trace();
-  const Vec3 a(gR(2, 1) - gR(1, 2), gR(0, 2) - gR(2, 0), gR(1, 0) - gR(0, 1));
-  gq.v[0] += 2.0 * (w * tr + v.dot(a));
-  gq.v.tail<3>() += 2.0 * ((gR + gR.transpose()) * v - tr * v + w * a);
-
+  rotation_backward(q.v, gR, gq.v);
   twice_vec_times_conj_backward(q.d, q.v, g_omega, gq.d, gq.v);
   twice_vec_times_conj_backward(q.dd, q.v, g_omega_dot, gq.dd, gq.v);
 }

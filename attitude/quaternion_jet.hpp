@@ -99,6 +99,27 @@ inline void twice_vec_times_conj_backward(const Vec4& p, const Vec4& q, const Ve
   gq.tail<3>() += 2.0 * (pv.cross(gh) - p[0] * gh);
 }
 
+// The homogeneous form R = (w^2 - v.v) I + 2 v v^T + 2 w [v]x: equal to the usual matrix on
+// unit quaternions, and quadratic, so its adjoint is short.
+inline Mat3 rotation(const Vec4& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  Mat3 R;
+  R << w * w + x * x - y * y - z * z, 2.0 * (x * y - w * z), 2.0 * (x * z + w * y),
+      2.0 * (x * y + w * z), w * w - x * x + y * y - z * z, 2.0 * (y * z - w * x),
+      2.0 * (x * z - w * y), 2.0 * (y * z + w * x), w * w - x * x - y * y + z * z;
+  return R;
+}
+
+// Adjoint of rotation(): ADDS dL/dq to gq given dL/dR.
+inline void rotation_backward(const Vec4& q, const Mat3& gR, Vec4& gq) {
+  const double w = q[0];
+  const Vec3 v = q.tail<3>();
+  const double tr = gR.trace();
+  const Vec3 a(gR(2, 1) - gR(1, 2), gR(0, 2) - gR(2, 0), gR(1, 0) - gR(0, 1));
+  gq[0] += 2.0 * (w * tr + v.dot(a));
+  gq.tail<3>() += 2.0 * ((gR + gR.transpose()) * v - tr * v + w * a);
+}
+
 // A "radial" quaternion q = [f(n), g(n) s] with n = s.s, the shape shared by the stereographic
 // projection and the exponential map. f and g are evaluated at n = s.s by the caller.
 Quat radial(const Taylor3& f, const Taylor3& g, const Vec3& s, const Vec3& ds, const Vec3& dds);

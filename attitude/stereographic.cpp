@@ -7,18 +7,6 @@
 
 namespace omnitraj {
 
-namespace {
-
-// q = [f(n), g(n) sigma] with a = 1 / (1 + n): f = 1 - 2a, g = 2a, and a^(k) = (-1)^k k! a^(k+1).
-void scalars(const Vec3& s, jet::Taylor3& f, jet::Taylor3& g) {
-  const double a = 1.0 / (1.0 + s.squaredNorm());
-  const double a2 = a * a, a3 = a2 * a, a4 = a3 * a;
-  g = {2.0 * a, -2.0 * a2, 4.0 * a3, -12.0 * a4};
-  f = {1.0 - g.f0, -g.f1, -g.f2, -g.f3};
-}
-
-}  // namespace
-
 std::string StereographicMap::description() const {
   return "stereographic projection of the quaternion sphere from (1,0,0,0) (the paper's); "
          "no finite singularity, two preimages per attitude";
@@ -26,33 +14,90 @@ std::string StereographicMap::description() const {
 
 namespace {
 
-void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, jet::RadialPass& fw) {
-  scalars(s, fw.f, fw.g);
-  fw.q = jet::radial(fw.f, fw.g, s, ds, dds);
+// The second order in closed form. With a = 1 / (1 + n), n = s.s, m = s.s', p = s'.s' + s.s'',
+//   omega     = 4 a^2 W,                    W = -2 m s + (n - 1) s'  + 2 s x s',
+//   omega_dot = -16 a^3 m W + 4 a^2 V,      V = -2 p s + (n - 1) s'' + 2 s x s''
+// (omega = 2 vec(q' (x) q*) for q = [1 - 2a, 2a s], and V = W').
+// The quaternion jets through jet::to_state give the same numbers at about twice the work.
+struct Forward {
+  Vec4 q;
+  Vec3 W, V;
+  double a, m, p;
+};
+
+void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw,
+                  AttitudeState& out) {
+  const double n = s.squaredNorm(), a = 1.0 / (1.0 + n);
+  const double m = s.dot(ds), p = ds.squaredNorm() + s.dot(dds);
+  fw.a = a, fw.m = m, fw.p = p;
+  fw.q << 1.0 - 2.0 * a, 2.0 * a * s;
+  fw.W = -2.0 * m * s + (n - 1.0) * ds + 2.0 * s.cross(ds);
+  fw.V = -2.0 * p * s + (n - 1.0) * dds + 2.0 * s.cross(dds);
+  const double h = 4.0 * a * a;
+  out.q = fw.q;
+  out.R = jet::rotation(fw.q);
+  out.omega = h * fw.W;
+  out.omega_dot = (-4.0 * a * m) * out.omega + h * fw.V;
+}
+
+void backward_from(const Forward& fw, const Vec3& s, const Vec3& ds, const Vec3& dds,
+                   const Mat3& gR, const Vec3& gw, const Vec3& gd, Vec3& g_s, Vec3& g_ds,
+                   Vec3& g_dds) {
+  const double a = fw.a, m = fw.m, p = fw.p, n = s.squaredNorm();
+  const double h = 4.0 * a * a, a3 = a * a * a;
+  // omega_dot = -16 a^3 m W + h V and omega = h W.
+  const double vW = gd.dot(fw.W);
+  const Vec3 gW = h * gw - 16.0 * a3 * m * gd, gV = h * gd;
+  double ga = 8.0 * a * (gw.dot(fw.W) + gd.dot(fw.V)) - 48.0 * a * a * m * vW;
+  double gm = -16.0 * a3 * vW, gn = 0.0;
+  // W = -2 m s + (n - 1) s' + 2 s x s'.
+  gm -= 2.0 * s.dot(gW);
+  gn += ds.dot(gW);
+  Vec3 gs = -2.0 * m * gW + 2.0 * ds.cross(gW);
+  Vec3 gds = (n - 1.0) * gW + 2.0 * gW.cross(s);
+  // V = -2 p s + (n - 1) s'' + 2 s x s''.
+  const double gp = -2.0 * s.dot(gV);
+  gn += dds.dot(gV);
+  gs += -2.0 * p * gV + 2.0 * dds.cross(gV);
+  Vec3 gdds = (n - 1.0) * gV + 2.0 * gV.cross(s);
+  // p = s'.s' + s.s'' and m = s.s'.
+  gds += 2.0 * gp * ds + gm * s;
+  gs += gp * dds + gm * ds;
+  gdds += gp * s;
+  // R = R(q), q = [1 - 2a, 2a s].
+  Vec4 gq = Vec4::Zero();
+  jet::rotation_backward(fw.q, gR, gq);
+  gs += 2.0 * a * gq.tail<3>();
+  ga += 2.0 * (s.dot(gq.tail<3>()) - gq[0]);
+  // a = 1 / (1 + n), n = s.s.
+  gn -= a * a * ga;
+  gs += 2.0 * gn * s;
+  g_s += gs;
+  g_ds += gds;
+  g_dds += gdds;
 }
 
 }  // namespace
 
 void StereographicMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                AttitudeState& out) const {
-  jet::RadialPass fw;
-  forward_into(s, ds, dds, fw);
-  jet::to_state(fw.q, out);
+  Forward fw;
+  forward_into(s, ds, dds, fw, out);
 }
 
 void StereographicMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                                 const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
                                 Vec3& g_ds, Vec3& g_dds) const {
-  jet::RadialPass fw;
-  forward_into(s, ds, dds, fw);
-  jet::radial_pass_backward(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  Forward fw;
+  AttitudeState unused;
+  forward_into(s, ds, dds, fw, unused);
+  backward_from(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
 void StereographicMap::forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                       AttitudeState& out, AttitudeCache& cache) const {
-  jet::RadialPass fw;
-  forward_into(s, ds, dds, fw);
-  jet::to_state(fw.q, out);
+  Forward fw;
+  forward_into(s, ds, dds, fw, out);
   cache.put(fw);
 }
 
@@ -60,8 +105,7 @@ void StereographicMap::backward_cached(const AttitudeCache& cache, const Vec3& s
                                        const Vec3& ds, const Vec3& dds, const Mat3& gR,
                                        const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
                                        Vec3& g_ds, Vec3& g_dds) const {
-  jet::radial_pass_backward(cache.get<jet::RadialPass>(), s, ds, dds, gR, g_omega, g_omega_dot,
-                            g_s, g_ds, g_dds);
+  backward_from(cache.get<Forward>(), s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
 namespace {
