@@ -61,28 +61,6 @@ inline Vec4 qmul(const Vec4& a, const Vec4& b) {
 }
 inline Vec4 qconj(const Vec4& a) { return Vec4(a[0], -a[1], -a[2], -a[3]); }
 
-// P = A (x) B along the curve (Leibniz rule).
-inline Quat qmul(const Quat& a, const Quat& b) {
-  Quat p;
-  p.v = qmul(a.v, b.v);
-  p.d = qmul(a.d, b.v) + qmul(a.v, b.d);
-  p.dd = qmul(a.dd, b.v) + 2.0 * qmul(a.d, b.d) + qmul(a.v, b.dd);
-  return p;
-}
-
-// The transpose of b -> a (x) b is b -> a* (x) b, and of a -> a (x) b is a -> a (x) b*, for
-// any (not only unit) quaternions.
-inline void qmul_backward(const Quat& a, const Quat& b, const Quat& gp, Quat& ga, Quat& gb) {
-  const Vec4 ac = qconj(a.v), adc = qconj(a.d), addc = qconj(a.dd);
-  const Vec4 bc = qconj(b.v), bdc = qconj(b.d), bddc = qconj(b.dd);
-  ga.v += qmul(gp.v, bc) + qmul(gp.d, bdc) + qmul(gp.dd, bddc);
-  ga.d += qmul(gp.d, bc) + 2.0 * qmul(gp.dd, bdc);
-  ga.dd += qmul(gp.dd, bc);
-  gb.v += qmul(ac, gp.v) + qmul(adc, gp.d) + qmul(addc, gp.dd);
-  gb.d += qmul(ac, gp.d) + 2.0 * qmul(adc, gp.dd);
-  gb.dd += qmul(ac, gp.dd);
-}
-
 // 2 vec(p (x) q*) = 2 (q_w p_v - p_w q_v + q_v x p_v): omega and its derivatives are sums of it.
 inline Vec3 twice_vec_times_conj(const Vec4& p, const Vec4& q) {
   const Vec3 pv = p.tail<3>(), qv = q.tail<3>();

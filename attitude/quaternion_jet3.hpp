@@ -69,8 +69,8 @@ inline Quat qmul(const Quat& a, const Quat& b) {
   return p;
 }
 
-// As jet::qmul_backward: the transposes of b -> a (x) b and a -> a (x) b are b -> a* (x) b
-// and a -> a (x) b*.
+// The transposes of b -> a (x) b and a -> a (x) b are b -> a* (x) b and a -> a (x) b*, for
+// any (not only unit) quaternions.
 inline void qmul_backward(const Quat& a, const Quat& b, const Quat& gp, Quat& ga, Quat& gb) {
   using jet::qconj;
   using jet::qmul;
