@@ -42,6 +42,15 @@ struct Forward {
   double cp, sp, cy, sy;  // cos and sin of pitch and yaw
 };
 
+// e1, e2 and their derivatives in pitch (p) and yaw (y), from cos and sin of both; forward
+// and backward both read them (the cache keeps the four numbers, not the vectors).
+struct Axes {
+  Vec3 e1, e2, e1p, e1y, e2y;
+  Axes(double cp, double sp, double cy, double sy)
+      : e1(cp * cy, cp * sy, -sp), e2(-sy, cy, 0.0), e1p(-sp * cy, -sp * sy, -cp),
+        e1y(-cp * sy, cp * cy, 0.0), e2y(-cy, -sy, 0.0) {}
+};
+
 void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw,
                   AttitudeState& out) {
   // q = qz(yaw) (x) qy(pitch) (x) qx(roll), from the half angles.
@@ -57,8 +66,8 @@ void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw,
   const double cp = cph * cph - sph * sph, sp = 2.0 * sph * cph;
   const double cy = cyh * cyh - syh * syh, sy = 2.0 * syh * cyh;
   fw.cp = cp, fw.sp = sp, fw.cy = cy, fw.sy = sy;
-  const Vec3 e1(cp * cy, cp * sy, -sp), e2(-sy, cy, 0.0);
-  const Vec3 e1p(-sp * cy, -sp * sy, -cp), e1y(-cp * sy, cp * cy, 0.0), e2y(-cy, -sy, 0.0);
+  const Axes ax(cp, sp, cy, sy);
+  const Vec3 &e1 = ax.e1, &e2 = ax.e2, &e1p = ax.e1p, &e1y = ax.e1y, &e2y = ax.e2y;
   out.omega = ds[0] * e1 + ds[1] * e2;
   out.omega[2] += ds[2];
   out.omega_dot = dds[0] * e1 + dds[1] * e2 + ds[0] * (ds[1] * e1p + ds[2] * e1y) +
@@ -69,8 +78,8 @@ void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, Forward& fw,
 void backward_from(const Forward& fw, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                    const Vec3& gw, const Vec3& gd, Vec3& g_s, Vec3& g_ds, Vec3& g_dds) {
   const double cp = fw.cp, sp = fw.sp, cy = fw.cy, sy = fw.sy;
-  const Vec3 e1(cp * cy, cp * sy, -sp), e2(-sy, cy, 0.0);
-  const Vec3 e1p(-sp * cy, -sp * sy, -cp), e1y(-cp * sy, cp * cy, 0.0), e2y(-cy, -sy, 0.0);
+  const Axes ax(cp, sp, cy, sy);
+  const Vec3 &e1 = ax.e1, &e2 = ax.e2, &e1p = ax.e1p, &e1y = ax.e1y, &e2y = ax.e2y;
   // Second derivatives: d2e1/dpitch2 = -e1, d2e2/dyaw2 = -e2.
   const Vec3 e1py(sp * sy, -sp * cy, 0.0), e1yy(-cp * cy, -cp * sy, 0.0);
   const double r = ds[0], p = ds[1], y = ds[2];
