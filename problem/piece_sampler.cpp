@@ -92,4 +92,17 @@ PieceSampler::Row6 piece_derivative(const double* c, int order, double t, int k)
   return out;
 }
 
+void piece_derivatives(const double* c, int order, double t, int highest,
+                       PieceSampler::Row6* out) {
+  // Same terms in the same order as piece_derivative, so the sums round alike.
+  double tp[16];
+  tp[0] = 1.0;
+  for (int m = 1; m < 2 * order; ++m) tp[m] = tp[m - 1] * t;
+  for (int k = 0; k <= highest; ++k) {
+    out[k].setZero();
+    for (int n = k; n < 2 * order; ++n)
+      out[k] += falling_factorial(n, k) * tp[n - k] * Eigen::Map<const PieceSampler::Row6>(c + 6 * n);
+  }
+}
+
 }  // namespace omnitraj

@@ -67,5 +67,9 @@ class PieceSampler {
 // z^(k) of one piece at local time t (any t, not only the sample fractions): for Trajectory
 // and the dense checks. c as in PieceSampler::sample().
 PieceSampler::Row6 piece_derivative(const double* c, int order, double t, int k);
+// z, z', ..., z^(highest) at once into out[0 .. highest]: the powers of t are formed once.
+// Each out[k] is bit-identical to piece_derivative(c, order, t, k).
+void piece_derivatives(const double* c, int order, double t, int highest,
+                       PieceSampler::Row6* out);
 
 }  // namespace omnitraj

@@ -46,7 +46,8 @@ CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajec
   report.body_outside = -std::numeric_limits<double>::infinity();
   for (int k = 0; k <= n; ++k) {
     const double t = std::min(T, k * dt);
-    const SampleState s = trajectory.sample(t);
+    Vec3 sigma;
+    const SampleState s = trajectory.sample(t, &sigma);
     const ConvexPolytope& P = model.corridor.given[s.polytope];
     for (const Vec3& v : model.spec.vehicle.shape) {
       double d = P.signed_distance(s.p + s.R * v);
@@ -65,7 +66,7 @@ CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajec
         report.terms[i].at_time = t;
       }
     }
-    const double margin = model.attitude->singularity_margin(trajectory.state(t).sigma);
+    const double margin = model.attitude->singularity_margin(sigma);
     if (margin < report.min_singularity_margin) {
       report.min_singularity_margin = margin;
       report.singularity_time = t;

@@ -28,8 +28,8 @@ int Trajectory::locate(double t, double* local) const {
   return i;
 }
 
-Trajectory::Vec6 Trajectory::derivative(int piece, double t, int k) const {
-  return piece_derivative(c_.row(2 * s_ * piece).data(), s_, t, k).transpose();
+void Trajectory::derivatives(int piece, double t, Row6 (&z)[4]) const {
+  piece_derivatives(c_.row(2 * s_ * piece).data(), s_, t, 3, z);
 }
 
 FlatState Trajectory::state(double t) const {
@@ -37,15 +37,15 @@ FlatState Trajectory::state(double t) const {
   const int i = locate(t, &local);
   FlatState f;
   f.t = std::clamp(t, 0.0, total_);
-  const Vec6 z0 = derivative(i, local, 0), z1 = derivative(i, local, 1),
-             z2 = derivative(i, local, 2), z3 = derivative(i, local, 3);
-  f.position = z0.head<3>();
-  f.velocity = z1.head<3>();
-  f.acceleration = z2.head<3>();
-  f.jerk = z3.head<3>();
-  f.sigma = z0.tail<3>();
+  Row6 z[4];
+  derivatives(i, local, z);
+  f.position = z[0].head<3>();
+  f.velocity = z[1].head<3>();
+  f.acceleration = z[2].head<3>();
+  f.jerk = z[3].head<3>();
+  f.sigma = z[0].tail<3>();
   AttitudeState a;
-  attitude_->forward(z0.tail<3>(), z1.tail<3>(), z2.tail<3>(), a);
+  attitude_->forward(z[0].tail<3>(), z[1].tail<3>(), z[2].tail<3>(), a);
   f.attitude = a.q;
   f.R = a.R;
   f.angular_velocity = a.omega;
@@ -59,26 +59,27 @@ FlatState Trajectory::state(double t) const {
   return f;
 }
 
-SampleState Trajectory::sample(double t) const {
+SampleState Trajectory::sample(double t, Vec3* sigma) const {
   double local = 0.0;
   SampleState s;
   s.t = std::clamp(t, 0.0, total_);
   s.piece = locate(t, &local);
   s.polytope = piece_polytope_[s.piece];
-  const Vec6 z0 = derivative(s.piece, local, 0), z1 = derivative(s.piece, local, 1),
-             z2 = derivative(s.piece, local, 2), z3 = derivative(s.piece, local, 3);
-  s.p = z0.head<3>();
-  s.v = z1.head<3>();
-  s.a = z2.head<3>();
-  s.j = z3.head<3>();
+  Row6 z[4];
+  derivatives(s.piece, local, z);
+  s.p = z[0].head<3>();
+  s.v = z[1].head<3>();
+  s.a = z[2].head<3>();
+  s.j = z[3].head<3>();
+  if (sigma) *sigma = z[0].tail<3>();
   // One pass of the map: its third order gives the same q, R, omega and omega_dot as
   // forward() (tests/attitude_jerk_test.cpp) and omega_ddot besides.
   AttitudeState a;
   if (attitude_->has_angular_jerk()) {
-    attitude_->forward_jerk(z0.tail<3>(), z1.tail<3>(), z2.tail<3>(), z3.tail<3>(), a,
+    attitude_->forward_jerk(z[0].tail<3>(), z[1].tail<3>(), z[2].tail<3>(), z[3].tail<3>(), a,
                             s.omega_ddot);
   } else {
-    attitude_->forward(z0.tail<3>(), z1.tail<3>(), z2.tail<3>(), a);
+    attitude_->forward(z[0].tail<3>(), z[1].tail<3>(), z[2].tail<3>(), a);
     s.omega_ddot.setConstant(std::numeric_limits<double>::quiet_NaN());  // the map lacks it
   }
   s.q = a.q;

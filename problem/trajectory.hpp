@@ -32,14 +32,16 @@ class Trajectory {
   // t is clamped to [0, duration()].
   FlatState state(double t) const;
   // The same instant as the state a penalty term sees (omega_ddot is NaN when the attitude map
-  // does not give the angular jerk).
-  SampleState sample(double t) const;
+  // does not give the angular jerk). sigma (optional): also the attitude parameter at t, for
+  // the dense check's singularity margin without a second evaluation.
+  SampleState sample(double t, Vec3* sigma = nullptr) const;
   // Which piece holds time t, and the local time within it.
   int locate(double t, double* local) const;
 
  private:
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  Vec6 derivative(int piece, double t, int k) const;
+  using Row6 = Eigen::Matrix<double, 1, 6>;
+  // z .. z''' of one piece at local time t, in one pass over its coefficients.
+  void derivatives(int piece, double t, Row6 (&z)[4]) const;
 
   int s_ = 4;
   Minco::RowMat c_;

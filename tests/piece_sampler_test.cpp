@@ -66,6 +66,20 @@ TEST_P(PieceSamplerTest, SamplesEqualDirectEvaluation) {
     }
 }
 
+TEST_P(PieceSamplerTest, AllDerivativesAtOnceEqualEachAlone) {
+  // Trajectory evaluates z .. z''' in one pass; it must round exactly like one at a time.
+  const Case k = GetParam();
+  Row6 all[4];
+  for (double t : {0.0, 0.37 * T, T, 2.5 * T}) {
+    piece_derivatives(c.data(), k.order, t, 3, all);
+    for (int d = 0; d <= 3; ++d) {
+      const Row6 one = piece_derivative(c.data(), k.order, t, d);
+      for (int col = 0; col < 6; ++col)
+        EXPECT_EQ(all[d][col], one[col]) << "t " << t << " k " << d << " column " << col;
+    }
+  }
+}
+
 TEST_P(PieceSamplerTest, AdjointMatchesCentralDifferences) {
   const Case k = GetParam();
   PieceSampler sampler(k.order, k.kappa, k.highest);
