@@ -38,6 +38,7 @@ struct RobustnessArgs {
   std::string family = "all";
   std::string solver = "lbfgs";
   double time_limit = 5.0;
+  double feasibility_time = Settings{}.feasibility_time;
   int max_iterations = Settings{}.max_iterations;
   double grace = 10.0;
   int jobs = 1;
@@ -117,6 +118,10 @@ Run add_bench_robustness_command(CLI::App& bench) {
   cmd->add_option("--solver", a->solver, "solver backend")->capture_default_str();
   cmd->add_option("--time-limit", a->time_limit, "solver time limit per run, s")
       ->capture_default_str();
+  cmd->add_option("--feasibility-time", a->feasibility_time,
+                  "no new round of the feasibility loop starts after this, s (lift it, with "
+                  "--time-limit, for rows that do not depend on the machine's speed)")
+      ->capture_default_str();
   cmd->add_option("--max-iterations", a->max_iterations,
                   "solver iterations per run (a run stopped by this rather than by the time "
                   "limit repeats exactly)")
@@ -140,6 +145,8 @@ Run add_bench_robustness_command(CLI::App& bench) {
                                                    solvers().known()));
     if (!(a->time_limit > 0.0 && a->time_limit <= 3600.0))
       throw InputError("", "--time-limit", "must be in (0, 3600] s");
+    if (!(a->feasibility_time > 0.0 && a->feasibility_time <= 1e6))
+      throw InputError("", "--feasibility-time", "must be in (0, 1e6] s");
     if (!(a->grace >= 0.0 && a->grace <= 3600.0))
       throw InputError("", "--grace", "must be in [0, 3600] s");
     if (a->jobs < 1 || a->jobs > 256) throw InputError("", "--jobs", "must be in [1, 256]");
@@ -149,6 +156,7 @@ Run add_bench_robustness_command(CLI::App& bench) {
     Settings settings;
     settings.solver = a->solver;
     settings.time_limit = a->time_limit;
+    settings.feasibility_time = a->feasibility_time;
     settings.max_iterations = a->max_iterations;
     std::vector<std::string> families;
     if (a->family == "all" || a->family == "map") families.push_back("map");
@@ -219,7 +227,9 @@ Run add_bench_robustness_command(CLI::App& bench) {
       row["problem"] = c.description;
       row["attitude_map"] = job_list[j].attitude_map;
       row["solver"] = a->solver;
-      row["settings"] = {{"time_limit", a->time_limit}, {"max_iterations", a->max_iterations}};
+      row["settings"] = {{"time_limit", a->time_limit},
+                         {"feasibility_time", a->feasibility_time},
+                         {"max_iterations", a->max_iterations}};
       row["wall_ms"] = 1e3 * o.wall_s;
       ++n.runs;
       n.max_wall_s = std::max(n.max_wall_s, o.wall_s);

@@ -86,7 +86,11 @@ TEST(CheckCommand, BuiltInTermsPassWithEveryMap) {
   for (const char* example : {"slot", "tilted_slot", "open_space", "pitch_up"}) {
     for (const char* map : {"stereographic", "euler_zyx", "lie_algebra"}) {
       const std::string problem = (source_dir() / "examples" / (std::string(example) + ".json")).string();
-      const CliRun r = omnitraj("check " + quote(problem) + " --attitude-map " + map, scratch("builtin"));
+      // A third of the default states: twelve problem-map pairs, each term still compared on
+      // many states (the test below keeps the defaults).
+      const CliRun r = omnitraj("check " + quote(problem) + " --attitude-map " + map +
+                                    " --along 16 --random 16",
+                                scratch("builtin"));
       EXPECT_EQ(r.exit_code, 0) << example << " " << map << "\n" << r.out << r.err;
       EXPECT_NE(r.out.find("all 4 terms pass"), std::string::npos) << r.out;
     }

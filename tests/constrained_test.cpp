@@ -505,6 +505,9 @@ TEST(ConstrainedBackends, PlanWithAnySolverOnTheSlot) {
     spec.settings.samples_per_piece = 2;
     spec.settings.max_iterations = 3;
     Planner planner(spec);
+    // Three iterations leave a flight of hours: 0.01 s samples would make the dense check the
+    // whole cost of this test, which is about the constrained path, not the check.
+    planner.check_dt = 1.0;
     const PlanResult r = planner.plan();
     EXPECT_TRUE(r.summary.usable()) << name << ": " << r.summary.BriefReport();
     EXPECT_NE(r.summary.message.find("constraints"), std::string::npos) << r.summary.message;

@@ -186,7 +186,11 @@ TEST(Determinism, RobustnessRowsDoNotDependOnJobs) {
   TempDir dir;
   if (run_omnitraj(dir, "bench robustness --help").exit_code != 0)
     GTEST_SKIP() << "no 'bench' command in this build";
-  const std::string args = "bench robustness --family slot --cases 2 --max-iterations 150 --time-limit 60 -q --jsonl ";
+  // Iterations, not the clock, end every solve and the loop: no time limit, loop budget or
+  // deadline can be reached on a slow or loaded machine (a sanitized build).
+  const std::string args =
+      "bench robustness --family slot --cases 2 --max-iterations 150 --time-limit 3600 "
+      "--feasibility-time 1e6 --grace 3600 -q --jsonl ";
   const testing::CliRun one = run_omnitraj(dir, args + shell_quote(dir.file("one.jsonl")) + " --jobs 1");
   const testing::CliRun two = run_omnitraj(dir, args + shell_quote(dir.file("two.jsonl")) + " --jobs 2");
   ASSERT_EQ(one.exit_code, 0) << one.out << one.err;
@@ -199,6 +203,7 @@ TEST(Determinism, RobustnessRowsDoNotDependOnJobs) {
     json ra = json::parse(a[i]), rb = json::parse(b[i]);
     for (json* r : {&ra, &rb}) r->erase("wall_ms"), r->erase("solve_time_ms");
     EXPECT_EQ(ra, rb) << "row " << i;
+    EXPECT_EQ(ra["settings"]["feasibility_time"].get<double>(), 1e6) << ra.dump();
   }
 }
 

@@ -188,11 +188,17 @@ TEST(FeasibilityHard, HardCasesFailWithTheLoopOffAndVerifyWithItOn) {
 // corridor term is violated by 4 cm or more (tolerance 1 cm) whatever the weights.
 constexpr double kTooBig = 1.15;
 const json kTooBigMargin = {"safety_margin", 0.08};
+// The solver's own clock lifted, so that a slow or loaded machine (a sanitized build) cannot
+// end a solve or the loop by time where the test asks for another reason.
+const json kNoSolverClock = {"time_limit", 1e6};
 
 TEST(FeasibilityBudget, ExhaustedBudgetExitsOneAndReportsTheRounds) {
   TempDir dir;
   const std::string p =
-      write_case(dir, "floor_hole", 1, {{"feasibility_rounds", 1}, kTooBigMargin}, "", kTooBig);
+      write_case(dir, "floor_hole", 1,
+                 {{"feasibility_rounds", 1}, {"feasibility_time", 1e6}, kTooBigMargin,
+                  kNoSolverClock},
+                 "", kTooBig);
   const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " +
                                        shell_quote(dir.file("t.json")));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
@@ -210,7 +216,8 @@ TEST(FeasibilityBudget, ExhaustedBudgetExitsOneAndReportsTheRounds) {
 TEST(FeasibilityBudget, TimeBudgetEndsTheLoopAfterTheFirstSolve) {
   TempDir dir;
   const std::string p =
-      write_case(dir, "floor_hole", 1, {{"feasibility_time", 1e-9}, kTooBigMargin}, "", kTooBig);
+      write_case(dir, "floor_hole", 1, {{"feasibility_time", 1e-9}, kTooBigMargin, kNoSolverClock},
+                 "", kTooBig);
   const auto r = run_omnitraj(dir, "plan " + shell_quote(p) + " -o " +
                                        shell_quote(dir.file("t.json")));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;

@@ -230,6 +230,8 @@ TEST(PlanReportsTheSolverThatRan, PlanAndPlanWith) {
   spec.settings.time_limit = 1e6;  // deterministic: no wall clock
   spec.settings.solver = "nlopt_slsqp_constrained";
   Planner planner(spec);
+  // Three iterations of SLSQP leave a flight of over two hours; the check is not the subject.
+  planner.check_dt = 1.0;
   const PlanResult constrained = planner.plan();
   EXPECT_EQ(constrained.solver, "nlopt_slsqp_constrained");
   std::unique_ptr<Solver> lbfgs = solvers().create("lbfgs");
