@@ -24,57 +24,178 @@ void for_each_end_row(int s, int pieces, int i, F&& f) {
   }
 }
 
-// The four triangular sweeps of the banded solves with the column count fixed at compile
-// time. The rows of X alias one another, so the generic loops must store row i after every
-// term; here row i lives in registers for the whole sum. The operations and their order are
-// those of the generic loops, so the results are the same bits.
-// B is the banded LU (row r, column c at B[r * w + c - r + band]).
-template <int C>
-void solve_fixed(const double* B, int n, int band, double* X) {
-  const int w = 2 * band + 1;
-  for (int i = 0; i < n; ++i) {  // L (unit lower)
-    const double* li = B + static_cast<size_t>(i) * w + band - i;
-    double acc[C];
-    for (int c = 0; c < C; ++c) acc[c] = X[i * C + c];
-    for (int j = std::max(0, i - band); j < i; ++j)
-      for (int c = 0; c < C; ++c) acc[c] -= li[j] * X[j * C + c];
-    for (int c = 0; c < C; ++c) X[i * C + c] = acc[c];
+// Where the sweeps go in a row or column: Count is a run of the band (b .. e-1), Span a
+// pattern's list of indices. Both ascending, so the sums are formed in the same order.
+struct Count {
+  int b, e;
+  template <class F>
+  void each(F&& f) const {
+    for (int j = b; j < e; ++j) f(j);
   }
-  for (int i = n - 1; i >= 0; --i) {  // U
-    const double* ui = B + static_cast<size_t>(i) * w + band - i;
-    const int last = std::min(n - 1, i + band);
-    double acc[C];
-    for (int c = 0; c < C; ++c) acc[c] = X[i * C + c];
-    for (int j = i + 1; j <= last; ++j)
-      for (int c = 0; c < C; ++c) acc[c] -= ui[j] * X[j * C + c];
-    const double inv = 1.0 / ui[i];
-    for (int c = 0; c < C; ++c) X[i * C + c] = acc[c] * inv;
+};
+struct Span {
+  const int *b, *e;
+  template <class F>
+  void each(F&& f) const {
+    for (const int* p = b; p != e; ++p) f(*p);
+  }
+};
+
+// The whole band (Sweep::band).
+struct BandShape {
+  int n, band;
+  Count lower_row(int i) const { return {std::max(0, i - band), i}; }
+  Count upper_row(int i) const { return {i + 1, std::min(n - 1, i + band) + 1}; }
+  Count lower_col(int k) const { return {k + 1, std::min(n - 1, k + band) + 1}; }
+  Count upper_col(int i) const { return {std::max(0, i - band), i}; }
+};
+
+// Only where L and U can be non-zero (Sweep::pattern).
+struct Lists {
+  const int *off, *idx;
+  Span operator()(int r) const { return {idx + off[r], idx + off[r + 1]}; }
+};
+template <class P>
+Lists lists(const P& p) {
+  return {p.off.data(), p.idx.data()};
+}
+struct PatternShape {
+  Lists lr, lc, ur, uc;
+  Span lower_row(int i) const { return lr(i); }
+  Span upper_row(int i) const { return ur(i); }
+  Span lower_col(int k) const { return lc(k); }
+  Span upper_col(int i) const { return uc(i); }
+};
+
+// B is the banded LU (row r, column c at B[r * w + c - r + band]), in place, no pivoting.
+// An entry the shape leaves out is 0 and stays 0, so leaving it out changes no value.
+template <class Shape>
+void factorise_on(double* B, int n, int band, const Shape& shape) {
+  const int w = 2 * band + 1;
+  for (int k = 0; k < n; ++k) {
+    const double* rk = B + static_cast<size_t>(k) * w + band - k;  // rk[j] = A(k, j)
+    const double inv_pivot = 1.0 / rk[k];
+    shape.lower_col(k).each([&](int i) {
+      double* ri = B + static_cast<size_t>(i) * w + band - i;  // ri[j] = A(i, j)
+      if (ri[k] == 0.0) return;  // most of the band below the diagonal is structurally zero
+      const double l = ri[k] * inv_pivot;
+      ri[k] = l;
+      shape.upper_row(k).each([&](int j) { ri[j] -= l * rk[j]; });
+    });
   }
 }
 
-template <int C>
-void solve_transposed_fixed(const double* B, int n, int band, double* X) {
-  const int w = 2 * band + 1;
-  const auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band]; };
-  for (int i = 0; i < n; ++i) {  // U^T (lower)
-    double acc[C];
-    for (int c = 0; c < C; ++c) acc[c] = X[i * C + c];
-    for (int j = std::max(0, i - band); j < i; ++j) {
-      const double u = at(j, i);
-      for (int c = 0; c < C; ++c) acc[c] -= u * X[j * C + c];
+// The four triangular sweeps of the solves. With C > 0 columns fixed at compile time row i
+// lives in registers for the whole sum (the rows of X alias one another, so otherwise it is
+// stored after every term); C = 0 takes any count at run time (the constrained form's wide
+// Jacobians) and updates row i in memory. The terms and their order are the same.
+template <int C, class Shape>
+void solve_on(const double* B, int n, int band, const Shape& shape, int cols_run, double* X) {
+  const int w = 2 * band + 1, cols = C > 0 ? C : cols_run;
+  for (int i = 0; i < n; ++i) {  // L (unit lower)
+    const double* li = B + static_cast<size_t>(i) * w + band - i;
+    double* xi = X + static_cast<size_t>(i) * cols;
+    if constexpr (C > 0) {
+      double acc[C];
+      for (int c = 0; c < C; ++c) acc[c] = xi[c];
+      shape.lower_row(i).each([&](int j) {
+        for (int c = 0; c < C; ++c) acc[c] -= li[j] * X[j * C + c];
+      });
+      for (int c = 0; c < C; ++c) xi[c] = acc[c];
+    } else {
+      shape.lower_row(i).each([&](int j) {
+        const double l = li[j];
+        const double* xj = X + static_cast<size_t>(j) * cols;
+        for (int c = 0; c < cols; ++c) xi[c] -= l * xj[c];
+      });
     }
-    const double inv = 1.0 / at(i, i);
-    for (int c = 0; c < C; ++c) X[i * C + c] = acc[c] * inv;
   }
-  for (int i = n - 1; i >= 0; --i) {  // L^T (unit upper)
-    const int last = std::min(n - 1, i + band);
-    double acc[C];
-    for (int c = 0; c < C; ++c) acc[c] = X[i * C + c];
-    for (int j = i + 1; j <= last; ++j) {
-      const double l = at(j, i);
-      for (int c = 0; c < C; ++c) acc[c] -= l * X[j * C + c];
+  for (int i = n - 1; i >= 0; --i) {  // U
+    const double* ui = B + static_cast<size_t>(i) * w + band - i;
+    double* xi = X + static_cast<size_t>(i) * cols;
+    const double inv = 1.0 / ui[i];
+    if constexpr (C > 0) {
+      double acc[C];
+      for (int c = 0; c < C; ++c) acc[c] = xi[c];
+      shape.upper_row(i).each([&](int j) {
+        for (int c = 0; c < C; ++c) acc[c] -= ui[j] * X[j * C + c];
+      });
+      for (int c = 0; c < C; ++c) xi[c] = acc[c] * inv;
+    } else {
+      shape.upper_row(i).each([&](int j) {
+        const double u = ui[j];
+        const double* xj = X + static_cast<size_t>(j) * cols;
+        for (int c = 0; c < cols; ++c) xi[c] -= u * xj[c];
+      });
+      for (int c = 0; c < cols; ++c) xi[c] *= inv;
     }
-    for (int c = 0; c < C; ++c) X[i * C + c] = acc[c];
+  }
+}
+
+template <int C, class Shape>
+void solve_transposed_on(const double* B, int n, int band, const Shape& shape, int cols_run,
+                         double* X) {
+  const int w = 2 * band + 1, cols = C > 0 ? C : cols_run;
+  const auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band]; };
+  // One row: xi -= sum over the shape's j of entry(j) * x_j, then times `scale`.
+  const auto sweep_row = [&](int i, auto range, auto entry, bool scale, double inv) {
+    double* xi = X + static_cast<size_t>(i) * cols;
+    if constexpr (C > 0) {
+      double acc[C];
+      for (int c = 0; c < C; ++c) acc[c] = xi[c];
+      range.each([&](int j) {
+        const double e = entry(j);
+        for (int c = 0; c < C; ++c) acc[c] -= e * X[j * C + c];
+      });
+      if (scale)
+        for (int c = 0; c < C; ++c) xi[c] = acc[c] * inv;
+      else
+        for (int c = 0; c < C; ++c) xi[c] = acc[c];
+    } else {
+      range.each([&](int j) {
+        const double e = entry(j);
+        const double* xj = X + static_cast<size_t>(j) * cols;
+        for (int c = 0; c < cols; ++c) xi[c] -= e * xj[c];
+      });
+      if (scale)
+        for (int c = 0; c < cols; ++c) xi[c] *= inv;
+    }
+  };
+  for (int i = 0; i < n; ++i)  // U^T (lower)
+    sweep_row(i, shape.upper_col(i), [&](int j) { return at(j, i); }, true, 1.0 / at(i, i));
+  for (int i = n - 1; i >= 0; --i)  // L^T (unit upper)
+    sweep_row(i, shape.lower_col(i), [&](int j) { return at(j, i); }, false, 1.0);
+}
+
+// Every entry of A(T) in the row order below (see Minco::fill_matrix): put(row, column, value).
+template <class Put>
+void for_each_entry(int s, int M, const double* T, const double (*falling)[16], Put&& put) {
+  const int two_s = 2 * s;
+  for (int d = 0; d < s; ++d) put(d, d, falling_factorial(d, d));
+  double pw[16];
+  for (int i = 0; i < M; ++i) {
+    const int base = two_s * i;
+    pw[0] = 1.0;
+    for (int k = 1; k < two_s; ++k) pw[k] = pw[k - 1] * T[i];
+    // Row of the d-th derivative of piece i at its end.
+    auto end_derivative_row = [&](int r, int d) {
+      for (int n = d; n < two_s; ++n) put(r, base + n, falling[d][n] * pw[n - d]);
+    };
+    if (i + 1 < M) {
+      for (int d = s; d <= two_s - 2; ++d) {
+        const int r = base + d;
+        end_derivative_row(r, d);
+        put(r, base + two_s + d, -falling_factorial(d, d));
+      }
+      end_derivative_row(base + two_s - 1, 0);
+      for (int d = 0; d < s; ++d) {
+        const int r = base + two_s + d;
+        end_derivative_row(r, d);
+        put(r, base + two_s + d, -falling_factorial(d, d));
+      }
+    } else {
+      for (int d = 0; d < s; ++d) end_derivative_row(base + s + d, d);
+    }
   }
 }
 
@@ -105,7 +226,7 @@ void Minco::end_derivatives(int i, double (*der)[16]) const {
     sums(std::integral_constant<int, 0>{});
 }
 
-void Minco::configure(int order, int pieces, int columns) {
+void Minco::configure(int order, int pieces, int columns, Sweep sweep) {
   if (order < 2 || order > 8 || pieces < 1 || columns < 1 || columns > 16)
     throw std::invalid_argument(
         "Minco: 2 <= order <= 8, pieces >= 1 and 1 <= columns <= 16 required");
@@ -122,6 +243,8 @@ void Minco::configure(int order, int pieces, int columns) {
   adj_ = RowMat::Zero(n_, cols_);
   T_ = VecX::Ones(M_);
   lu_ = RowMat::Zero(n_, 2 * band_ + 1);
+  sweep_ = sweep;
+  find_pattern();
 }
 
 void Minco::set_boundary(const RowMat& head, const RowMat& tail) {
@@ -136,59 +259,78 @@ void Minco::set_boundary(const RowMat& head, const RowMat& tail) {
 // derivatives 0..s-1; the last s rows hold z^(d)(T_M) = tail_d. This keeps every diagonal
 // entry non-zero, so the banded LU needs no pivoting.
 void Minco::fill_matrix() {
-  lu_.setZero();
-  const int s = s_, two_s = 2 * s_;
-  auto put = [&](int r, int c, double v) { lu_(r, c - r + band_) = v; };
-  for (int d = 0; d < s; ++d) put(d, d, falling_factorial(d, d));
-  double pw[16];
-  for (int i = 0; i < M_; ++i) {
-    const int base = two_s * i;
-    pw[0] = 1.0;
-    for (int k = 1; k < two_s; ++k) pw[k] = pw[k - 1] * T_[i];
-    // Row of the d-th derivative of piece i at its end.
-    auto end_derivative_row = [&](int r, int d) {
-      for (int n = d; n < two_s; ++n) put(r, base + n, falling_[d][n] * pw[n - d]);
-    };
-    if (i + 1 < M_) {
-      for (int d = s; d <= two_s - 2; ++d) {
-        const int r = base + d;
-        end_derivative_row(r, d);
-        put(r, base + two_s + d, -falling_factorial(d, d));
-      }
-      end_derivative_row(base + two_s - 1, 0);
-      for (int d = 0; d < s; ++d) {
-        const int r = base + two_s + d;
-        end_derivative_row(r, d);
-        put(r, base + two_s + d, -falling_factorial(d, d));
-      }
-    } else {
-      for (int d = 0; d < s; ++d) end_derivative_row(base + s + d, d);
-    }
+  const int w = 2 * band_ + 1;
+  double* B = lu_.data();
+  const auto at = [&](int r, int c) -> double& { return B[static_cast<size_t>(r) * w + c - r + band_]; };
+  if (sweep_ == Sweep::band) {
+    lu_.setZero();
+  } else {
+    // Only the entries the last factorisation filled in: A's own are all written below, and
+    // the rest of the band is 0 and stays 0.
+    for (const int offset : fill_in_) B[offset] = 0.0;
   }
+  for_each_entry(s_, M_, T_.data(), falling_, [&](int r, int c, double v) { at(r, c) = v; });
+}
+
+// The elimination of factorise() on the band's non-zero pattern: an entry of L or U can be
+// non-zero only if A's is, or if it is filled in by a product of two that can be.
+void Minco::find_pattern() {
+  const int w = 2 * band_ + 1;
+  std::vector<char> nz(static_cast<size_t>(n_) * w, 0);
+  const auto at = [&](int r, int c) -> char& { return nz[static_cast<size_t>(r) * w + c - r + band_]; };
+  for_each_entry(s_, M_, T_.data(), falling_, [&](int r, int c, double) { at(r, c) = 1; });
+  const std::vector<char> of_a = nz;
+  const BandShape band{n_, band_};
+  for (int k = 0; k < n_; ++k)
+    band.lower_col(k).each([&](int i) {
+      if (at(i, k)) band.upper_row(k).each([&](int j) { at(i, j) = at(i, j) || at(k, j); });
+    });
+  const auto compress = [&](Pattern& p, auto range, auto entry) {
+    p.off.assign(1, 0);
+    p.idx.clear();
+    for (int r = 0; r < n_; ++r) {
+      range(r).each([&](int j) {
+        if (entry(r, j)) p.idx.push_back(j);
+      });
+      p.off.push_back(static_cast<int>(p.idx.size()));
+    }
+  };
+  const auto by_row = [&](int r, int j) { return at(r, j) != 0; };
+  const auto by_col = [&](int r, int j) { return at(j, r) != 0; };
+  compress(lower_row_, [&](int r) { return band.lower_row(r); }, by_row);
+  compress(upper_row_, [&](int r) { return band.upper_row(r); }, by_row);
+  compress(lower_col_, [&](int r) { return band.lower_col(r); }, by_col);
+  compress(upper_col_, [&](int r) { return band.upper_col(r); }, by_col);
+  fill_in_.clear();
+  for (std::size_t k = 0; k < nz.size(); ++k)
+    if (nz[k] && !of_a[k]) fill_in_.push_back(static_cast<int>(k));
+}
+
+template <class F>
+void Minco::with_shape(F&& f) const {
+  if (sweep_ == Sweep::band)
+    f(BandShape{n_, band_});
+  else
+    f(PatternShape{lists(lower_row_), lists(lower_col_), lists(upper_row_), lists(upper_col_)});
 }
 
 void Minco::factorise() {
-  const int w = 2 * band_ + 1;
-  double* B = lu_.data();
-  for (int k = 0; k < n_; ++k) {
-    const double* rk = B + static_cast<size_t>(k) * w + band_ - k;  // rk[j] = A(k, j)
-    const double inv_pivot = 1.0 / rk[k];
-    const int last = std::min(n_ - 1, k + band_);
-    for (int i = k + 1; i <= last; ++i) {
-      double* ri = B + static_cast<size_t>(i) * w + band_ - i;  // ri[j] = A(i, j)
-      if (ri[k] == 0.0) continue;  // most of the band below the diagonal is structurally zero
-      const double l = ri[k] * inv_pivot;
-      ri[k] = l;
-      for (int j = k + 1; j <= last; ++j) ri[j] -= l * rk[j];
-    }
-  }
+  with_shape([&](const auto& shape) { factorise_on(lu_.data(), n_, band_, shape); });
 }
 
 // The solves run over contiguous rows of the row-major right-hand side (one row = all columns),
-// so the inner loops are short and vectorise.
+// so the inner loops are short and vectorise. Sweep::band with other than 6 columns keeps the
+// loops the yardstick has always run (each term stored as it is formed).
 void Minco::solve_in_place(RowMat& x) const {
   const int m = static_cast<int>(x.cols()), w = 2 * band_ + 1;
-  if (m == 6) return solve_fixed<6>(lu_.data(), n_, band_, x.data());  // z = [p; sigma]
+  if (m == 6 || sweep_ == Sweep::pattern)
+    return with_shape([&](const auto& shape) {
+      if (m == 6)
+        solve_on<6>(lu_.data(), n_, band_, shape, 6, x.data());  // z = [p; sigma]
+      else
+        solve_on<0>(lu_.data(), n_, band_, shape, m, x.data());
+    });
+  // Sweep::band, not 6 columns: the yardstick's loops as they always were.
   double* X = x.data();
   const double* B = lu_.data();
   for (int i = 0; i < n_; ++i) {
@@ -217,7 +359,14 @@ void Minco::solve_in_place(RowMat& x) const {
 void Minco::solve_transposed_in_place(RowMat& x) const {
   // A^T = U^T L^T: forward with U^T (lower), then backward with L^T (unit upper).
   const int m = static_cast<int>(x.cols()), w = 2 * band_ + 1;
-  if (m == 6) return solve_transposed_fixed<6>(lu_.data(), n_, band_, x.data());
+  if (m == 6 || sweep_ == Sweep::pattern)
+    return with_shape([&](const auto& shape) {
+      if (m == 6)
+        solve_transposed_on<6>(lu_.data(), n_, band_, shape, 6, x.data());
+      else
+        solve_transposed_on<0>(lu_.data(), n_, band_, shape, m, x.data());
+    });
+  // Sweep::band, not 6 columns: the yardstick's loops as they always were.
   double* X = x.data();
   const double* B = lu_.data();
   auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band_]; };
@@ -273,9 +422,8 @@ double piece_energy_impl(int s, int cols_run, const double (*falling)[16], doubl
   double J = 0.0;
   for (int a = s; a < two_s; ++a) {
     const double* ca = ci + a * cols;
-    double ga[16];
-    if (gi)
-      for (int k = 0; k < cols; ++k) ga[k] = gi[a * cols + k];
+    double ga[16];  // read only when gi is set; zeroed otherwise so that gcc sees it set
+    for (int k = 0; k < cols; ++k) ga[k] = gi ? gi[a * cols + k] : 0.0;
     for (int b = s; b < two_s; ++b) {
       const int e = a + b - two_s + 1;
       const double q = falling[s][a] * falling[s][b] * pw[e] / e;

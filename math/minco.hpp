@@ -1,7 +1,8 @@
 // MINCO for s-integrator chains with any number of columns (6 here: position and sigma).
 // The coefficients c of the M pieces follow from the intermediate points q, the durations T
 // and the boundary conditions through one banded linear system A(T) c = b(q) of size
-// 2sM x 2sM and bandwidth 2s, factorised once per evaluation and shared by all columns.
+// 2sM x 2sM and bandwidth 2s, factorised once per evaluation and shared by all columns; the
+// factorisation and the solves visit only the entries that can be non-zero (Sweep).
 #pragma once
 
 #include <vector>
@@ -23,8 +24,16 @@ class Minco {
   // One row of z or a derivative; at most 16 columns, no heap allocation.
   using Row = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 16>;
 
+  // Which entries of the band the LU and its sweeps visit. `pattern`: only those that can be
+  // non-zero in L and U, found once per configure by eliminating on the band's non-zero
+  // pattern (at s = 4 about 0.4 of the band's multiply-adds in the factorisation and U sweeps,
+  // 0.5 in the L sweeps). `band`: every entry of the band, as GCOPTER's banded solver does;
+  // the microbench's yardstick keeps it, so that G stays the same workload while the pattern
+  // sweeps get faster. Both give the same values (tests/minco_test.cpp compares them).
+  enum class Sweep { pattern, band };
+
   // order s >= 2, pieces M >= 1, columns (dimension of z) >= 1.
-  void configure(int order, int pieces, int columns = 6);
+  void configure(int order, int pieces, int columns = 6, Sweep sweep = Sweep::pattern);
 
   // head / tail: s x columns, row k = k-th derivative at the start / end.
   void set_boundary(const RowMat& head, const RowMat& tail);
@@ -64,9 +73,17 @@ class Minco {
   double piece_energy(int piece, RowMat* gc, VecX* gT) const;
   void end_derivatives(int piece, double (*der)[16]) const;
   void fill_matrix();
+  void find_pattern();
+  template <class F>
+  void with_shape(F&& f) const;  // f(the band's or the pattern's shape), by sweep_
   void factorise();
   void solve_in_place(RowMat& rhs) const;            // A x = rhs
   void solve_transposed_in_place(RowMat& rhs) const;  // A^T x = rhs
+
+  // Indices per row (or column) r in idx[off[r] .. off[r + 1]), ascending.
+  struct Pattern {
+    std::vector<int> off, idx;
+  };
 
   static constexpr int kMaxTerms = 16;  // 2s for s <= 8
   int s_ = 0, M_ = 0, cols_ = 0, n_ = 0, band_ = 0;
@@ -76,6 +93,11 @@ class Minco {
   // Banded storage: band_(r, c - r + band) for |c - r| <= band, LU in place (no pivoting;
   // the row order in fill_matrix keeps the diagonal non-zero).
   RowMat lu_;
+  Sweep sweep_ = Sweep::pattern;
+  // Where L and U can be non-zero (Sweep::pattern): L's entries left of the diagonal by row
+  // and below it by column, U's right of it by row and above it by column.
+  Pattern lower_row_, lower_col_, upper_row_, upper_col_;
+  std::vector<int> fill_in_;  // offsets in lu_ of the entries of L and U that A lacks
 };
 
 }  // namespace omnitraj

@@ -224,6 +224,34 @@ TEST_P(MincoTest, ColumnCountsGiveTheSameColumns) {
   EXPECT_EQ(gq3, gq.leftCols(3));
 }
 
+TEST_P(MincoTest, PatternSweepsEqualTheWholeBand) {
+  // The pattern leaves out only entries of the band that are 0 and stay 0, so it must give
+  // the values of the whole band's sweeps: coefficients, the gradient through c(q, T) and the
+  // coefficient Jacobian, with 6 columns and with 3. (== treats -0 and +0 as equal: a term
+  // left out can flip the sign of an exact zero, nothing else.)
+  const auto [s, M] = GetParam();
+  for (int cols : {6, 3}) {
+    RowMat c[2], gq[2], dq[2], dT[2];
+    VecX gT[2];
+    for (int k = 0; k < 2; ++k) {
+      Minco m;
+      m.configure(s, M, cols, k == 0 ? Minco::Sweep::pattern : Minco::Sweep::band);
+      m.set_boundary(head.leftCols(cols), tail.leftCols(cols));
+      m.generate(points.leftCols(cols), T);
+      c[k] = m.coefficients();
+      RowMat gc = W.leftCols(cols);
+      gT[k] = VecX::LinSpaced(M, 1.0, 2.0);
+      m.propagate(gc, gT[k], gq[k]);
+      m.coefficient_jacobian(dq[k], dT[k]);
+    }
+    EXPECT_TRUE(c[0] == c[1]) << cols << " columns";
+    EXPECT_TRUE(gq[0] == gq[1]) << cols << " columns";
+    EXPECT_TRUE(gT[0] == gT[1]) << cols << " columns";
+    EXPECT_TRUE(dq[0] == dq[1]) << cols << " columns";
+    EXPECT_TRUE(dT[0] == dT[1]) << cols << " columns";
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Orders, MincoTest,
                          ::testing::Values(Case{2, 1}, Case{2, 4}, Case{3, 1}, Case{3, 3},
                                            Case{3, 7}, Case{4, 1}, Case{4, 2}, Case{4, 6}),

@@ -3,8 +3,10 @@
 // (the transposed solve and the duration gradient). Counter: ns_per_piece.
 //
 // yardstick/minco_s4_3col/100: the same round trip with s = 4 and 3 columns, GCOPTER's MINCO
-// problem, 100 pieces: the reference workload "G" every other row is read against (a ratio
-// measured in one run means something on any machine; bench/micro/ratios.py prints them).
+// problem, 100 pieces, sweeping the whole band (Minco::Sweep::band, as GCOPTER does and as
+// every MINCO here did before 2026-12-21): the reference workload "G" every other row is read
+// against (a ratio measured in one run means something on any machine; bench/micro/ratios.py
+// prints them). It must not get faster when the library does, or G would shrink with it.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -16,7 +18,7 @@
 namespace omnitraj::bench {
 namespace {
 
-void minco_bench(benchmark::State& state, int order, int kColumns) {
+void minco_bench(benchmark::State& state, int order, int kColumns, Minco::Sweep sweep) {
   const int pieces = static_cast<int>(state.range(0));
   std::mt19937 rng(7u + 31u * order + pieces);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), duration(0.5, 1.5);
@@ -30,7 +32,7 @@ void minco_bench(benchmark::State& state, int order, int kColumns) {
   for (int i = 0; i < pieces; ++i) T[i] = duration(rng);
 
   Minco minco;
-  minco.configure(order, pieces, kColumns);
+  minco.configure(order, pieces, kColumns, sweep);
   minco.set_boundary(head, tail);
   Minco::RowMat gc(2 * order * pieces, kColumns), gq(pieces - 1, kColumns);
   VecX gT(pieces);
@@ -52,11 +54,12 @@ void minco_bench(benchmark::State& state, int order, int kColumns) {
 }
 
 const bool registered = [] {
-  benchmark::RegisterBenchmark("yardstick/minco_s4_3col", minco_bench, 4, 3)
+  benchmark::RegisterBenchmark("yardstick/minco_s4_3col", minco_bench, 4, 3, Minco::Sweep::band)
       ->Arg(100)
       ->Unit(benchmark::kMicrosecond);
   for (int order : {2, 3, 4})
-    benchmark::RegisterBenchmark(fmt::format("minco/{}", order).c_str(), minco_bench, order, 6)
+    benchmark::RegisterBenchmark(fmt::format("minco/{}", order).c_str(), minco_bench, order, 6,
+                                 Minco::Sweep::pattern)
         ->Arg(10)
         ->Arg(100)
         ->Arg(1000)
