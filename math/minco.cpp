@@ -137,7 +137,7 @@ void solve_transposed_on(const double* B, int n, int band, const Shape& shape, i
                          double* X) {
   const int w = 2 * band + 1, cols = C > 0 ? C : cols_run;
   const auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band]; };
-  // One row: xi -= sum over the shape's j of entry(j) * x_j, then times `scale`.
+  // One row: xi -= sum over the range's j of entry(j) * x_j, then times inv if `scale`.
   const auto sweep_row = [&](int i, auto range, auto entry, bool scale, double inv) {
     double* xi = X + static_cast<size_t>(i) * cols;
     if constexpr (C > 0) {
