@@ -59,6 +59,8 @@ FlatState Trajectory::state(double t) const {
   return f;
 }
 
+SampleState Trajectory::sample(double t) const { return sample(t, nullptr); }
+
 SampleState Trajectory::sample(double t, Vec3* sigma) const {
   double local = 0.0;
   SampleState s;

@@ -32,9 +32,12 @@ class Trajectory {
   // t is clamped to [0, duration()].
   FlatState state(double t) const;
   // The same instant as the state a penalty term sees (omega_ddot is NaN when the attitude map
-  // does not give the angular jerk). sigma (optional): also the attitude parameter at t, for
-  // the dense check's singularity margin without a second evaluation.
-  SampleState sample(double t, Vec3* sigma = nullptr) const;
+  // does not give the angular jerk).
+  SampleState sample(double t) const;
+  // The same, and (sigma non-null) the attitude parameter at t: for the dense check's
+  // singularity margin without a second evaluation. An overload, not a default argument, so
+  // that programs built against sample(double) keep linking.
+  SampleState sample(double t, Vec3* sigma) const;
   // Which piece holds time t, and the local time within it.
   int locate(double t, double* local) const;
 
