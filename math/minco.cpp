@@ -244,7 +244,7 @@ void Minco::configure(int order, int pieces, int columns, Sweep sweep) {
   T_ = VecX::Ones(M_);
   lu_ = RowMat::Zero(n_, 2 * band_ + 1);
   sweep_ = sweep;
-  find_pattern();
+  if (sweep_ == Sweep::pattern) find_pattern();  // the whole band needs no lists
 }
 
 void Minco::set_boundary(const RowMat& head, const RowMat& tail) {
