@@ -1,6 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The slowest test of each heavy executable, in seconds under the sanitizers (their
+# CTestCostData.txt, 2026-12-21). ctest -j starts tests of a higher COST first when it has no
+# timings of its own, as on a fresh CI machine; without this the longest tests could start
+# last and run alone on one core at the end (about 180 s of the sanitized suite's 870 s).
+set(omnitraj_test_costs
+  determinism_test 120 bench_command_test 110 check_test 70 corridor_generation_test 55
+  failure_handling_test 45 study_command_test 45 scenario_test 40 feasibility_test 35
+  tilt_rate_test 32 cli_test 28 simulate_test 18 suite_test 18 hostile_input_test 17
+  actuators_plan_test 13)
+
 # One executable per test file, linked to the modules it exercises only, so a module's tests
 # build without the rest of the tree.
 function(omnitraj_test name)
@@ -11,8 +21,14 @@ function(omnitraj_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set(cost 1)
+  list(FIND omnitraj_test_costs ${name} at)
+  if(at GREATER -1)
+    math(EXPR at "${at} + 1")
+    list(GET omnitraj_test_costs ${at} cost)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "OMNITRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "OMNITRAJ_SOURCE_DIR=${PROJECT_SOURCE_DIR}" COST ${cost})
 endfunction()
 
 omnitraj_test(attitude_maps_test LIBS omnitraj_attitude)
