@@ -259,7 +259,11 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
       gz[1] << grad.v.transpose(), 0.0, 0.0, 0.0;
       gz[2] << grad.a.transpose(), 0.0, 0.0, 0.0;
       gz[3] << grad.j.transpose(), 0.0, 0.0, 0.0;
-      if (attitude) {
+      // The map's backward is linear in these adjoints: where every one is 0 (a sample at
+      // which only terms on p, v, a or j are active) it would add only zeros.
+      if (attitude && ((grad.R.array() != 0.0).any() || (grad.omega.array() != 0.0).any() ||
+                       (grad.omega_dot.array() != 0.0).any() ||
+                       (angular_jerk && (grad.omega_ddot.array() != 0.0).any()))) {
         Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
         if (angular_jerk) {
           Vec3 gddds = Vec3::Zero();
