@@ -1,6 +1,7 @@
 #include "problem/piece_sampler.hpp"
 
 #include <stdexcept>
+#include <type_traits>
 
 #include <fmt/format.h>
 
@@ -29,23 +30,61 @@ void PieceSampler::configure(int order, int kappa, int highest) {
   for (std::vector<int>& a : active_) a.clear(), a.reserve(static_cast<std::size_t>(kappa + 1));
 }
 
+namespace {
+
+using Row6 = PieceSampler::Row6;
+
+// Calls f(std::integral_constant<int, N>) for N = 2s coefficients (orders 2 .. 8), so that
+// the kernels below are compiled for each.
+template <typename F>
+void with_coefficients(int n, F&& f) {
+  switch (n) {
+    case 4: return f(std::integral_constant<int, 4>{});
+    case 6: return f(std::integral_constant<int, 6>{});
+    case 8: return f(std::integral_constant<int, 8>{});
+    case 10: return f(std::integral_constant<int, 10>{});
+    case 12: return f(std::integral_constant<int, 12>{});
+    case 14: return f(std::integral_constant<int, 14>{});
+    default: return f(std::integral_constant<int, 16>{});
+  }
+}
+
+// z^(K) at the S samples: with d_n = T^(n-K) c_n, row j is sum_{n >= K} B_K(j, n) d_n, summed
+// from n = K upwards. N (2s coefficients) and K are compile-time here, so every loop has a
+// known length and unrolls; the operations and their order are those of the general loop.
+template <int N, int K>
+void sample_derivative(const double* c, const double* powers, const double* table, int S,
+                       PieceSampler::Block& Z) {
+  Row6 d[N];
+  for (int n = K; n < N; ++n) d[n] = powers[n - K] * Eigen::Map<const Row6>(c + 6 * n);
+  for (int j = 0; j < S; ++j) {
+    const double* b = table + (static_cast<std::size_t>(K) * S + j) * N;
+    Row6 acc = b[K] * d[K];
+    for (int n = K + 1; n < N; ++n) acc += b[n] * d[n];
+    Z.row(j) = acc;
+  }
+}
+
+template <int N, int K = 0>
+void sample_up_to(int highest, const double* c, const double* powers, const double* table,
+                  int S, std::vector<PieceSampler::Block>& z) {
+  if constexpr (K <= PieceSampler::kMaxDerivative && K < N) {
+    if (K > highest) return;
+    sample_derivative<N, K>(c, powers, table, S, z[K]);
+    sample_up_to<N, K + 1>(highest, c, powers, table, S, z);
+  }
+}
+
+}  // namespace
+
 void PieceSampler::sample(const double* c, double T) {
   c_ = c;
   powers_[0] = 1.0;
   for (int e = 1; e < n_; ++e) powers_[e] = powers_[e - 1] * T;
   const int S = kappa_ + 1;
-  for (int k = 0; k <= highest_; ++k) {
-    // Rows of c scaled by T^(n-k) once per piece; then every sample is a row of B_k times them.
-    Row6 d[16];
-    for (int n = k; n < n_; ++n) d[n] = powers_[n - k] * Eigen::Map<const Row6>(c + 6 * n);
-    Block& Z = z_[static_cast<std::size_t>(k)];
-    for (int j = 0; j < S; ++j) {
-      const double* b = table_.data() + index(k, j, 0);
-      Row6 acc = b[k] * d[k];
-      for (int n = k + 1; n < n_; ++n) acc += b[n] * d[n];
-      Z.row(j) = acc;
-    }
-  }
+  with_coefficients(n_, [&](auto N) {
+    sample_up_to<decltype(N)::value>(highest_, c, powers_, table_.data(), S, z_);
+  });
 }
 
 // A zero row adds nothing to any sum below, so only the nonzero ones are kept: a sample where
@@ -61,24 +100,49 @@ void PieceSampler::set_adjoint(int j, const Row6* gz) {
 // With D_kn = sum_j B_k(j, n) gz_k(j), dL/dc_n = sum_k T^(n-k) D_kn. The sample times move
 // with T: d z^(k)(alpha_j T) / dT = sum_n (n-k) B_k(j, n) T^(n-k-1) c_n, so that part of dL/dT
 // is sum_k sum_n (n-k) T^(n-k-1) c_n . D_kn, from the sums dL/dc needs anyway (no z^(k+1)).
+namespace {
+
+// add_adjoint's sums for derivative K, with N and K compile-time as in sample_derivative.
+// dT is added to in place, term after term, so that it sums in the general loop's order.
+template <int N, int K>
+void add_derivative_adjoint(const std::vector<int>& active, const PieceSampler::Block& G,
+                            const double* table, int S, const double* c, const double* powers,
+                            double* gc, double& dT) {
+  Row6 d[N];
+  for (int n = K; n < N; ++n) d[n].setZero();
+  for (int j : active) {
+    const Row6 g = G.row(j);
+    const double* b = table + (static_cast<std::size_t>(K) * S + j) * N;
+    for (int n = K; n < N; ++n) d[n] += b[n] * g;
+  }
+  for (int n = K + 1; n < N; ++n)
+    dT += (n - K) * powers[n - K - 1] * d[n].dot(Eigen::Map<const Row6>(c + 6 * n));
+  for (int n = K; n < N; ++n) Eigen::Map<Row6>(gc + 6 * n) += powers[n - K] * d[n];
+}
+
+template <int N, int K = 0>
+void add_adjoint_up_to(int highest, std::vector<int>* active,
+                       const std::vector<PieceSampler::Block>& gz, const double* table, int S,
+                       const double* c, const double* powers, double* gc, double& dT) {
+  if constexpr (K <= PieceSampler::kMaxDerivative && K < N) {
+    if (K > highest) return;
+    if (!active[K].empty())
+      add_derivative_adjoint<N, K>(active[K], gz[K], table, S, c, powers, gc, dT);
+    add_adjoint_up_to<N, K + 1>(highest, active, gz, table, S, c, powers, gc, dT);
+  }
+}
+
+}  // namespace
+
 double PieceSampler::add_adjoint(double* gc) {
   double dT = 0.0;
-  for (int k = 0; k <= highest_; ++k) {
-    std::vector<int>& active = active_[static_cast<std::size_t>(k)];
-    if (active.empty()) continue;
-    const Block& G = gz_[static_cast<std::size_t>(k)];
-    Row6 d[16];
-    for (int n = k; n < n_; ++n) d[n].setZero();
-    for (int j : active) {
-      const Row6 g = G.row(j);
-      const double* b = table_.data() + index(k, j, 0);
-      for (int n = k; n < n_; ++n) d[n] += b[n] * g;
-    }
-    for (int n = k + 1; n < n_; ++n)
-      dT += (n - k) * powers_[n - k - 1] * d[n].dot(Eigen::Map<const Row6>(c_ + 6 * n));
-    for (int n = k; n < n_; ++n) Eigen::Map<Row6>(gc + 6 * n) += powers_[n - k] * d[n];
-    active.clear();
-  }
+  const int S = kappa_ + 1;
+  with_coefficients(n_, [&](auto N) {
+    add_adjoint_up_to<decltype(N)::value>(highest_, active_, gz_, table_.data(), S, c_, powers_,
+                                          gc, dT);
+  });
+  // Forget the recorded samples (also of a derivative no coefficient reaches, K >= 2s).
+  for (int k = 0; k <= highest_; ++k) active_[static_cast<std::size_t>(k)].clear();
   return dT;
 }
 

@@ -109,8 +109,11 @@ TEST_P(PieceSamplerTest, AdjointMatchesCentralDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Orders, PieceSamplerTest,
-                         ::testing::Values(Case{2, 4, 2}, Case{3, 8, 3}, Case{4, 16, 3},
-                                           Case{4, 16, 4}, Case{5, 1, 4}),
+                         // Every order the sampler has a fixed-size kernel for (2 .. 8), and
+                         // s = 2 up to the fourth derivative (a cubic: 0, no coefficient reaches it).
+                         ::testing::Values(Case{2, 4, 2}, Case{2, 4, 4}, Case{3, 8, 3},
+                                           Case{4, 16, 3}, Case{4, 16, 4}, Case{5, 1, 4},
+                                           Case{6, 5, 2}, Case{7, 3, 3}, Case{8, 2, 4}),
                          [](const auto& info) {
                            return "s" + std::to_string(info.param.order) + "_kappa" +
                                   std::to_string(info.param.kappa) + "_k" +
