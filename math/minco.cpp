@@ -85,46 +85,49 @@ void factorise_on(double* B, int n, int band, const Shape& shape) {
   }
 }
 
-// The four triangular sweeps of the solves. With C > 0 columns fixed at compile time row i
-// lives in registers for the whole sum (the rows of X alias one another, so otherwise it is
-// stored after every term); C = 0 takes any count at run time (the constrained form's wide
+// The four triangular sweeps of the solves, on `cols` columns of X whose rows lie `stride`
+// apart (all of a right-hand side, or some of its columns: each column's terms are the same
+// either way). With C > 0 columns (and stride St) fixed at compile time row i lives in
+// registers for the whole sum (the rows of X alias one another, so otherwise it is stored
+// after every term); C = 0 takes any count at run time (the constrained form's wide
 // Jacobians) and updates row i in memory. The terms and their order are the same.
-template <int C, class Shape>
-void solve_on(const double* B, int n, int band, const Shape& shape, int cols_run, double* X) {
-  const int w = 2 * band + 1, cols = C > 0 ? C : cols_run;
+template <int C, int St, class Shape>
+void solve_on(const double* B, int n, int band, const Shape& shape, int cols_run,
+              int stride_run, double* X) {
+  const int w = 2 * band + 1, cols = C > 0 ? C : cols_run, stride = St > 0 ? St : stride_run;
   for (int i = 0; i < n; ++i) {  // L (unit lower)
     const double* li = B + static_cast<size_t>(i) * w + band - i;
-    double* xi = X + static_cast<size_t>(i) * cols;
+    double* xi = X + static_cast<size_t>(i) * stride;
     if constexpr (C > 0) {
       double acc[C];
       for (int c = 0; c < C; ++c) acc[c] = xi[c];
       shape.lower_row(i).each([&](int j) {
-        for (int c = 0; c < C; ++c) acc[c] -= li[j] * X[j * C + c];
+        for (int c = 0; c < C; ++c) acc[c] -= li[j] * X[j * stride + c];
       });
       for (int c = 0; c < C; ++c) xi[c] = acc[c];
     } else {
       shape.lower_row(i).each([&](int j) {
         const double l = li[j];
-        const double* xj = X + static_cast<size_t>(j) * cols;
+        const double* xj = X + static_cast<size_t>(j) * stride;
         for (int c = 0; c < cols; ++c) xi[c] -= l * xj[c];
       });
     }
   }
   for (int i = n - 1; i >= 0; --i) {  // U
     const double* ui = B + static_cast<size_t>(i) * w + band - i;
-    double* xi = X + static_cast<size_t>(i) * cols;
+    double* xi = X + static_cast<size_t>(i) * stride;
     const double inv = 1.0 / ui[i];
     if constexpr (C > 0) {
       double acc[C];
       for (int c = 0; c < C; ++c) acc[c] = xi[c];
       shape.upper_row(i).each([&](int j) {
-        for (int c = 0; c < C; ++c) acc[c] -= ui[j] * X[j * C + c];
+        for (int c = 0; c < C; ++c) acc[c] -= ui[j] * X[j * stride + c];
       });
       for (int c = 0; c < C; ++c) xi[c] = acc[c] * inv;
     } else {
       shape.upper_row(i).each([&](int j) {
         const double u = ui[j];
-        const double* xj = X + static_cast<size_t>(j) * cols;
+        const double* xj = X + static_cast<size_t>(j) * stride;
         for (int c = 0; c < cols; ++c) xi[c] -= u * xj[c];
       });
       for (int c = 0; c < cols; ++c) xi[c] *= inv;
@@ -132,20 +135,20 @@ void solve_on(const double* B, int n, int band, const Shape& shape, int cols_run
   }
 }
 
-template <int C, class Shape>
+template <int C, int St, class Shape>
 void solve_transposed_on(const double* B, int n, int band, const Shape& shape, int cols_run,
-                         double* X) {
-  const int w = 2 * band + 1, cols = C > 0 ? C : cols_run;
+                         int stride_run, double* X) {
+  const int w = 2 * band + 1, cols = C > 0 ? C : cols_run, stride = St > 0 ? St : stride_run;
   const auto at = [&](int r, int col) { return B[static_cast<size_t>(r) * w + col - r + band]; };
   // One row: xi -= sum over the range's j of entry(j) * x_j, then times inv if `scale`.
   const auto sweep_row = [&](int i, auto range, auto entry, bool scale, double inv) {
-    double* xi = X + static_cast<size_t>(i) * cols;
+    double* xi = X + static_cast<size_t>(i) * stride;
     if constexpr (C > 0) {
       double acc[C];
       for (int c = 0; c < C; ++c) acc[c] = xi[c];
       range.each([&](int j) {
         const double e = entry(j);
-        for (int c = 0; c < C; ++c) acc[c] -= e * X[j * C + c];
+        for (int c = 0; c < C; ++c) acc[c] -= e * X[j * stride + c];
       });
       if (scale)
         for (int c = 0; c < C; ++c) xi[c] = acc[c] * inv;
@@ -154,7 +157,7 @@ void solve_transposed_on(const double* B, int n, int band, const Shape& shape, i
     } else {
       range.each([&](int j) {
         const double e = entry(j);
-        const double* xj = X + static_cast<size_t>(j) * cols;
+        const double* xj = X + static_cast<size_t>(j) * stride;
         for (int c = 0; c < cols; ++c) xi[c] -= e * xj[c];
       });
       if (scale)
@@ -326,9 +329,9 @@ void Minco::solve_in_place(RowMat& x) const {
   if (m == 6 || sweep_ == Sweep::pattern)
     return with_shape([&](const auto& shape) {
       if (m == 6)
-        solve_on<6>(lu_.data(), n_, band_, shape, 6, x.data());  // z = [p; sigma]
+        solve_on<6, 6>(lu_.data(), n_, band_, shape, 6, 6, x.data());  // z = [p; sigma]
       else
-        solve_on<0>(lu_.data(), n_, band_, shape, m, x.data());
+        solve_on<0, 0>(lu_.data(), n_, band_, shape, m, m, x.data());
     });
   // Sweep::band, not 6 columns: the yardstick's loops as they always were.
   double* X = x.data();
@@ -362,9 +365,9 @@ void Minco::solve_transposed_in_place(RowMat& x) const {
   if (m == 6 || sweep_ == Sweep::pattern)
     return with_shape([&](const auto& shape) {
       if (m == 6)
-        solve_transposed_on<6>(lu_.data(), n_, band_, shape, 6, x.data());
+        solve_transposed_on<6, 6>(lu_.data(), n_, band_, shape, 6, 6, x.data());
       else
-        solve_transposed_on<0>(lu_.data(), n_, band_, shape, m, x.data());
+        solve_transposed_on<0, 0>(lu_.data(), n_, band_, shape, m, m, x.data());
     });
   // Sweep::band, not 6 columns: the yardstick's loops as they always were.
   double* X = x.data();
@@ -392,6 +395,11 @@ void Minco::solve_transposed_in_place(RowMat& x) const {
 }
 
 void Minco::generate(const RowMat& points, const VecX& durations) {
+  prepare(points, durations);
+  solve_in_place(c_);
+}
+
+void Minco::prepare(const RowMat& points, const VecX& durations) {
   assert(points.rows() == M_ - 1 && points.cols() == cols_ && durations.size() == M_);
   T_ = durations;
   fill_matrix();
@@ -401,7 +409,36 @@ void Minco::generate(const RowMat& points, const VecX& durations) {
   c_.topRows(s_) = head_;
   for (int i = 0; i + 1 < M_; ++i) c_.row(two_s * i + two_s - 1) = points.row(i);
   c_.bottomRows(s_) = tail_;
-  solve_in_place(c_);
+}
+
+void Minco::solve_columns(int first, int count) { solve_some_in_place(c_, first, count, false); }
+
+// Columns [first, first + count) of x: all of them as solve_in_place does; half of six with
+// their own fixed-size kernel; any other split with the run-time one. Every column's terms
+// are the same in each, so a split changes no bit.
+void Minco::solve_some_in_place(RowMat& x, int first, int count, bool transposed) const {
+  assert(first >= 0 && count >= 1 && first + count <= x.cols());
+  if (first == 0 && count == x.cols()) {
+    if (transposed)
+      solve_transposed_in_place(x);
+    else
+      solve_in_place(x);
+    return;
+  }
+  const int stride = static_cast<int>(x.cols());
+  double* X = x.data() + first;
+  with_shape([&](const auto& shape) {
+    if (stride == 6 && count == 3) {
+      if (transposed)
+        solve_transposed_on<3, 6>(lu_.data(), n_, band_, shape, 3, 6, X);
+      else
+        solve_on<3, 6>(lu_.data(), n_, band_, shape, 3, 6, X);
+    } else if (transposed) {
+      solve_transposed_on<0, 0>(lu_.data(), n_, band_, shape, count, stride, X);
+    } else {
+      solve_on<0, 0>(lu_.data(), n_, band_, shape, count, stride, X);
+    }
+  });
 }
 
 namespace {
@@ -480,18 +517,32 @@ void Minco::add_energy_gradient(RowMat& gc, VecX& gT) const {
 }
 
 void Minco::propagate(const RowMat& gc, VecX& gT, RowMat& gq) {
-  const int s = s_, two_s = 2 * s_;
-  adj_ = gc;
+  begin_propagate(gc);
   solve_transposed_in_place(adj_);
+  joint_gradient(gq);
+  propagate_durations(0, M_, gT);
+}
+
+void Minco::begin_propagate(const RowMat& gc) { adj_ = gc; }
+
+void Minco::propagate_columns(int first, int count) {
+  solve_some_in_place(adj_, first, count, true);
+}
+
+void Minco::joint_gradient(RowMat& gq) const {
+  const int two_s = 2 * s_;
   if (gq.rows() != M_ - 1 || gq.cols() != cols_) gq.resize(M_ - 1, cols_);
   for (int i = 0; i + 1 < M_; ++i) gq.row(i) = adj_.row(two_s * i + two_s - 1);
-  // dL/dT_i -= adj_r . (dA_r/dT_i c) for every row r that involves piece i's end; the T-
-  // derivative of "derivative d of piece i at T_i" is derivative d + 1 there.
+}
+
+// dL/dT_i -= adj_r . (dA_r/dT_i c) for every row r that involves piece i's end; the T-
+// derivative of "derivative d of piece i at T_i" is derivative d + 1 there.
+void Minco::propagate_durations(int begin, int end, VecX& gT) const {
   double der[kMaxTerms + 1][16];
-  for (int i = 0; i < M_; ++i) {
+  for (int i = begin; i < end; ++i) {
     end_derivatives(i, der);
     double acc = 0.0;
-    for_each_end_row(s, M_, i, [&](int row, int d) {
+    for_each_end_row(s_, M_, i, [&](int row, int d) {
       const double* a2 = adj_.data() + static_cast<size_t>(row) * cols_;
       double dot = 0.0;
       for (int k = 0; k < cols_; ++k) dot += a2[k] * der[d][k];

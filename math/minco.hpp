@@ -66,6 +66,20 @@ class Minco {
   // factorisation: for the constrained form's Jacobian.
   void coefficient_jacobian(RowMat& dc_dq, RowMat& dc_dT) const;
 
+  // The two solves in stages, for a caller that splits their columns (independent once A(T)
+  // is factorised) and the pieces' durations between threads; the bits are those of
+  // generate() and propagate() for any split.
+  //   generate(q, T)       = prepare(q, T); solve_columns over a cover of the columns.
+  //   propagate(gc, gT, gq) = begin_propagate(gc); propagate_columns over a cover of the
+  //                          columns; joint_gradient(gq); propagate_durations over a cover
+  //                          of the pieces [0, M).
+  // Calls on disjoint columns, or disjoint pieces, may run at the same time.
+  void prepare(const RowMat& points, const VecX& durations);  // A(T) factorised, c = b(q)
+  void solve_columns(int first, int count);                   // c's columns: A c = b
+  void begin_propagate(const RowMat& gc);
+  void propagate_columns(int first, int count);
+  void joint_gradient(RowMat& gq) const;                       // needs every column solved
+  void propagate_durations(int begin, int end, VecX& gT) const;  // pieces [begin, end)
   // k-th derivative of piece i at local time t (0 <= t <= T_i), a row of `columns` values.
   Row evaluate(int piece, double t, int derivative) const;
 
@@ -79,6 +93,7 @@ class Minco {
   void factorise();
   void solve_in_place(RowMat& rhs) const;            // A x = rhs
   void solve_transposed_in_place(RowMat& rhs) const;  // A^T x = rhs
+  void solve_some_in_place(RowMat& x, int first, int count, bool transposed) const;
 
   // Indices per row (or column) r in idx[off[r] .. off[r + 1]), ascending.
   struct Pattern {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "math/minco.hpp"
 
@@ -249,6 +250,43 @@ TEST_P(MincoTest, PatternSweepsEqualTheWholeBand) {
     EXPECT_TRUE(gT[0] == gT[1]) << cols << " columns";
     EXPECT_TRUE(dq[0] == dq[1]) << cols << " columns";
     EXPECT_TRUE(dT[0] == dT[1]) << cols << " columns";
+  }
+}
+
+TEST_P(MincoTest, StagesOverAnySplitEqualGenerateAndPropagate) {
+  // The staged calls, with the columns and the pieces split as threads would take them, must
+  // give generate's coefficients and propagate's gradients to the last bit: each column and
+  // each piece's duration goes through the same operations in any split. Both sweeps.
+  const auto [s, M] = GetParam();
+  for (Minco::Sweep sweep : {Minco::Sweep::pattern, Minco::Sweep::band}) {
+    Minco whole;
+    whole.configure(s, M, 6, sweep);
+    whole.set_boundary(head, tail);
+    whole.generate(points, T);
+    RowMat gq;
+    VecX gT = VecX::LinSpaced(M, 1.0, 2.0);
+    whole.propagate(W, gT, gq);
+    const std::vector<std::vector<int>> splits = {{6}, {3, 3}, {1, 5}, {2, 2, 2}, {4, 1, 1}};
+    for (const std::vector<int>& split : splits) {
+      Minco staged;
+      staged.configure(s, M, 6, sweep);
+      staged.set_boundary(head, tail);
+      staged.prepare(points, T);
+      for (int first = 0, k = 0; k < static_cast<int>(split.size()); first += split[k++])
+        staged.solve_columns(first, split[k]);
+      EXPECT_TRUE(staged.coefficients() == whole.coefficients()) << split.size() << " parts";
+      staged.begin_propagate(W);
+      for (int first = 0, k = 0; k < static_cast<int>(split.size()); first += split[k++])
+        staged.propagate_columns(first, split[k]);
+      RowMat gq2;
+      VecX gT2 = VecX::LinSpaced(M, 1.0, 2.0);
+      staged.joint_gradient(gq2);
+      const int half = M / 2;  // pieces [0, half) and [half, M), the second part first
+      staged.propagate_durations(half, M, gT2);
+      staged.propagate_durations(0, half, gT2);
+      EXPECT_TRUE(gq2 == gq) << split.size() << " parts";
+      EXPECT_TRUE(gT2 == gT) << split.size() << " parts";
+    }
   }
 }
 
