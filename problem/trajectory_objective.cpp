@@ -39,6 +39,7 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
   parts_.terms.assign(model.terms.size(), 0.0);
   piece_terms_.assign(model.terms.size() * static_cast<std::size_t>(M), 0.0);
   piece_energy_.resize(M);
+  joint_regulariser_.assign(static_cast<std::size_t>(std::max(M - 1, 0)), 0.0);
   start_.resize(M);
   // Terms may be enabled after construction (Planner::set_enabled), so what is fixed here
   // covers every term, enabled or not; each evaluation asks which are enabled.
@@ -94,30 +95,44 @@ const Minco& TrajectoryObjective::trajectory_of(const VecX& x) {
   return minco_;
 }
 
+// MINCO's six columns are independent once A(T) is factorised: with more than one thread
+// the solves take three columns each (the same bits as all six at once).
+template <class F>
+void TrajectoryObjective::split_columns(F&& solve) {
+  pool_.run(2, [&](int begin, int end) { solve(3 * begin, 3 * (end - begin)); });
+}
+
 double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
   const DecisionLayout& L = model_.layout;
   const Settings& S = model_.spec.settings;
+  const int M = L.pieces;
   decode(x, points_, T_);
-  minco_.generate(points_, T_);
+  minco_.prepare(points_, T_);  // the factorisation: serial
+  split_columns([&](int first, int count) { minco_.solve_columns(first, count); });
 
-  gc_.setZero();
-  gT_.setZero();
   parts_.time = S.time_weight * T_.sum();
-  gT_.array() += S.time_weight;
-  add_pieces();  // the energy and the terms
-  minco_.propagate(gc_, gT_, gq_);
+  gT_.setConstant(S.time_weight);
+  add_pieces();  // the energy and the terms (each piece zeroes its rows of gc_ first)
+  minco_.begin_propagate(gc_);
+  split_columns([&](int first, int count) { minco_.propagate_columns(first, count); });
+  minco_.joint_gradient(gq_);
 
+  // The durations' and the joints' gradients, by pieces (joint j is the end of piece j).
   g.setZero();
-  parts_.regulariser = 0.0;
-  for (int j = 0; j + 1 < L.pieces; ++j) {
-    const double* xi = x.data() + L.xi_offset[j];
-    double* gxi = g.data() + L.xi_offset[j];
-    L.hulls[j].backward(xi, gq_.row(j).head<3>().transpose(), gxi);
-    parts_.regulariser += L.hulls[j].regulariser(xi, S.waypoint_norm_weight, gxi);
-    g.segment<3>(L.sigma_offset + 3 * j) = gq_.row(j).tail<3>().transpose();
-  }
-  for (int i = 0; i < L.pieces; ++i)
-    g[L.tau_offset + i] = gT_[i] * time_map::derivative(x[L.tau_offset + i]);
+  pool_.run(M, [&](int begin, int end) {
+    minco_.propagate_durations(begin, end, gT_);
+    for (int i = begin; i < end; ++i)
+      g[L.tau_offset + i] = gT_[i] * time_map::derivative(x[L.tau_offset + i]);
+    for (int j = begin; j < std::min(end, M - 1); ++j) {
+      const double* xi = x.data() + L.xi_offset[j];
+      double* gxi = g.data() + L.xi_offset[j];
+      L.hulls[j].backward(xi, gq_.row(j).head<3>().transpose(), gxi);
+      joint_regulariser_[j] = L.hulls[j].regulariser(xi, S.waypoint_norm_weight, gxi);
+      g.segment<3>(L.sigma_offset + 3 * j) = gq_.row(j).tail<3>().transpose();
+    }
+  });
+  parts_.regulariser = 0.0;  // in joint order: the same bits for any thread count
+  for (int j = 0; j + 1 < M; ++j) parts_.regulariser += joint_regulariser_[j];
 
   parts_.total = parts_.energy + parts_.time + parts_.regulariser;
   for (double t : parts_.terms) parts_.total += t;
@@ -154,7 +169,9 @@ void TrajectoryObjective::add_pieces() {
   for (int i = 0; i < M; ++i) start_[i] = t0, t0 += T_[i];
   order_culling_tests();
   for (Scratch& sc : scratch_) sc.without_attitude = 0;
+  const Eigen::Index rows = 2 * model_.spec.settings.order;
   pool_.run(M, balance_, [&](int begin, int end, int worker) {
+    gc_.middleRows(rows * begin, rows * (end - begin)).setZero();
     for (int i = begin; i < end; ++i) piece_energy_[i] = minco_.add_piece_energy(i, gc_, gT_);
     add_penalties(begin, end, worker);
   });

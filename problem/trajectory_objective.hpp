@@ -56,6 +56,8 @@ class TrajectoryObjective final : public Objective {
   // Every piece's energy and terms with their gradients, in parallel blocks of pieces.
   void add_pieces();
   void add_penalties(int begin, int end, int worker);
+  template <class F>
+  void split_columns(F&& solve);  // solve(first, count) over MINCO's columns, on the pool
 
   const ProblemModel& model_;
   Minco minco_;
@@ -82,12 +84,14 @@ class TrajectoryObjective final : public Objective {
   std::vector<std::size_t> refused_;  // their sums over the threads
   void order_culling_tests();
   std::vector<Scratch> scratch_;
-  // settings.threads: the pieces' energy and terms are evaluated in parallel blocks
-  // (piece_pool.hpp), each piece's integrals kept apart and summed in piece order.
+  // settings.threads: the pieces' energy and terms, MINCO's solves (by columns) and the
+  // durations' and joints' gradients are evaluated in parallel blocks (piece_pool.hpp), each
+  // piece's integrals kept apart and summed in piece order.
   PiecePool pool_;
   PiecePool::Balance balance_;  // the pieces' partition follows their measured cost
   std::vector<double> piece_terms_;  // pieces x terms
   VecX piece_energy_;
+  std::vector<double> joint_regulariser_;  // per joint, summed in joint order
   VecX start_;  // start time of each piece
 };
 
