@@ -1,6 +1,7 @@
 #include "penalties/corridor.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 
 namespace omnitraj {
@@ -16,37 +17,105 @@ CorridorPenalty::CorridorPenalty(const PenaltyContext& ctx)
   if (shape_.empty()) lo = hi = Vec3::Zero();
   box_centre_ = 0.5 * (lo + hi);
   box_half_ = 0.5 * (hi - lo);
+  plane_begin_.push_back(0);
+  for (const ConvexPolytope& P : shrunk_) {
+    const auto add = [&](double x, double y, double z, double d) {
+      nx_.push_back(x), ny_.push_back(y), nz_.push_back(z), d_.push_back(d);
+    };
+    for (int k = 0; k < P.size(); ++k)
+      add(P.normals(k, 0), P.normals(k, 1), P.normals(k, 2), P.offsets[k]);
+    if (P.size() % 2 != 0) add(0.0, 0.0, 0.0, std::numeric_limits<double>::infinity());
+    plane_begin_.push_back(d_.size());
+  }
 }
 
+namespace {
+
+// Two doubles per operation (GCC and Clang vector extensions: SSE2 on x86-64, NEON on
+// AArch64). Every lane's arithmetic is the scalar one, so the bits are those of one plane
+// at a time.
+typedef double Pair __attribute__((vector_size(16)));
+typedef long long PairBits __attribute__((vector_size(16)));
+
+Pair load(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+Pair both(double x) { return Pair{x, x}; }
+
+Pair abs(Pair x) {
+  const PairBits magnitude = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
+  return reinterpret_cast<Pair>(reinterpret_cast<PairBits>(x) & magnitude);
+}
+
+// The planes by column, and n . p - d for planes k and k + 1, summed as Vec3::dot sums.
+struct Columns {
+  const double *nx, *ny, *nz, *d;
+};
+Pair bases(const Columns& c, std::size_t k, Pair px, Pair py, Pair pz) {
+  return ((load(c.nx + k) * px + load(c.ny + k) * py) + load(c.nz + k) * pz) - load(c.d + k);
+}
+
+}  // namespace
+
+// Plane k (an index into nx_ ..) at n . p - d = base, with m = R^T n: every vertex beyond it,
+// added to f in place (one sum over all planes and vertices, in their order).
+void CorridorPenalty::vertices(std::size_t k, double base, const Vec3& m, double scale,
+                               StateGradient& grad, double& f) const {
+  const Vec3 n(nx_[k], ny_[k], nz_[k]);
+  for (const Vec3& v : shape_) {
+    const double g = base + m.dot(v);
+    if (g <= 0.0) continue;
+    const double w = scale * 3.0 * g * g;
+    grad.p += w * n;
+    grad.R.noalias() += w * n * v.transpose();
+    f += g * g * g;
+  }
+}
+
+// Two planes at a time: which the body can reach (its circumradius), and of those which its
+// bounding box reaches in the body frame (a flat body passes most planes parallel to its
+// broad side); the vertex loop for the rest. The sums are formed as Vec3::dot and R^T n
+// form them.
 double CorridorPenalty::evaluate(const SampleState& s, double scale, StateGradient& grad) const {
-  const ConvexPolytope& P = shrunk_[s.polytope];
+  const std::size_t begin = plane_begin_[s.polytope], end = plane_begin_[s.polytope + 1];
+  const Pair px = both(s.p.x()), py = both(s.p.y()), pz = both(s.p.z()), r = both(radius_);
+  const Columns planes{nx_.data(), ny_.data(), nz_.data(), d_.data()};
+  const Mat3& R = s.R;
   double f = 0.0;
-  for (int k = 0; k < P.size(); ++k) {
-    const Vec3 n = P.normals.row(k).transpose();
-    const double base = n.dot(s.p) - P.offsets[k];
-    if (base + radius_ <= 0.0) continue;  // no vertex can reach this plane
-    const Vec3 m = s.R.transpose() * n;   // n . (R v) = (R^T n) . v
-    // Nor when the body's bounding box (body frame) stays inside: a flat body passes most
-    // planes parallel to its broad side here, at the cost of one dot product.
-    if (base + m.dot(box_centre_) + m.cwiseAbs().dot(box_half_) <= 0.0) continue;
-    for (const Vec3& v : shape_) {
-      const double g = base + m.dot(v);
-      if (g <= 0.0) continue;
-      const double w = scale * 3.0 * g * g;
-      grad.p += w * n;
-      grad.R.noalias() += w * n * v.transpose();
-      f += g * g * g;
-    }
+  for (std::size_t k = begin; k < end; k += 2) {
+    const Pair base = bases(planes, k, px, py, pz);
+    const auto far = base + r <= 0.0;  // no vertex can reach the plane (lane: all bits set)
+    if (far[0] && far[1]) continue;
+    const Pair nx = load(planes.nx + k), ny = load(planes.ny + k), nz = load(planes.nz + k);
+    // m = R^T n, so that n . (R v) = m . v.
+    const Pair mx = (both(R(0, 0)) * nx + both(R(1, 0)) * ny) + both(R(2, 0)) * nz;
+    const Pair my = (both(R(0, 1)) * nx + both(R(1, 1)) * ny) + both(R(2, 1)) * nz;
+    const Pair mz = (both(R(0, 2)) * nx + both(R(1, 2)) * ny) + both(R(2, 2)) * nz;
+    const Pair centre = (mx * both(box_centre_.x()) + my * both(box_centre_.y())) +
+                        mz * both(box_centre_.z());
+    const Pair spread = (abs(mx) * both(box_half_.x()) + abs(my) * both(box_half_.y())) +
+                        abs(mz) * both(box_half_.z());
+    const auto inside = (base + centre) + spread <= 0.0;
+    for (int l = 0; l < 2; ++l)
+      if (!far[l] && !inside[l])
+        vertices(k + l, base[l], Vec3(mx[l], my[l], mz[l]), scale, grad, f);
   }
   return f;
 }
 
 bool CorridorPenalty::inactive_for_any_attitude(const SampleState& s,
                                                 const AttitudeBounds& /*bounds*/) const {
-  // The test evaluate() makes per plane before its vertex loop, for all planes at once.
-  const ConvexPolytope& P = shrunk_[s.polytope];
-  for (int k = 0; k < P.size(); ++k)
-    if (P.normals.row(k).dot(s.p.transpose()) - P.offsets[k] + radius_ > 0.0) return false;
+  // The test evaluate() makes per plane before its box test, for all planes at once.
+  const std::size_t begin = plane_begin_[s.polytope], end = plane_begin_[s.polytope + 1];
+  const Pair px = both(s.p.x()), py = both(s.p.y()), pz = both(s.p.z()), r = both(radius_);
+  const Columns planes{nx_.data(), ny_.data(), nz_.data(), d_.data()};
+  for (std::size_t k = begin; k < end; k += 2) {
+    const auto near = bases(planes, k, px, py, pz) + r > 0.0;
+    if (near[0] || near[1]) return false;
+  }
   return true;
 }
 

@@ -26,7 +26,15 @@ class CorridorPenalty final : public Penalty {
   void residuals(const SampleState& s, double* r, StateGradient* rows) const override;
 
  private:
+  void vertices(std::size_t k, double base, const Vec3& m, double scale, StateGradient& grad,
+                double& f) const;
+
   std::vector<Vec3> shape_;
+  // Every shrunk polytope's planes by column, polytope after polytope from
+  // plane_begin_[polytope], each padded to an even count with a plane no point reaches
+  // (n = 0, d = +inf): the reach test takes two planes per vector operation.
+  std::vector<double> nx_, ny_, nz_, d_;
+  std::vector<std::size_t> plane_begin_;
   double radius_ = 0.0;  // max |v_l|: a plane farther than this from p cannot be touched
   Vec3 box_centre_, box_half_;  // the vertices' axis-aligned bounding box, body frame
   const std::vector<ConvexPolytope>& given_;

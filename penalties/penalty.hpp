@@ -16,7 +16,8 @@
 
 namespace omnitraj {
 
-// What a term may know of the problem besides its own parameters.
+// What a term may know of the problem besides its own parameters. Fixed for the term's
+// lifetime: a term may keep references, or copies laid out for its own loops.
 struct PenaltyContext {
   const Vehicle& vehicle;
   double gravity;                                  // magnitude, along -z

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -203,6 +205,73 @@ TEST(Penalties, ViolationIsInPhysicalUnits) {
   s.p = Vec3(0.7, 0, 1);
   s.R.setIdentity();
   EXPECT_NEAR(fx.make("corridor", nlohmann::json::object())->violation(s), 0.2, 1e-12);
+}
+
+// The corridor term takes its planes two at a time and culls by the circumradius and the body
+// box; it must still be sum_{k,l} max(n_k . (p + R v_l) - d_k, 0)^3 with its gradient, which
+// the residuals (one plane and vertex at a time) give directly. Polytopes of even and odd
+// plane counts (an odd count is padded with a plane nothing reaches), several polytopes in
+// one context, and states from deep inside to beyond the walls.
+TEST(Penalties, CorridorIsItsDefinitionForAnyPlaneCount) {
+  Fixture fx;
+  const auto prism = [](int sides, double radius, double z0, double z1) {
+    Planes A(sides + 2, 3);
+    VecX b(sides + 2);
+    for (int k = 0; k < sides; ++k) {
+      const double a = 2.0 * M_PI * k / sides;
+      A.row(k) << std::cos(a), std::sin(a), 0.0;
+      b[k] = radius;
+    }
+    A.row(sides) << 0, 0, -1;
+    b[sides] = -z0;
+    A.row(sides + 1) << 0, 0, 1;
+    b[sides + 1] = z1;
+    return *make_polytope(A, b).polytope;
+  };
+  fx.given = {prism(3, 1.2, 0.0, 2.0), prism(4, 1.0, 0.0, 2.0), prism(5, 1.1, 0.2, 2.2),
+              prism(7, 0.9, 0.0, 1.8), prism(16, 1.0, 0.0, 2.0)};  // 5, 6, 7, 9 and 18 planes
+  fx.shrunk.clear();
+  for (const ConvexPolytope& P : fx.given) fx.shrunk.push_back(*shrink(P, 0.03).polytope);
+  auto term = fx.make("corridor", nlohmann::json::object());
+  std::mt19937 rng(5);
+  int active = 0;
+  for (int polytope = 0; polytope < static_cast<int>(fx.shrunk.size()); ++polytope)
+    for (int trial = 0; trial < 200; ++trial) {
+      SampleState s = random_state(rng, 0.5);
+      s.polytope = polytope;
+      const int n = term->residual_count(polytope);
+      std::vector<double> r(static_cast<std::size_t>(n));
+      std::vector<StateGradient> rows(static_cast<std::size_t>(n));
+      for (StateGradient& g : rows) g.setZero();
+      term->residuals(s, r.data(), rows.data());
+      double f = 0.0;
+      StateGradient want;
+      want.setZero();
+      for (int i = 0; i < n; ++i) {
+        if (r[i] <= 0.0) continue;
+        f += r[i] * r[i] * r[i];
+        want.p += 3.0 * r[i] * r[i] * rows[i].p;
+        want.R += 3.0 * r[i] * r[i] * rows[i].R;
+      }
+      StateGradient got;
+      got.setZero();
+      const double value = term->evaluate(s, 1.0, got);
+      active += value > 0.0;
+      ASSERT_NEAR(value, f, 1e-12 * std::max(1.0, f)) << "polytope " << polytope;
+      EXPECT_LT((got.p - want.p).norm(), 1e-12 * std::max(1.0, want.p.norm()));
+      EXPECT_LT((got.R - want.R).norm(), 1e-12 * std::max(1.0, want.R.norm()));
+      EXPECT_EQ(term->inactive_for_any_attitude(s, AttitudeBounds(1.0)),
+                [&] {  // no plane within the circumradius of p
+                  const ConvexPolytope& P = fx.shrunk[polytope];
+                  double radius = 0.0;
+                  for (const Vec3& v : fx.vehicle.shape) radius = std::max(radius, v.norm());
+                  for (int k = 0; k < P.size(); ++k)
+                    if (P.normals.row(k).dot(s.p.transpose()) - P.offsets[k] + radius > 0.0)
+                      return false;
+                  return true;
+                }());
+    }
+  EXPECT_GT(active, 200);  // the walls are reached often enough to test the sums
 }
 
 TEST(Penalties, UnknownParameterIsAnInputError) {
