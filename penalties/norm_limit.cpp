@@ -2,8 +2,37 @@
 
 namespace omnitraj {
 
+namespace {
+
+Vec3 SampleState::*state_field(StateVector which) {
+  switch (which) {
+    case StateVector::velocity: return &SampleState::v;
+    case StateVector::acceleration: return &SampleState::a;
+    case StateVector::jerk: return &SampleState::j;
+    case StateVector::angular_velocity: return &SampleState::omega;
+    default: return &SampleState::omega_dot;
+  }
+}
+
+Vec3 StateGradient::*gradient_field(StateVector which) {
+  switch (which) {
+    case StateVector::velocity: return &StateGradient::v;
+    case StateVector::acceleration: return &StateGradient::a;
+    case StateVector::jerk: return &StateGradient::j;
+    case StateVector::angular_velocity: return &StateGradient::omega;
+    default: return &StateGradient::omega_dot;
+  }
+}
+
+}  // namespace
+
 NormLimit::NormLimit(StateVector which, double max, bool normalised)
-    : which_(which), max_(max), max_sq_(max * max), g_scale_(normalised ? 1.0 / max_sq_ : 1.0) {}
+    : which_(which),
+      state_field_(state_field(which)),
+      gradient_field_(gradient_field(which)),
+      max_(max),
+      max_sq_(max * max),
+      g_scale_(normalised ? 1.0 / max_sq_ : 1.0) {}
 
 unsigned NormLimit::needs() const {
   switch (which_) {
@@ -12,26 +41,6 @@ unsigned NormLimit::needs() const {
     case StateVector::angular_acceleration:
       return kNeedAttitude | kNeedAngularVelocity | kNeedAngularAcceleration;
     default: return 0;
-  }
-}
-
-const Vec3& NormLimit::pick(const SampleState& s) const {
-  switch (which_) {
-    case StateVector::velocity: return s.v;
-    case StateVector::acceleration: return s.a;
-    case StateVector::jerk: return s.j;
-    case StateVector::angular_velocity: return s.omega;
-    default: return s.omega_dot;
-  }
-}
-
-Vec3& NormLimit::pick(StateGradient& g) const {
-  switch (which_) {
-    case StateVector::velocity: return g.v;
-    case StateVector::acceleration: return g.a;
-    case StateVector::jerk: return g.j;
-    case StateVector::angular_velocity: return g.omega;
-    default: return g.omega_dot;
   }
 }
 

@@ -30,10 +30,13 @@ class NormLimit final : public Penalty {
   void residuals(const SampleState& s, double* r, StateGradient* rows) const override;
 
  private:
-  const Vec3& pick(const SampleState& s) const;
-  Vec3& pick(StateGradient& g) const;
+  // The field `which_` names, as members chosen once: evaluate() runs at every sample.
+  const Vec3& pick(const SampleState& s) const { return s.*state_field_; }
+  Vec3& pick(StateGradient& g) const { return g.*gradient_field_; }
 
   StateVector which_;
+  Vec3 SampleState::*state_field_;
+  Vec3 StateGradient::*gradient_field_;
   double max_, max_sq_;
   double g_scale_;  // 1, or 1 / max^2 when normalised
 };
