@@ -4,23 +4,15 @@ namespace omnitraj {
 
 namespace {
 
-Vec3 SampleState::*state_field(StateVector which) {
+// SampleState and StateGradient name these fields alike.
+template <class State>
+Vec3 State::*field_of(StateVector which) {
   switch (which) {
-    case StateVector::velocity: return &SampleState::v;
-    case StateVector::acceleration: return &SampleState::a;
-    case StateVector::jerk: return &SampleState::j;
-    case StateVector::angular_velocity: return &SampleState::omega;
-    default: return &SampleState::omega_dot;
-  }
-}
-
-Vec3 StateGradient::*gradient_field(StateVector which) {
-  switch (which) {
-    case StateVector::velocity: return &StateGradient::v;
-    case StateVector::acceleration: return &StateGradient::a;
-    case StateVector::jerk: return &StateGradient::j;
-    case StateVector::angular_velocity: return &StateGradient::omega;
-    default: return &StateGradient::omega_dot;
+    case StateVector::velocity: return &State::v;
+    case StateVector::acceleration: return &State::a;
+    case StateVector::jerk: return &State::j;
+    case StateVector::angular_velocity: return &State::omega;
+    default: return &State::omega_dot;
   }
 }
 
@@ -28,8 +20,8 @@ Vec3 StateGradient::*gradient_field(StateVector which) {
 
 NormLimit::NormLimit(StateVector which, double max, bool normalised)
     : which_(which),
-      state_field_(state_field(which)),
-      gradient_field_(gradient_field(which)),
+      state_field_(field_of<SampleState>(which)),
+      gradient_field_(field_of<StateGradient>(which)),
       max_(max),
       max_sq_(max * max),
       g_scale_(normalised ? 1.0 / max_sq_ : 1.0) {}
