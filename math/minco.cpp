@@ -417,7 +417,8 @@ void Minco::solve_columns(int first, int count) { solve_some_in_place(c_, first,
 // their own fixed-size kernel; any other split with the run-time one. Every column's terms
 // are the same in each, so a split changes no bit.
 void Minco::solve_some_in_place(RowMat& x, int first, int count, bool transposed) const {
-  assert(first >= 0 && count >= 1 && first + count <= x.cols());
+  if (first < 0 || count < 1 || first + count > x.cols())
+    throw std::invalid_argument("Minco: columns [first, first + count) must lie in 0 .. columns");
   if (first == 0 && count == x.cols()) {
     if (transposed)
       solve_transposed_in_place(x);
@@ -538,6 +539,9 @@ void Minco::joint_gradient(RowMat& gq) const {
 // dL/dT_i -= adj_r . (dA_r/dT_i c) for every row r that involves piece i's end; the T-
 // derivative of "derivative d of piece i at T_i" is derivative d + 1 there.
 void Minco::propagate_durations(int begin, int end, VecX& gT) const {
+  if (begin < 0 || end > M_ || gT.size() != M_)
+    throw std::invalid_argument("Minco: propagate_durations needs 0 <= begin, end <= pieces "
+                                "and gT of one entry per piece");
   double der[kMaxTerms + 1][16];
   for (int i = begin; i < end; ++i) {
     end_derivatives(i, der);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "math/minco.hpp"
@@ -288,6 +289,23 @@ TEST_P(MincoTest, StagesOverAnySplitEqualGenerateAndPropagate) {
       EXPECT_TRUE(gT2 == gT) << split.size() << " parts";
     }
   }
+}
+
+TEST(Minco, StagesRefuseColumnsOrPiecesOutOfRange) {
+  Minco m;
+  m.configure(3, 4, 6);
+  m.prepare(RowMat::Zero(3, 6), VecX::Ones(4));
+  EXPECT_THROW(m.solve_columns(4, 3), std::invalid_argument);
+  EXPECT_THROW(m.solve_columns(-1, 2), std::invalid_argument);
+  EXPECT_THROW(m.solve_columns(0, 0), std::invalid_argument);
+  m.solve_columns(0, 6);
+  m.begin_propagate(RowMat::Zero(24, 6));
+  EXPECT_THROW(m.propagate_columns(5, 2), std::invalid_argument);
+  m.propagate_columns(0, 6);
+  VecX gT = VecX::Zero(4), short_gT = VecX::Zero(3);
+  EXPECT_THROW(m.propagate_durations(0, 5, gT), std::invalid_argument);
+  EXPECT_THROW(m.propagate_durations(0, 4, short_gT), std::invalid_argument);
+  m.propagate_durations(0, 4, gT);
 }
 
 INSTANTIATE_TEST_SUITE_P(Orders, MincoTest,
