@@ -50,12 +50,9 @@ Pair abs(Pair x) {
   return reinterpret_cast<Pair>(reinterpret_cast<PairBits>(x) & magnitude);
 }
 
-// The planes by column, and n . p - d for planes k and k + 1, summed as Vec3::dot sums.
-struct Columns {
-  const double *nx, *ny, *nz, *d;
-};
-Pair bases(const Columns& c, std::size_t k, Pair px, Pair py, Pair pz) {
-  return ((load(c.nx + k) * px + load(c.ny + k) * py) + load(c.nz + k) * pz) - load(c.d + k);
+// n . p - d for two planes, summed as Vec3::dot sums.
+Pair bases(Pair nx, Pair ny, Pair nz, Pair d, Pair px, Pair py, Pair pz) {
+  return ((nx * px + ny * py) + nz * pz) - d;
 }
 
 }  // namespace
@@ -82,14 +79,13 @@ void CorridorPenalty::vertices(std::size_t k, double base, const Vec3& m, double
 double CorridorPenalty::evaluate(const SampleState& s, double scale, StateGradient& grad) const {
   const std::size_t begin = plane_begin_[s.polytope], end = plane_begin_[s.polytope + 1];
   const Pair px = both(s.p.x()), py = both(s.p.y()), pz = both(s.p.z()), r = both(radius_);
-  const Columns planes{nx_.data(), ny_.data(), nz_.data(), d_.data()};
   const Mat3& R = s.R;
   double f = 0.0;
   for (std::size_t k = begin; k < end; k += 2) {
-    const Pair base = bases(planes, k, px, py, pz);
+    const Pair nx = load(&nx_[k]), ny = load(&ny_[k]), nz = load(&nz_[k]);
+    const Pair base = bases(nx, ny, nz, load(&d_[k]), px, py, pz);
     const auto far = base + r <= 0.0;  // no vertex can reach the plane (lane: all bits set)
     if (far[0] && far[1]) continue;
-    const Pair nx = load(planes.nx + k), ny = load(planes.ny + k), nz = load(planes.nz + k);
     // m = R^T n, so that n . (R v) = m . v.
     const Pair mx = (both(R(0, 0)) * nx + both(R(1, 0)) * ny) + both(R(2, 0)) * nz;
     const Pair my = (both(R(0, 1)) * nx + both(R(1, 1)) * ny) + both(R(2, 1)) * nz;
@@ -111,9 +107,9 @@ bool CorridorPenalty::inactive_for_any_attitude(const SampleState& s,
   // The test evaluate() makes per plane before its box test, for all planes at once.
   const std::size_t begin = plane_begin_[s.polytope], end = plane_begin_[s.polytope + 1];
   const Pair px = both(s.p.x()), py = both(s.p.y()), pz = both(s.p.z()), r = both(radius_);
-  const Columns planes{nx_.data(), ny_.data(), nz_.data(), d_.data()};
   for (std::size_t k = begin; k < end; k += 2) {
-    const auto near = bases(planes, k, px, py, pz) + r > 0.0;
+    const auto near =
+        bases(load(&nx_[k]), load(&ny_[k]), load(&nz_[k]), load(&d_[k]), px, py, pz) + r > 0.0;
     if (near[0] || near[1]) return false;
   }
   return true;

@@ -97,12 +97,12 @@ void PieceSampler::set_adjoint(int j, const Row6* gz) {
   }
 }
 
-// With D_kn = sum_j B_k(j, n) gz_k(j), dL/dc_n = sum_k T^(n-k) D_kn. The sample times move
-// with T: d z^(k)(alpha_j T) / dT = sum_n (n-k) B_k(j, n) T^(n-k-1) c_n, so that part of dL/dT
-// is sum_k sum_n (n-k) T^(n-k-1) c_n . D_kn, from the sums dL/dc needs anyway (no z^(k+1)).
 namespace {
 
 // add_adjoint's sums for derivative K, with N and K compile-time as in sample_derivative.
+// With D_Kn = sum_j B_K(j, n) gz_K(j), dL/dc_n = sum_K T^(n-K) D_Kn. The sample times move
+// with T: d z^(K)(alpha_j T) / dT = sum_n (n-K) B_K(j, n) T^(n-K-1) c_n, so that part of dL/dT
+// is sum_K sum_n (n-K) T^(n-K-1) c_n . D_Kn, from the sums dL/dc needs anyway (no z^(K+1)).
 // dT is added to in place, term after term, so that it sums in the general loop's order.
 template <int N, int K>
 void add_derivative_adjoint(const std::vector<int>& active, const PieceSampler::Block& G,
