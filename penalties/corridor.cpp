@@ -79,21 +79,27 @@ void CorridorPenalty::vertices(std::size_t k, double base, const Vec3& m, double
 double CorridorPenalty::evaluate(const SampleState& s, double scale, StateGradient& grad) const {
   const std::size_t begin = plane_begin_[s.polytope], end = plane_begin_[s.polytope + 1];
   const Pair px = both(s.p.x()), py = both(s.p.y()), pz = both(s.p.z()), r = both(radius_);
+  // Broadcast once here: vertices() writes through grad, which the compiler cannot tell apart
+  // from s.R or this term's members, so it would reload and broadcast them for every pair.
   const Mat3& R = s.R;
+  const Pair r00 = both(R(0, 0)), r10 = both(R(1, 0)), r20 = both(R(2, 0));
+  const Pair r01 = both(R(0, 1)), r11 = both(R(1, 1)), r21 = both(R(2, 1));
+  const Pair r02 = both(R(0, 2)), r12 = both(R(1, 2)), r22 = both(R(2, 2));
+  const Pair cx = both(box_centre_.x()), cy = both(box_centre_.y()), cz = both(box_centre_.z());
+  const Pair hx = both(box_half_.x()), hy = both(box_half_.y()), hz = both(box_half_.z());
+  const double *nxs = nx_.data(), *nys = ny_.data(), *nzs = nz_.data(), *ds = d_.data();
   double f = 0.0;
   for (std::size_t k = begin; k < end; k += 2) {
-    const Pair nx = load(&nx_[k]), ny = load(&ny_[k]), nz = load(&nz_[k]);
-    const Pair base = bases(nx, ny, nz, load(&d_[k]), px, py, pz);
+    const Pair nx = load(nxs + k), ny = load(nys + k), nz = load(nzs + k);
+    const Pair base = bases(nx, ny, nz, load(ds + k), px, py, pz);
     const auto far = base + r <= 0.0;  // no vertex can reach the plane (lane: all bits set)
     if (far[0] && far[1]) continue;
     // m = R^T n, so that n . (R v) = m . v.
-    const Pair mx = (both(R(0, 0)) * nx + both(R(1, 0)) * ny) + both(R(2, 0)) * nz;
-    const Pair my = (both(R(0, 1)) * nx + both(R(1, 1)) * ny) + both(R(2, 1)) * nz;
-    const Pair mz = (both(R(0, 2)) * nx + both(R(1, 2)) * ny) + both(R(2, 2)) * nz;
-    const Pair centre = (mx * both(box_centre_.x()) + my * both(box_centre_.y())) +
-                        mz * both(box_centre_.z());
-    const Pair spread = (abs(mx) * both(box_half_.x()) + abs(my) * both(box_half_.y())) +
-                        abs(mz) * both(box_half_.z());
+    const Pair mx = (r00 * nx + r10 * ny) + r20 * nz;
+    const Pair my = (r01 * nx + r11 * ny) + r21 * nz;
+    const Pair mz = (r02 * nx + r12 * ny) + r22 * nz;
+    const Pair centre = (mx * cx + my * cy) + mz * cz;
+    const Pair spread = (abs(mx) * hx + abs(my) * hy) + abs(mz) * hz;
     const auto inside = (base + centre) + spread <= 0.0;
     for (int l = 0; l < 2; ++l)
       if (!far[l] && !inside[l])
