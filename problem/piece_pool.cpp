@@ -8,6 +8,40 @@
 
 namespace omnitraj {
 
+namespace {
+
+// Waits until done() or until this thread has spun for 5 ms. Runs come back to back during a
+// solve and their blocks end within microseconds of each other, while a futex sleep and
+// wake-up costs as much as a block. Measured on a 2-core KVM guest, each choice below against
+// the one before it (bench/README.md, "Threads"):
+// - Only time this thread ran counts (a gap between two clock reads longer than any poll
+//   means it was descheduled), and the budget is long. With 200 us of wall clock the budget
+//   ran out while the caller and a worker shared one core; the worker slept, its wake-up put
+//   it back on the caller's core, and the two stayed there. Spinning keeps both runnable, so
+//   the kernel spreads them.
+// - No pause instruction in the poll: in a guest, a run of pauses exits to the hypervisor
+//   (pause-loop exiting), and 2 threads were slower with it than without.
+// - A yield after the first 20 us, so that a spinning thread on a busy machine lets the
+//   others run.
+template <class Done>
+void spin_until(Done&& done) {
+  using Clock = std::chrono::steady_clock;
+  constexpr auto kSpin = std::chrono::microseconds(5000), kYield = std::chrono::microseconds(20);
+  constexpr auto kGap = std::chrono::microseconds(20);  // longer: descheduled meanwhile
+  Clock::duration spun{0};
+  auto last = Clock::now();
+  for (unsigned k = 1; !done(); ++k) {
+    if (k % 64 != 0) continue;  // a clock read every 64 polls
+    const auto now = Clock::now();
+    if (now - last < kGap) spun += now - last;
+    last = now;
+    if (spun >= kSpin) return;
+    if (spun >= kYield) std::this_thread::yield();
+  }
+}
+
+}  // namespace
+
 int PiecePool::resolve(int threads) {
   if (threads > 0) return threads;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -103,50 +137,48 @@ void PiecePool::run_erased(int pieces, Balance* balance, Call call, void* block)
     call(block, 0, pieces, 0);
     return;
   }
+  // Every worker acknowledged the last run (below), so none reads these fields now.
   partition(pieces, blocks, balance);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    call_ = call, block_ = block, pieces_ = pieces, blocks_ = blocks;
-    error_ = nullptr;
-    pending_.store(blocks - 1, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
-  }
+  call_ = call, block_ = block, pieces_ = pieces, blocks_ = blocks;
+  error_ = nullptr;
+  pending_.store(threads() - 1, std::memory_order_relaxed);
+  generation_.fetch_add(1, std::memory_order_release);
+  // A worker that found no new run and is about to sleep holds the mutex until it sleeps:
+  // taking it here means the notification cannot come before that worker's wait.
+  { std::lock_guard<std::mutex> sync(mutex_); }
   wake_.notify_all();
   run_block(0);
-  // The other blocks usually end within microseconds of this one: spin for them before
-  // sleeping, since a futex wake-up of this thread can cost as much as a block.
-  const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
-  while (pending_.load(std::memory_order_acquire) != 0 &&
-         std::chrono::steady_clock::now() < spin_until)
-    std::this_thread::yield();
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
+  // The other blocks usually end within microseconds of this one.
+  spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; });
+  if (pending_.load(std::memory_order_acquire) != 0) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
+  }
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
 void PiecePool::work(int worker) {
   unsigned seen = 0;
   while (true) {
-    // Evaluations come back to back during a solve: spin briefly before sleeping, so that
-    // waking a worker does not cost a futex round trip on every evaluation.
-    const auto spin_until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
-    while (generation_.load(std::memory_order_acquire) == seen &&
-           std::chrono::steady_clock::now() < spin_until)
-      std::this_thread::yield();
-    std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
+    // Evaluations come back to back during a solve: waking a worker should not cost a futex
+    // round trip on every run. A run seen while spinning is taken without the mutex: its
+    // fields were written before generation_ moved on (release, acquire here).
+    auto moved = [&] { return generation_.load(std::memory_order_acquire) != seen; };
+    spin_until(moved);
+    if (!moved()) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, moved);
+    }
     seen = generation_.load(std::memory_order_acquire);
     if (stop_) return;
-    const int blocks = blocks_;
-    lock.unlock();
-    if (worker < blocks) {
-      run_block(worker);
-      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-        // Through the mutex, so that a caller that found blocks pending and is about to
-        // sleep is asleep before the notification.
-        { std::lock_guard<std::mutex> sync(mutex_); }
-        done_.notify_one();
-      }
+    if (worker < blocks_) run_block(worker);
+    // Every worker acknowledges every run, with a block or without, so that the caller
+    // writes the next run's fields only when no worker reads this run's.
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+      // Through the mutex, so that a caller that found blocks pending and is about to
+      // sleep is asleep before the notification.
+      { std::lock_guard<std::mutex> sync(mutex_); }
+      done_.notify_one();
     }
   }
 }

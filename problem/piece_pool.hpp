@@ -3,9 +3,11 @@
 // any thread count and any partition. The partition is even, or (with a Balance) moves
 // between runs of the same size towards equal block times, measured: the pieces of a
 // trajectory differ in cost (samples in open space skip the attitude), and an even split
-// left one thread waiting. The workers live as long as the pool; a run wakes them, the
-// calling thread takes the first block itself, and run() returns when every block is done,
-// rethrowing the first exception a block threw. run() does not allocate.
+// left one thread waiting. The workers live as long as the pool; between runs they poll for
+// up to 5 ms of their own time before they sleep (runs come back to back in a solve). The
+// calling thread takes the first block itself, and run() returns when every worker has
+// finished its block or seen that it has none, rethrowing the first exception a block
+// threw. run() does not allocate.
 #pragma once
 
 #include <atomic>
@@ -75,7 +77,7 @@ class PiecePool {
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   std::atomic<unsigned> generation_{0};
-  std::atomic<int> pending_{0};  // blocks not finished in this run
+  std::atomic<int> pending_{0};  // workers that have not acknowledged this run
   bool stop_ = false;
   // The run in progress (written before generation_ moves on): block w is
   // [bounds_[w], bounds_[w + 1]); its time goes to seconds_[w] when seconds_ is set.
