@@ -95,26 +95,23 @@ const Minco& TrajectoryObjective::trajectory_of(const VecX& x) {
   return minco_;
 }
 
-// MINCO's six columns are independent once A(T) is factorised: with more than one thread
-// the solves take three columns each (the same bits as all six at once).
-template <class F>
-void TrajectoryObjective::split_columns(F&& solve) {
-  pool_.run(2, [&](int begin, int end) { solve(3 * begin, 3 * (end - begin)); });
-}
-
 double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
   const DecisionLayout& L = model_.layout;
   const Settings& S = model_.spec.settings;
   const int M = L.pieces;
   decode(x, points_, T_);
-  minco_.prepare(points_, T_);  // the factorisation: serial
-  split_columns([&](int first, int count) { minco_.solve_columns(first, count); });
+  // MINCO stays on this thread. Its six columns could be solved three on each thread (the
+  // same bits), but that measured slower with 2 threads: in place the two threads write
+  // the same cache lines on every row, and in a buffer of their own each half still cost
+  // more than half of the six-column sweep (bench/README.md, "Threads").
+  minco_.prepare(points_, T_);
+  minco_.solve_columns(0, 6);
 
   parts_.time = S.time_weight * T_.sum();
   gT_.setConstant(S.time_weight);
   add_pieces();  // the energy and the terms (each piece zeroes its rows of gc_ first)
   minco_.begin_propagate(gc_);
-  split_columns([&](int first, int count) { minco_.propagate_columns(first, count); });
+  minco_.propagate_columns(0, 6);
   minco_.joint_gradient(gq_);
 
   // The durations' and the joints' gradients, by pieces (joint j is the end of piece j).

@@ -56,8 +56,6 @@ class TrajectoryObjective final : public Objective {
   // Every piece's energy and terms with their gradients, in parallel blocks of pieces.
   void add_pieces();
   void add_penalties(int begin, int end, int worker);
-  template <class F>
-  void split_columns(F&& solve);  // solve(first, count) over MINCO's columns, on the pool
 
   const ProblemModel& model_;
   Minco minco_;
@@ -84,9 +82,9 @@ class TrajectoryObjective final : public Objective {
   std::vector<std::size_t> refused_;  // their sums over the threads
   void order_culling_tests();
   std::vector<Scratch> scratch_;
-  // settings.threads: the pieces' energy and terms, MINCO's solves (by columns) and the
-  // durations' and joints' gradients are evaluated in parallel blocks (piece_pool.hpp), each
-  // piece's integrals kept apart and summed in piece order.
+  // settings.threads: the pieces' energy and terms and the durations' and joints' gradients
+  // are evaluated in parallel blocks (piece_pool.hpp), each piece's integrals kept apart and
+  // summed in piece order. MINCO's factorisation and solves stay on the calling thread.
   PiecePool pool_;
   PiecePool::Balance balance_;  // the pieces' partition follows their measured cost
   std::vector<double> piece_terms_;  // pieces x terms
