@@ -9,11 +9,14 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include <fmt/format.h>
 
 #include "bench/micro/bench_problems.hpp"
+#include "frontend/pipeline.hpp"
+#include "frontend/random_map.hpp"
 #include "planner/planner.hpp"
 #include "problem/constraint_problem.hpp"
 
@@ -74,9 +77,11 @@ struct ObjectiveCase {
   std::string error;    // why the case cannot be timed, if it cannot
 };
 
-ObjectiveCase make_case(const std::string& map, int pieces) {
+ObjectiveCase make_case(const std::string& map, int pieces, int threads) {
   ObjectiveCase c;
-  c.planner = std::make_unique<Planner>(corridor_problem(pieces, map, kOrder, kSamples));
+  ProblemSpec spec = corridor_problem(pieces, map, kOrder, kSamples);
+  spec.settings.threads = threads;
+  c.planner = std::make_unique<Planner>(std::move(spec));
   const ProblemModel& m = c.planner->model();
   if (m.layout.pieces != pieces) {
     c.error = fmt::format("the corridor gives {} pieces, not {}", m.layout.pieces, pieces);
@@ -119,11 +124,11 @@ ObjectiveCase make_case(const std::string& map, int pieces) {
 
 // Google Benchmark calls a case's function several times (to pick the iteration count, and
 // once per repetition): build each planner and point once.
-ObjectiveCase& cached_case(const std::string& map, int pieces) {
-  static std::map<std::pair<std::string, int>, ObjectiveCase> cache;
-  auto key = std::make_pair(map, pieces);
+ObjectiveCase& cached_case(const std::string& map, int pieces, int threads = 1) {
+  static std::map<std::tuple<std::string, int, int>, ObjectiveCase> cache;
+  auto key = std::make_tuple(map, pieces, threads);
   auto it = cache.find(key);
-  if (it == cache.end()) it = cache.emplace(key, make_case(map, pieces)).first;
+  if (it == cache.end()) it = cache.emplace(key, make_case(map, pieces, threads)).first;
   return it->second;
 }
 
@@ -153,6 +158,60 @@ void objective_bench(benchmark::State& state, const std::string& map) {
   const int kappa = c.planner->model().spec.settings.samples_per_piece;
   state.counters["no_attitude"] =
       static_cast<double>(objective.samples_without_attitude()) / (pieces * (kappa + 1));
+}
+
+// objective_threads/<case>/<threads>: one evaluation with settings.threads, in wall-clock
+// time (the workers' time is not the calling thread's CPU time), so that the rows for 1 and 2
+// threads give the speed-up of one evaluation. Case 0 is objective/stereographic/100 (the
+// point above); case k >= 1 is the problem `omnitraj bench paper` makes from its map of seed
+// k, at the planner's initial guess.
+struct PaperCase {
+  std::unique_ptr<Planner> planner;
+  VecX x;
+};
+
+PaperCase& cached_paper_case(int seed, int threads) {
+  static std::map<std::pair<int, int>, PaperCase> cache;
+  auto key = std::make_pair(seed, threads);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  const ObstacleMap map = paper_map(static_cast<std::uint64_t>(seed));
+  FrontendOptions o;
+  o.settings.threads = threads;
+  FrontendResult fr = run_frontend(map, *map.start, *map.goal, o, paper_vehicle());
+  PaperCase c;
+  c.planner = std::make_unique<Planner>(fr.problem);
+  c.x = c.planner->initial_guess();
+  return cache.emplace(key, std::move(c)).first->second;
+}
+
+void objective_threads_bench(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0)), threads = static_cast<int>(state.range(1));
+  Planner* planner = nullptr;
+  const VecX* x = nullptr;
+  if (which == 0) {
+    ObjectiveCase& c = cached_case("stereographic", 100, threads);
+    if (!c.error.empty()) {
+      state.SkipWithError(c.error.c_str());
+      return;
+    }
+    planner = c.planner.get(), x = &c.x;
+  } else {
+    PaperCase& c = cached_paper_case(which, threads);
+    planner = c.planner.get(), x = &c.x;
+  }
+  TrajectoryObjective& objective = planner->objective();
+  VecX g(objective.dimension());
+  for (auto _ : state) {
+    double f = objective.evaluate(*x, g);
+    benchmark::DoNotOptimize(f);
+    benchmark::DoNotOptimize(g.data());
+    benchmark::ClobberMemory();
+  }
+  const int pieces = planner->model().layout.pieces;
+  state.counters["pieces"] = pieces;
+  state.counters["ns_per_piece"] = benchmark::Counter(
+      pieces * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // constrained/jacobian/<pieces>: the hard-constrained form's residuals with their Jacobian
@@ -187,6 +246,10 @@ const bool registered = [] {
         ->Arg(100)
         ->Arg(1000)
         ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("objective_threads", objective_threads_bench)
+      ->ArgsProduct({{0, 1}, {1, 2}})
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("constrained/jacobian", constrained_bench)
       ->Arg(10)
       ->Unit(benchmark::kMicrosecond);
