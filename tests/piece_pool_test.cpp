@@ -127,5 +127,28 @@ TEST(PiecePool, ManyRunsInARow) {
   EXPECT_EQ(PiecePool::resolve(4), 4);
 }
 
+// Runs with fewer pieces than threads (workers without a block, which still acknowledge the
+// run), runs right after one another (the workers poll) and runs after a pause longer than
+// the workers poll (they sleep, and the next run wakes them), in one sequence. Every piece is
+// visited exactly once per run, and no block sees another run's fields.
+TEST(PiecePool, RunsOfAnySizeAfterPollingAndAfterSleeping) {
+  PiecePool pool(3);
+  std::vector<int> hits(80, 0);
+  const int sizes[] = {1, 2, 3, 80, 5};
+  for (int r = 0; r < 400; ++r) {
+    if (r % 40 == 39) std::this_thread::sleep_for(std::chrono::milliseconds(12));
+    const int pieces = sizes[r % 5];
+    std::fill(hits.begin(), hits.end(), 0);
+    std::atomic<int> blocks{0};
+    pool.run(pieces, [&](int begin, int end, int w) {
+      ASSERT_LT(w, std::min(3, pieces));
+      for (int i = begin; i < end; ++i) ++hits[static_cast<std::size_t>(i)];
+      ++blocks;
+    });
+    EXPECT_EQ(blocks.load(), std::min(3, pieces));
+    for (int i = 0; i < 80; ++i) ASSERT_EQ(hits[static_cast<std::size_t>(i)], i < pieces ? 1 : 0);
+  }
+}
+
 }  // namespace
 }  // namespace omnitraj
