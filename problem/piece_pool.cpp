@@ -13,7 +13,7 @@ namespace {
 // Waits until done() or until this thread has spun for 5 ms. Runs come back to back during a
 // solve and their blocks end within microseconds of each other, while a futex sleep and
 // wake-up costs as much as a block. Measured on a 2-core KVM guest, each choice below against
-// the one before it (bench/README.md, "Threads"):
+// the one before it (bench/README.md, "The pool on a virtual machine"):
 // - Only time this thread ran counts (a gap between two clock reads longer than any poll
 //   means it was descheduled), and the budget is long. With 200 us of wall clock the budget
 //   ran out while the caller and a worker shared one core; the worker slept, its wake-up put

@@ -103,7 +103,8 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
   // MINCO stays on this thread. Its six columns could be solved three on each thread (the
   // same bits), but that measured slower with 2 threads: in place the two threads write
   // the same cache lines on every row, and in a buffer of their own each half still cost
-  // more than half of the six-column sweep (bench/README.md, "Threads").
+  // more than half of the six-column sweep (bench/README.md, "The pool on a virtual
+  // machine").
   minco_.prepare(points_, T_);
   minco_.solve_columns(0, 6);
 
