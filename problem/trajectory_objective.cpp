@@ -105,14 +105,13 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
   // the same cache lines on every row, and in a buffer of their own each half still cost
   // more than half of the six-column sweep (bench/README.md, "The pool on a virtual
   // machine").
-  minco_.prepare(points_, T_);
-  minco_.solve_columns(0, 6);
+  minco_.generate(points_, T_);
 
   parts_.time = S.time_weight * T_.sum();
   gT_.setConstant(S.time_weight);
   add_pieces();  // the energy and the terms (each piece zeroes its rows of gc_ first)
   minco_.begin_propagate(gc_);
-  minco_.propagate_columns(0, 6);
+  minco_.propagate_columns(0, static_cast<int>(gc_.cols()));
   minco_.joint_gradient(gq_);
 
   // The durations' and the joints' gradients, by pieces (joint j is the end of piece j).

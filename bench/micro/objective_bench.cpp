@@ -5,6 +5,7 @@
 // samples where any / the corridor / a limit term is active, and the mean planes per polytope.
 #include <benchmark/benchmark.h>
 
+#include <exception>
 #include <map>
 #include <memory>
 #include <random>
@@ -168,6 +169,7 @@ void objective_bench(benchmark::State& state, const std::string& map) {
 struct PaperCase {
   std::unique_ptr<Planner> planner;
   VecX x;
+  std::string error;  // why the case cannot be timed (no path, no corridor), if it cannot
 };
 
 PaperCase& cached_paper_case(int seed, int threads) {
@@ -175,13 +177,17 @@ PaperCase& cached_paper_case(int seed, int threads) {
   auto key = std::make_pair(seed, threads);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  const ObstacleMap map = paper_map(static_cast<std::uint64_t>(seed));
-  FrontendOptions o;
-  o.settings.threads = threads;
-  FrontendResult fr = run_frontend(map, *map.start, *map.goal, o, paper_vehicle());
   PaperCase c;
-  c.planner = std::make_unique<Planner>(fr.problem);
-  c.x = c.planner->initial_guess();
+  try {
+    const ObstacleMap map = paper_map(static_cast<std::uint64_t>(seed));
+    FrontendOptions o;
+    o.settings.threads = threads;
+    FrontendResult fr = run_frontend(map, *map.start, *map.goal, o, paper_vehicle());
+    c.planner = std::make_unique<Planner>(fr.problem);
+    c.x = c.planner->initial_guess();
+  } catch (const std::exception& e) {
+    c.error = fmt::format("the paper's map {}: {}", seed, e.what());
+  }
   return cache.emplace(key, std::move(c)).first->second;
 }
 
@@ -198,6 +204,10 @@ void objective_threads_bench(benchmark::State& state) {
     planner = c.planner.get(), x = &c.x;
   } else {
     PaperCase& c = cached_paper_case(which, threads);
+    if (!c.error.empty()) {
+      state.SkipWithError(c.error.c_str());
+      return;
+    }
     planner = c.planner.get(), x = &c.x;
   }
   TrajectoryObjective& objective = planner->objective();
