@@ -194,7 +194,7 @@ Run add_bench_paper_command(CLI::App& bench) {
       throw InputError("", "--function-tolerance", "must be >= 0");
     if (a->front.settings.threads < 0 || a->front.settings.threads > 1024)
       throw InputError("", "--threads", "must be in [0, 1024]");
-    if (a->front.settings.inner_waypoints != "free" && a->front.settings.inner_waypoints != "hull")
+    if (!is_inner_waypoints_mode(a->front.settings.inner_waypoints))
       throw InputError("", "--inner-waypoints",
                        fmt::format("must be free or hull (got '{}')",
                                    a->front.settings.inner_waypoints));

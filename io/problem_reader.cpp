@@ -476,7 +476,7 @@ Settings read_settings(const Reader& r, const json& doc) {
       case Kind::name: s.*rule.string_member = r.name(*x, fk); break;
     }
   }
-  if (s.inner_waypoints != "free" && s.inner_waypoints != "hull")
+  if (!is_inner_waypoints_mode(s.inner_waypoints))
     r.fail("settings.inner_waypoints",
            "must be \"free\" or \"hull\" (got \"" + s.inner_waypoints + "\")");
   return s;

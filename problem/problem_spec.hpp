@@ -97,6 +97,11 @@ struct Settings {
   int threads = 1;
 };
 
+// The values settings.inner_waypoints takes, for the reader's and the programs' checks.
+inline bool is_inner_waypoints_mode(const std::string& mode) {
+  return mode == "free" || mode == "hull";
+}
+
 // The paper's four terms with its weights and limits.
 std::vector<TermSpec> default_penalties();
 
