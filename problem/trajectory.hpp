@@ -28,6 +28,8 @@ class Trajectory {
   const Minco::RowMat& coefficients() const { return c_; }
   const std::vector<int>& piece_polytope() const { return piece_polytope_; }
   const AttitudeMap& attitude_map() const { return *attitude_; }
+  const Vehicle& vehicle() const { return vehicle_; }
+  double gravity() const { return gravity_; }
 
   // t is clamped to [0, duration()].
   FlatState state(double t) const;

@@ -6,12 +6,16 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "bindings.hpp"
 #include "core/error.hpp"
+#include "penalties/body_wrench.hpp"
 #include "problem/trajectory.hpp"
+#include "state/actuators.hpp"
 
 namespace py = pybind11;
 
@@ -20,6 +24,7 @@ namespace {
 
 using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using Rows4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
+using RowsX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 py::dict state_dict(const FlatState& f) {
   py::dict d;
@@ -84,6 +89,18 @@ void add_trajectory(py::module_& m) {
             for (Eigen::Index k = 0; k < n; ++k) check_time(traj, ts[k], "ts");
             Rows3 p(n, 3), v(n, 3), a(n, 3), j(n, 3), w(n, 3), dw(n, 3), f(n, 3), tau(n, 3);
             Rows4 q(n, 4);
+            // With actuators, what the rotors must do, as the trajectory file gives it: the
+            // minimum-norm allocation of each sample's force and torque, and for a tilt-rotor
+            // with a map that gives the angular jerk, the tilt rates.
+            const Vehicle& vehicle = traj.vehicle();
+            std::optional<Allocation> allocation;
+            if (vehicle.has_actuators()) allocation.emplace(vehicle.actuators);
+            const bool tilting = allocation && allocation->tilting();
+            const bool rates = tilting && traj.attitude_map().has_angular_jerk();
+            const Eigen::Index rotors = allocation ? allocation->rotors() : 0;
+            RowsX thrust(allocation ? n : 0, rotors), tilt(tilting ? n : 0, rotors),
+                tilt_rate(rates ? n : 0, rotors);
+            const RigidBody body{vehicle.mass, vehicle.inertia, traj.gravity()};
             {
               py::gil_scoped_release nogil;
               Vec4 previous = Vec4::Zero();
@@ -97,6 +114,19 @@ void add_trajectory(py::module_& m) {
                 j.row(k) = s.jerk, w.row(k) = s.angular_velocity;
                 dw.row(k) = s.angular_acceleration, f.row(k) = s.force, tau.row(k) = s.torque;
                 q.row(k) = qk;
+                if (!allocation) continue;
+                const RotorCommands c = allocation->allocate(s.force, s.torque);
+                for (Eigen::Index r = 0; r < rotors; ++r) {
+                  thrust(k, r) = c.thrust[static_cast<std::size_t>(r)];
+                  if (tilting) tilt(k, r) = c.tilt[static_cast<std::size_t>(r)];
+                }
+                if (rates) {
+                  const SampleState st = traj.sample(ts[k]);
+                  const std::vector<double> rate = allocation->tilt_rates(
+                      s.force, s.torque, body_force_rate(body, st), body_torque_rate(body, st));
+                  for (Eigen::Index r = 0; r < rotors; ++r)
+                    tilt_rate(k, r) = rate[static_cast<std::size_t>(r)];
+                }
               }
             }
             py::dict d;
@@ -104,11 +134,17 @@ void add_trajectory(py::module_& m) {
             d["position"] = p, d["attitude"] = q, d["velocity"] = v, d["acceleration"] = a;
             d["jerk"] = j, d["angular_velocity"] = w, d["angular_acceleration"] = dw;
             d["force"] = f, d["torque"] = tau;
+            if (allocation) d["rotor_thrust"] = thrust;
+            if (tilting) d["rotor_tilt"] = tilt;
+            if (rates) d["rotor_tilt_rate"] = tilt_rate;
             return d;
           },
           py::arg("ts"),
           "state() at every time of the 1-D array ts, as a dict of N x 3 (attitude N x 4) "
-          "arrays; the quaternions' sign is kept continuous along ts");
+          "arrays; the quaternions' sign is kept continuous along ts. With actuators also "
+          "rotor_thrust (N x rotors, N), and for a tilt-rotor rotor_tilt (rad) and, where the "
+          "attitude map gives the angular jerk, rotor_tilt_rate (rad/s): the trajectory file's "
+          "values");
 }
 
 }  // namespace omnitraj::python

@@ -55,6 +55,22 @@ def test_plan_writes_what_the_cli_writes(tmp_path, name, attitude_map):
     assert json.loads(result.to_json())["samples"] == py["samples"]
 
 
+def test_sample_gives_the_rotors_as_the_file_does():
+    # A tilt-rotor (its map gives the angular jerk, so tilt rates too), sampled at the file's
+    # own times: thrusts, tilts and tilt rates equal the file's.
+    result = omnitraj.plan(omnitraj.Problem.from_file(example("slot_tilt_rotor")))
+    samples = json.loads(result.to_json(sample_dt=0.05))["samples"]
+    ts = np.array([row["t"] for row in samples])
+    s = result.trajectory.sample(ts)
+    rotors = len(samples[0]["rotor_thrust"])
+    for key in ("rotor_thrust", "rotor_tilt", "rotor_tilt_rate"):
+        assert s[key].shape == (len(ts), rotors), key
+        np.testing.assert_array_equal(s[key], np.array([row[key] for row in samples]))
+    # Without actuators there is nothing to allocate.
+    plain = omnitraj.plan(omnitraj.Problem.from_file(example("slot"))).trajectory
+    assert not {"rotor_thrust", "rotor_tilt", "rotor_tilt_rate"} & set(plain.sample(np.array([0.0])))
+
+
 def test_sample_agrees_with_state_and_the_file():
     result = omnitraj.plan(omnitraj.Problem.from_file(example("slot")))
     traj = result.trajectory
