@@ -2,16 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <utility>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "io/json_file.hpp"
-#include "state/actuators.hpp"
 #include "io/json_vector.hpp"
-#include "penalties/body_wrench.hpp"
+#include "problem/rotor_outputs.hpp"
 
 namespace omnitraj {
 namespace {
@@ -139,9 +137,8 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   Vec4 previous = model.spec.start.attitude;
   // With actuators every sample also carries what the rotors must do (minimum-norm allocation
   // of the sample's force and torque; docs/file-formats.md).
-  std::optional<Allocation> allocation;
-  if (model.spec.vehicle.has_actuators()) {
-    allocation.emplace(model.spec.vehicle.actuators);
+  const RotorOutputs rotors(traj);
+  if (rotors.any()) {
     // The ranges beside the values, so that a reader (tools/plot_trajectory.py) needs no
     // presets of its own.
     nlohmann::json thrust = nlohmann::json::array(), tilt = nlohmann::json::array();
@@ -154,10 +151,6 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
     if (!tilt.empty() && model.spec.vehicle.actuators.tilt_rate_limit > 0.0)
       j["rotor_limits"]["tilt_rate_limit"] = model.spec.vehicle.actuators.tilt_rate_limit;
   }
-  // Tilt rates need the rates of the force and torque, hence the map's angular jerk.
-  const bool tilt_rates =
-      allocation && allocation->tilting() && traj.attitude_map().has_angular_jerk();
-  const RigidBody body{model.spec.vehicle.mass, model.spec.vehicle.inertia, model.spec.gravity};
   for (int k = 0; k <= n; ++k) {
     const double t = k == n ? T : k * dt;
     FlatState f = traj.state(t);
@@ -173,15 +166,12 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
                        {"angular_acceleration", vec(f.angular_acceleration)},
                        {"force", vec(f.force)},
                        {"torque", vec(f.torque)}});
-    if (allocation) {
-      const RotorCommands c = allocation->allocate(f.force, f.torque);
+    if (rotors.any()) {
+      std::vector<double> rates;
+      const RotorCommands c = rotors.at(t, f, &rates);
       samples.back()["rotor_thrust"] = c.thrust;
       if (!c.tilt.empty()) samples.back()["rotor_tilt"] = c.tilt;
-      if (tilt_rates) {
-        const SampleState st = traj.sample(t);
-        samples.back()["rotor_tilt_rate"] = allocation->tilt_rates(
-            f.force, f.torque, body_force_rate(body, st), body_torque_rate(body, st));
-      }
+      if (rotors.tilt_rates()) samples.back()["rotor_tilt_rate"] = rates;
     }
   }
   j["samples"] = samples;

@@ -133,6 +133,21 @@ ObjectiveCase& cached_case(const std::string& map, int pieces, int threads = 1) 
   return it->second;
 }
 
+// The timed loop: evaluate(x, g) per iteration, and ns_per_piece, an inverted
+// iteration-invariant rate of pieces * 1e-9 (nanoseconds per piece of the benchmark's time).
+void time_evaluations(benchmark::State& state, TrajectoryObjective& objective, const VecX& x,
+                      int pieces) {
+  VecX g(objective.dimension());
+  for (auto _ : state) {
+    double f = objective.evaluate(x, g);
+    benchmark::DoNotOptimize(f);
+    benchmark::DoNotOptimize(g.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_piece"] = benchmark::Counter(
+      pieces * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void objective_bench(benchmark::State& state, const std::string& map) {
   const int pieces = static_cast<int>(state.range(0));
   ObjectiveCase& c = cached_case(map, pieces);
@@ -141,16 +156,7 @@ void objective_bench(benchmark::State& state, const std::string& map) {
     return;
   }
   TrajectoryObjective& objective = c.planner->objective();
-  VecX g(objective.dimension());
-  for (auto _ : state) {
-    double f = objective.evaluate(c.x, g);
-    benchmark::DoNotOptimize(f);
-    benchmark::DoNotOptimize(g.data());
-    benchmark::ClobberMemory();
-  }
-  // Inverted iteration-invariant rate of pieces * 1e-9: CPU nanoseconds per piece.
-  state.counters["ns_per_piece"] = benchmark::Counter(
-      pieces * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  time_evaluations(state, objective, c.x, pieces);
   state.counters["active"] = c.active.any;
   state.counters["act_corridor"] = c.active.corridor;
   state.counters["act_limits"] = c.active.limits;
@@ -166,18 +172,12 @@ void objective_bench(benchmark::State& state, const std::string& map) {
 // threads give the speed-up of one evaluation. Case 0 is objective/stereographic/100 (the
 // point above); case k >= 1 is the problem `omnitraj bench paper` makes from its map of seed
 // k, at the planner's initial guess.
-struct PaperCase {
-  std::unique_ptr<Planner> planner;
-  VecX x;
-  std::string error;  // why the case cannot be timed (no path, no corridor), if it cannot
-};
-
-PaperCase& cached_paper_case(int seed, int threads) {
-  static std::map<std::pair<int, int>, PaperCase> cache;
+ObjectiveCase& cached_paper_case(int seed, int threads) {
+  static std::map<std::pair<int, int>, ObjectiveCase> cache;
   auto key = std::make_pair(seed, threads);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  PaperCase c;
+  ObjectiveCase c;
   try {
     const ObstacleMap map = paper_map(static_cast<std::uint64_t>(seed));
     FrontendOptions o;
@@ -193,35 +193,15 @@ PaperCase& cached_paper_case(int seed, int threads) {
 
 void objective_threads_bench(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0)), threads = static_cast<int>(state.range(1));
-  Planner* planner = nullptr;
-  const VecX* x = nullptr;
-  if (which == 0) {
-    ObjectiveCase& c = cached_case("stereographic", 100, threads);
-    if (!c.error.empty()) {
-      state.SkipWithError(c.error.c_str());
-      return;
-    }
-    planner = c.planner.get(), x = &c.x;
-  } else {
-    PaperCase& c = cached_paper_case(which, threads);
-    if (!c.error.empty()) {
-      state.SkipWithError(c.error.c_str());
-      return;
-    }
-    planner = c.planner.get(), x = &c.x;
+  ObjectiveCase& c =
+      which == 0 ? cached_case("stereographic", 100, threads) : cached_paper_case(which, threads);
+  if (!c.error.empty()) {
+    state.SkipWithError(c.error.c_str());
+    return;
   }
-  TrajectoryObjective& objective = planner->objective();
-  VecX g(objective.dimension());
-  for (auto _ : state) {
-    double f = objective.evaluate(*x, g);
-    benchmark::DoNotOptimize(f);
-    benchmark::DoNotOptimize(g.data());
-    benchmark::ClobberMemory();
-  }
-  const int pieces = planner->model().layout.pieces;
+  const int pieces = c.planner->model().layout.pieces;
+  time_evaluations(state, c.planner->objective(), c.x, pieces);
   state.counters["pieces"] = pieces;
-  state.counters["ns_per_piece"] = benchmark::Counter(
-      pieces * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // constrained/jacobian/<pieces>: the hard-constrained form's residuals with their Jacobian

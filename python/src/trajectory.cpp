@@ -6,16 +6,14 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "bindings.hpp"
 #include "core/error.hpp"
-#include "penalties/body_wrench.hpp"
+#include "problem/rotor_outputs.hpp"
 #include "problem/trajectory.hpp"
-#include "state/actuators.hpp"
 
 namespace py = pybind11;
 
@@ -89,18 +87,13 @@ void add_trajectory(py::module_& m) {
             for (Eigen::Index k = 0; k < n; ++k) check_time(traj, ts[k], "ts");
             Rows3 p(n, 3), v(n, 3), a(n, 3), j(n, 3), w(n, 3), dw(n, 3), f(n, 3), tau(n, 3);
             Rows4 q(n, 4);
-            // With actuators, what the rotors must do, as the trajectory file gives it: the
-            // minimum-norm allocation of each sample's force and torque, and for a tilt-rotor
-            // with a map that gives the angular jerk, the tilt rates.
-            const Vehicle& vehicle = traj.vehicle();
-            std::optional<Allocation> allocation;
-            if (vehicle.has_actuators()) allocation.emplace(vehicle.actuators);
-            const bool tilting = allocation && allocation->tilting();
-            const bool rates = tilting && traj.attitude_map().has_angular_jerk();
-            const Eigen::Index rotors = allocation ? allocation->rotors() : 0;
-            RowsX thrust(allocation ? n : 0, rotors), tilt(tilting ? n : 0, rotors),
+            // With actuators, what the rotors must do, as the trajectory file gives it.
+            const RotorOutputs outputs(traj);
+            const bool tilting = outputs.tilting(), rates = outputs.tilt_rates();
+            const Eigen::Index rotors = outputs.rotors();
+            RowsX thrust(outputs.any() ? n : 0, rotors), tilt(tilting ? n : 0, rotors),
                 tilt_rate(rates ? n : 0, rotors);
-            const RigidBody body{vehicle.mass, vehicle.inertia, traj.gravity()};
+            std::vector<double> rate;
             {
               py::gil_scoped_release nogil;
               Vec4 previous = Vec4::Zero();
@@ -114,18 +107,13 @@ void add_trajectory(py::module_& m) {
                 j.row(k) = s.jerk, w.row(k) = s.angular_velocity;
                 dw.row(k) = s.angular_acceleration, f.row(k) = s.force, tau.row(k) = s.torque;
                 q.row(k) = qk;
-                if (!allocation) continue;
-                const RotorCommands c = allocation->allocate(s.force, s.torque);
+                if (!outputs.any()) continue;
+                const RotorCommands c = outputs.at(ts[k], s, &rate);
                 for (Eigen::Index r = 0; r < rotors; ++r) {
-                  thrust(k, r) = c.thrust[static_cast<std::size_t>(r)];
-                  if (tilting) tilt(k, r) = c.tilt[static_cast<std::size_t>(r)];
-                }
-                if (rates) {
-                  const SampleState st = traj.sample(ts[k]);
-                  const std::vector<double> rate = allocation->tilt_rates(
-                      s.force, s.torque, body_force_rate(body, st), body_torque_rate(body, st));
-                  for (Eigen::Index r = 0; r < rotors; ++r)
-                    tilt_rate(k, r) = rate[static_cast<std::size_t>(r)];
+                  const std::size_t i = static_cast<std::size_t>(r);
+                  thrust(k, r) = c.thrust[i];
+                  if (tilting) tilt(k, r) = c.tilt[i];
+                  if (rates) tilt_rate(k, r) = rate[i];
                 }
               }
             }
@@ -134,7 +122,7 @@ void add_trajectory(py::module_& m) {
             d["position"] = p, d["attitude"] = q, d["velocity"] = v, d["acceleration"] = a;
             d["jerk"] = j, d["angular_velocity"] = w, d["angular_acceleration"] = dw;
             d["force"] = f, d["torque"] = tau;
-            if (allocation) d["rotor_thrust"] = thrust;
+            if (outputs.any()) d["rotor_thrust"] = thrust;
             if (tilting) d["rotor_tilt"] = tilt;
             if (rates) d["rotor_tilt_rate"] = tilt_rate;
             return d;
