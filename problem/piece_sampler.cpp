@@ -25,14 +25,15 @@ void PieceSampler::configure(int order, int kappa, int highest) {
       for (int n = k; n < n_; ++n, ap *= a)
         table_[index(k, j, n)] = falling_factorial(n, k) * ap;
     }
-  z_.assign(static_cast<std::size_t>(highest + 1), Block::Zero(kappa + 1, 6));
-  gz_.assign(static_cast<std::size_t>(highest) + 1, Block::Zero(kappa + 1, 6));
-  for (std::vector<int>& a : active_) a.clear(), a.reserve(static_cast<std::size_t>(kappa + 1));
+  z_.assign(block_offset(highest + 1), 0.0);
+  gz_.assign(block_offset(highest + 1), 0.0);
+  for (LineVector<int>& a : active_) a.clear(), a.reserve(static_cast<std::size_t>(kappa + 1));
 }
 
 namespace {
 
 using Row6 = PieceSampler::Row6;
+using Rows = Eigen::Map<PieceSampler::BlockMatrix>;
 
 // Calls f(std::integral_constant<int, N>) for N = 2s coefficients (orders 2 .. 8), so that
 // the kernels below are compiled for each.
@@ -54,7 +55,8 @@ void with_coefficients(int n, F&& f) {
 // known length and unrolls; the operations and their order are those of the general loop.
 template <int N, int K>
 void sample_derivative(const double* c, const double* powers, const double* table, int S,
-                       PieceSampler::Block& Z) {
+                       double* z) {
+  Rows Z(z, S, 6);
   Row6 d[N];
   for (int n = K; n < N; ++n) d[n] = powers[n - K] * Eigen::Map<const Row6>(c + 6 * n);
   for (int j = 0; j < S; ++j) {
@@ -67,10 +69,10 @@ void sample_derivative(const double* c, const double* powers, const double* tabl
 
 template <int N, int K = 0>
 void sample_up_to(int highest, const double* c, const double* powers, const double* table,
-                  int S, std::vector<PieceSampler::Block>& z) {
+                  int S, double* z) {
   if constexpr (K <= PieceSampler::kMaxDerivative && K < N) {
     if (K > highest) return;
-    sample_derivative<N, K>(c, powers, table, S, z[K]);
+    sample_derivative<N, K>(c, powers, table, S, z + static_cast<std::size_t>(K) * S * 6);
     sample_up_to<N, K + 1>(highest, c, powers, table, S, z);
   }
 }
@@ -83,7 +85,7 @@ void PieceSampler::sample(const double* c, double T) {
   for (int e = 1; e < n_; ++e) powers_[e] = powers_[e - 1] * T;
   const int S = kappa_ + 1;
   with_coefficients(n_, [&](auto N) {
-    sample_up_to<decltype(N)::value>(highest_, c, powers_, table_.data(), S, z_);
+    sample_up_to<decltype(N)::value>(highest_, c, powers_, table_.data(), S, z_.data());
   });
 }
 
@@ -92,7 +94,7 @@ void PieceSampler::sample(const double* c, double T) {
 void PieceSampler::set_adjoint(int j, const Row6* gz) {
   for (int k = 0; k <= highest_; ++k) {
     if ((gz[k].array() == 0.0).all()) continue;
-    gz_[static_cast<std::size_t>(k)].row(j) = gz[k];
+    Eigen::Map<Row6>(gz_.data() + block_offset(k) + 6 * static_cast<std::size_t>(j)) = gz[k];
     active_[static_cast<std::size_t>(k)].push_back(j);
   }
 }
@@ -105,9 +107,9 @@ namespace {
 // is sum_K sum_n (n-K) T^(n-K-1) c_n . D_Kn, from the sums dL/dc needs anyway (no z^(K+1)).
 // dT is added to in place, term after term, so that it sums in the general loop's order.
 template <int N, int K>
-void add_derivative_adjoint(const std::vector<int>& active, const PieceSampler::Block& G,
-                            const double* table, int S, const double* c, const double* powers,
-                            double* gc, double& dT) {
+void add_derivative_adjoint(const LineVector<int>& active, const double* gz, const double* table,
+                            int S, const double* c, const double* powers, double* gc, double& dT) {
+  const Eigen::Map<const PieceSampler::BlockMatrix> G(gz, S, 6);
   Row6 d[N];
   for (int n = K; n < N; ++n) d[n].setZero();
   for (int j : active) {
@@ -121,13 +123,14 @@ void add_derivative_adjoint(const std::vector<int>& active, const PieceSampler::
 }
 
 template <int N, int K = 0>
-void add_adjoint_up_to(int highest, std::vector<int>* active,
-                       const std::vector<PieceSampler::Block>& gz, const double* table, int S,
-                       const double* c, const double* powers, double* gc, double& dT) {
+void add_adjoint_up_to(int highest, const LineVector<int>* active, const double* gz,
+                       const double* table, int S, const double* c, const double* powers,
+                       double* gc, double& dT) {
   if constexpr (K <= PieceSampler::kMaxDerivative && K < N) {
     if (K > highest) return;
     if (!active[K].empty())
-      add_derivative_adjoint<N, K>(active[K], gz[K], table, S, c, powers, gc, dT);
+      add_derivative_adjoint<N, K>(active[K], gz + static_cast<std::size_t>(K) * S * 6, table, S,
+                                   c, powers, gc, dT);
     add_adjoint_up_to<N, K + 1>(highest, active, gz, table, S, c, powers, gc, dT);
   }
 }
@@ -138,8 +141,8 @@ double PieceSampler::add_adjoint(double* gc) {
   double dT = 0.0;
   const int S = kappa_ + 1;
   with_coefficients(n_, [&](auto N) {
-    add_adjoint_up_to<decltype(N)::value>(highest_, active_, gz_, table_.data(), S, c_, powers_,
-                                          gc, dT);
+    add_adjoint_up_to<decltype(N)::value>(highest_, active_, gz_.data(), table_.data(), S, c_,
+                                          powers_, gc, dT);
   });
   // Forget the recorded samples (also of a derivative no coefficient reaches, K >= 2s).
   for (int k = 0; k <= highest_; ++k) active_[static_cast<std::size_t>(k)].clear();

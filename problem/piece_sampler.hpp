@@ -11,6 +11,7 @@
 
 #include <vector>
 
+#include "core/cache_line.hpp"
 #include "core/types.hpp"
 
 namespace omnitraj {
@@ -18,7 +19,8 @@ namespace omnitraj {
 class PieceSampler {
  public:
   using Row6 = Eigen::Matrix<double, 1, 6>;
-  using Block = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;  // samples x 6
+  using BlockMatrix = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+  using Block = Eigen::Map<const BlockMatrix>;  // samples x 6, a view of the sampler's memory
 
   static constexpr int kMaxDerivative = 4;  // up to z'''' (the constrained form's d/dT)
 
@@ -35,7 +37,7 @@ class PieceSampler {
   // z^(k) at every sample of the piece with coefficients c (2s rows of 6, ascending powers of
   // local time, row-major as Minco stores them) and duration T, for k = 0 .. highest.
   void sample(const double* c, double T);
-  const Block& z(int k) const { return z_[static_cast<std::size_t>(k)]; }
+  Block z(int k) const { return Block(z_.data() + block_offset(k), samples(), 6); }
   // d z^(k)(alpha_j T) / d c_n of the last sample(): B_k(j, n) T^(n-k) (0 for n < k).
   double basis(int k, int j, int n) const {
     return n < k ? 0.0 : table_[index(k, j, n)] * powers_[n - k];
@@ -53,15 +55,18 @@ class PieceSampler {
   std::size_t index(int k, int j, int n) const {
     return (static_cast<std::size_t>(k) * (kappa_ + 1) + j) * n_ + n;
   }
+  std::size_t block_offset(int k) const { return static_cast<std::size_t>(k) * samples() * 6; }
 
+  // Each thread of an objective has its own sampler: its buffers are on cache lines of their
+  // own (core/cache_line.hpp), as it writes them at every sample.
   int n_ = 0, kappa_ = 1, highest_ = 0;
-  std::vector<double> table_;  // B_k(j, n), k-major, then j, then n
+  LineVector<double> table_;   // B_k(j, n), k-major, then j, then n
   const double* c_ = nullptr;  // the coefficients of the last sample()
   double powers_[16] = {};     // T^0 .. T^(2s-1) of the last sample()
-  std::vector<Block> z_;       // highest + 1 blocks
-  std::vector<Block> gz_;      // highest + 1 blocks (adjoints of z .. z^(highest))
+  LineVector<double> z_;       // highest + 1 row-major samples x 6 blocks
+  LineVector<double> gz_;      // the same for the adjoints of z .. z^(highest)
   // Per derivative, the samples with a nonzero recorded adjoint, in the order set.
-  std::vector<int> active_[kMaxDerivative + 1];
+  LineVector<int> active_[kMaxDerivative + 1];
 };
 
 // z^(k) of one piece at local time t (any t, not only the sample fractions): for Trajectory

@@ -53,13 +53,14 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
     attitude_terms_.push_back(k);
   }
   // One sampler and scratch per thread; z up to the highest derivative the terms read.
-  // Each Scratch starts on its own cache line (AttitudeCache is 64-aligned): threads never
-  // write to a line another one writes to.
+  // Each Scratch, and each sampler's buffers, sit on cache lines of their own
+  // (core/cache_line.hpp): a thread never writes to a line that another one uses.
   scratch_.resize(static_cast<std::size_t>(pool_.threads()));
   for (Scratch& sc : scratch_) {
     sc.sampler.configure(s, model.spec.settings.samples_per_piece, deriv_);
     sc.state.j.setZero();  // stays 0 when no term reads the jerk (it is not sampled then)
     sc.refused.fill(0);
+    sc.terms.assign(model.terms.size(), 0.0);
   }
   refused_.assign(model.terms.size(), 0);
   reset_multipliers();
@@ -208,17 +209,19 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
   const bool angular_jerk = (m.needs & kNeedAngularJerk) != 0;
   for (int i = begin; i < end; ++i) {
     const double T = T_[i], t0 = start_[i];
-    double* piece_terms = piece_terms_.data() + i * nterms;
+    // The piece's integrals sum in this thread's own memory and are stored once at the end:
+    // piece_terms_ is shared with the other threads' pieces.
+    double* piece_terms = scratch.terms.data();
     std::fill(piece_terms, piece_terms + nterms, 0.0);
     double* gc = gc_.data() + static_cast<size_t>(n) * 6 * i;
     st.piece = i;
     st.polytope = m.layout.piece_polytope[i];
     const double* mult = multipliers_.data() + i;  // mult[k * pieces]: term k on this piece
     sampler.sample(coeffs + static_cast<size_t>(n) * 6 * i, T);
-    const auto& z0 = sampler.z(0);
-    const auto& z1 = sampler.z(1);
-    const auto& z2 = sampler.z(2);
-    const auto& z3 = sampler.z(deriv_);  // z''' when a term reads it (deriv_ = 3)
+    const auto z0 = sampler.z(0);  // views of the sampler's blocks
+    const auto z1 = sampler.z(1);
+    const auto z2 = sampler.z(2);
+    const auto z3 = sampler.z(deriv_);  // z''' when a term reads it (deriv_ = 3)
     double gTi = 0.0;
     for (int j = 0; j <= kappa; ++j) {
       const double w = ((j == 0 || j == kappa) ? 0.5 : 1.0) * T / kappa;
@@ -297,6 +300,7 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
     }
     gTi += sampler.add_adjoint(gc);
     gT_[i] += gTi;
+    std::copy(piece_terms, piece_terms + nterms, piece_terms_.data() + i * nterms);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <vector>
 
+#include "core/cache_line.hpp"
 #include "math/minco.hpp"
 #include "problem/piece_pool.hpp"
 #include "problem/piece_sampler.hpp"
@@ -67,8 +68,9 @@ class TrajectoryObjective final : public Objective {
   int deriv_ = 2;  // highest state derivative a term reads (3 when one reads jerk)
   std::vector<bool> term_reads_attitude_;   // per term
   std::vector<std::size_t> attitude_terms_;  // the terms that read it, in culling order
-  // Per thread (PiecePool worker index): the sampler and the per-sample state.
-  struct Scratch {
+  // Per thread (PiecePool worker index): the sampler and the per-sample state, on cache lines
+  // of its own (core/cache_line.hpp).
+  struct alignas(kCacheLine) Scratch {
     SampleState state;
     StateGradient grad;
     AttitudeState attitude;
@@ -77,6 +79,7 @@ class TrajectoryObjective final : public Objective {
     // Per term (the first kCounted): samples where it stopped the culling.
     static constexpr std::size_t kCounted = 32;
     std::array<std::size_t, kCounted> refused;
+    LineVector<double> terms;  // the piece's integral of each term, while it is sampled
     PieceSampler sampler;
   };
   std::vector<std::size_t> refused_;  // their sums over the threads
