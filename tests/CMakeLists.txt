@@ -57,6 +57,7 @@ foreach(t map_test path_search_test corridor_generation_test pipeline_test
 endforeach()
 omnitraj_test(solver_conformance_test LIBS omnitraj_solvers)
 omnitraj_test(objective_alloc_test LIBS omnitraj)
+omnitraj_test(cache_line_test LIBS omnitraj_core)
 omnitraj_test(piece_pool_test LIBS omnitraj)
 omnitraj_test(piece_sampler_test LIBS omnitraj)
 omnitraj_test(ipopt_threads_test LIBS omnitraj)
