@@ -69,11 +69,11 @@ void sample_derivative(const double* c, const double* powers, const double* tabl
 
 template <int N, int K = 0>
 void sample_up_to(int highest, const double* c, const double* powers, const double* table,
-                  int S, double* z) {
+                  int S, double* z, std::size_t block) {
   if constexpr (K <= PieceSampler::kMaxDerivative && K < N) {
     if (K > highest) return;
-    sample_derivative<N, K>(c, powers, table, S, z + static_cast<std::size_t>(K) * S * 6);
-    sample_up_to<N, K + 1>(highest, c, powers, table, S, z);
+    sample_derivative<N, K>(c, powers, table, S, z + K * block);
+    sample_up_to<N, K + 1>(highest, c, powers, table, S, z, block);
   }
 }
 
@@ -85,7 +85,8 @@ void PieceSampler::sample(const double* c, double T) {
   for (int e = 1; e < n_; ++e) powers_[e] = powers_[e - 1] * T;
   const int S = kappa_ + 1;
   with_coefficients(n_, [&](auto N) {
-    sample_up_to<decltype(N)::value>(highest_, c, powers_, table_.data(), S, z_.data());
+    sample_up_to<decltype(N)::value>(highest_, c, powers_, table_.data(), S, z_.data(),
+                                     block_offset(1));
   });
 }
 
@@ -124,14 +125,13 @@ void add_derivative_adjoint(const LineVector<int>& active, const double* gz, con
 
 template <int N, int K = 0>
 void add_adjoint_up_to(int highest, const LineVector<int>* active, const double* gz,
-                       const double* table, int S, const double* c, const double* powers,
-                       double* gc, double& dT) {
+                       std::size_t block, const double* table, int S, const double* c,
+                       const double* powers, double* gc, double& dT) {
   if constexpr (K <= PieceSampler::kMaxDerivative && K < N) {
     if (K > highest) return;
     if (!active[K].empty())
-      add_derivative_adjoint<N, K>(active[K], gz + static_cast<std::size_t>(K) * S * 6, table, S,
-                                   c, powers, gc, dT);
-    add_adjoint_up_to<N, K + 1>(highest, active, gz, table, S, c, powers, gc, dT);
+      add_derivative_adjoint<N, K>(active[K], gz + K * block, table, S, c, powers, gc, dT);
+    add_adjoint_up_to<N, K + 1>(highest, active, gz, block, table, S, c, powers, gc, dT);
   }
 }
 
@@ -141,8 +141,8 @@ double PieceSampler::add_adjoint(double* gc) {
   double dT = 0.0;
   const int S = kappa_ + 1;
   with_coefficients(n_, [&](auto N) {
-    add_adjoint_up_to<decltype(N)::value>(highest_, active_, gz_.data(), table_.data(), S, c_,
-                                          powers_, gc, dT);
+    add_adjoint_up_to<decltype(N)::value>(highest_, active_, gz_.data(), block_offset(1),
+                                          table_.data(), S, c_, powers_, gc, dT);
   });
   // Forget the recorded samples (also of a derivative no coefficient reaches, K >= 2s).
   for (int k = 0; k <= highest_; ++k) active_[static_cast<std::size_t>(k)].clear();

@@ -55,6 +55,7 @@ class PieceSampler {
   std::size_t index(int k, int j, int n) const {
     return (static_cast<std::size_t>(k) * (kappa_ + 1) + j) * n_ + n;
   }
+  // Where block k (z^(k) or its adjoint, samples x 6, row-major) starts in z_ and gz_.
   std::size_t block_offset(int k) const { return static_cast<std::size_t>(k) * samples() * 6; }
 
   // Each thread of an objective has its own sampler: its buffers are on cache lines of their

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/cache_line.hpp"
@@ -11,6 +12,12 @@ namespace omnitraj {
 namespace {
 
 std::uintptr_t address(const void* p) { return reinterpret_cast<std::uintptr_t>(p); }
+
+// The first and the last line a block's elements occupy.
+template <class V>
+std::pair<std::uintptr_t, std::uintptr_t> lines_of(const V& v) {
+  return {address(v.data()) / kCacheLine, (address(v.data() + v.size()) - 1) / kCacheLine};
+}
 
 TEST(CacheLine, BlocksStartOnALineAndTakeWholeLines) {
   EXPECT_EQ(CacheLineAllocator<double>::bytes(1), kCacheLine);
@@ -22,12 +29,10 @@ TEST(CacheLine, BlocksStartOnALineAndTakeWholeLines) {
   for (std::size_t n : {1, 3, 17, 5, 64, 2, 9}) blocks.emplace_back(n, 1.0);
   for (std::size_t a = 0; a < blocks.size(); ++a) {
     EXPECT_EQ(address(blocks[a].data()) % kCacheLine, 0u) << a;
-    const std::uintptr_t a0 = address(blocks[a].data()) / kCacheLine;
-    const std::uintptr_t a1 = (address(blocks[a].data() + blocks[a].size()) - 1) / kCacheLine;
+    const auto [a0, a1] = lines_of(blocks[a]);
     for (std::size_t b = 0; b < blocks.size(); ++b) {
       if (a == b) continue;
-      const std::uintptr_t b0 = address(blocks[b].data()) / kCacheLine;
-      const std::uintptr_t b1 = (address(blocks[b].data() + blocks[b].size()) - 1) / kCacheLine;
+      const auto [b0, b1] = lines_of(blocks[b]);
       EXPECT_TRUE(a1 < b0 || b1 < a0) << "blocks " << a << " and " << b << " share a line";
     }
   }
