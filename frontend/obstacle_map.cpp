@@ -98,10 +98,7 @@ std::string ObstacleMap::obstacle_name(int i) const {
 }
 
 double distance(const Cylinder& c, const Vec3& p) {
-  const double radial = std::max(0.0, (p.head<2>() - c.center).norm() - c.radius);
-  const double axial = std::max({0.0, c.z0 - p.z(), p.z() - c.z1});
-  // Map coordinates cannot overflow a square; std::hypot's care costs a third of the grid.
-  return std::sqrt(radial * radial + axial * axial);
+  return cylinder_distance(cylinder_radial(c, p), cylinder_axial(c, p.z()));
 }
 
 double distance(const Ring& r, const Vec3& p) {

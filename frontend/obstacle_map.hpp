@@ -3,6 +3,8 @@
 // Everything outside `bounds` counts as occupied too (floor, ceiling and walls).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +55,19 @@ struct ObstacleMap {
 
 // Euclidean distance from p to each solid (0 inside).
 double distance(const Cylinder& c, const Vec3& p);
+// distance(c, p) in its two parts, for a caller that holds one fixed (the grid's columns hold
+// x and y): cylinder_distance(cylinder_radial(c, p), cylinder_axial(c, p.z())) is
+// distance(c, p), the same operations.
+inline double cylinder_radial(const Cylinder& c, const Vec3& p) {  // to the shadow in x, y
+  return std::max(0.0, (p.head<2>() - c.center).norm() - c.radius);
+}
+inline double cylinder_axial(const Cylinder& c, double z) {  // to the z range
+  return std::max({0.0, c.z0 - z, z - c.z1});
+}
+inline double cylinder_distance(double radial, double axial) {
+  // Map coordinates cannot overflow a square; std::hypot's care costs a third of the grid.
+  return std::sqrt(radial * radial + axial * axial);
+}
 double distance(const Ring& r, const Vec3& p);
 double distance(const Box& b, const Vec3& p);
 // Distance from p to the nearest obstacle of the map (not the bounds); +inf when there is none.

@@ -47,18 +47,25 @@ class GridRasteriser {
 
   void cylinder(const Cylinder& c) {
     columns(Vec3(c.center.x() - c.radius, c.center.y() - c.radius, c.z0),
-            Vec3(c.center.x() + c.radius, c.center.y() + c.radius, c.z1), c,
-            [&](double x, double y) {
-              const double dx = x - c.center.x(), dy = y - c.center.y();
-              return std::max(0.0, std::sqrt(dx * dx + dy * dy) - c.radius);
+            Vec3(c.center.x() + c.radius, c.center.y() + c.radius, c.z1), [&](int i, int j) {
+              // x and y are fixed along a column: the radial part of distance(c, centre) once,
+              // then per cell its axial part (the same operations as distance()).
+              const double radial = cylinder_radial(c, g_.center(i, j, 0));
+              const auto in = [this, &c, radial, i, j](int k) {
+                return cylinder_distance(radial, cylinder_axial(c, g_.center(i, j, k).z())) <=
+                       reach_;
+              };
+              return std::make_pair(radial, in);
             });
   }
 
   void box(const Box& b) {
-    columns(b.min, b.max, b, [&](double x, double y) {
-      const double dx = std::max({0.0, b.min.x() - x, x - b.max.x()});
-      const double dy = std::max({0.0, b.min.y() - y, y - b.max.y()});
-      return std::sqrt(dx * dx + dy * dy);
+    columns(b.min, b.max, [&](int i, int j) {
+      const Vec3 c = g_.center(i, j, 0);
+      const double dx = std::max({0.0, b.min.x() - c.x(), c.x() - b.max.x()});
+      const double dy = std::max({0.0, b.min.y() - c.y(), c.y() - b.max.y()});
+      const auto in = [this, &b, i, j](int k) { return distance(b, g_.center(i, j, k)) <= reach_; };
+      return std::make_pair(std::sqrt(dx * dx + dy * dy), in);
     });
   }
 
@@ -69,11 +76,26 @@ class GridRasteriser {
       ext[a] = r.radius * std::sqrt(std::max(0.0, 1.0 - r.axis[a] * r.axis[a])) + r.thickness;
     const auto lo = clamped(g_.cell_of(r.center - ext - Vec3::Constant(reach_)));
     const auto hi = clamped(g_.cell_of(r.center + ext + Vec3::Constant(reach_)));
+    // distance(r, p) = max(0, sqrt(off^2 + h^2) - thickness), h along the axis and off =
+    // radial - radius across it. A cell is settled here from h and radial^2 = |u|^2 - h^2
+    // (one square root, not distance()'s two and a norm) when (off^2 + h^2) is beyond
+    // (thickness + reach)^2 on either side by more than rounding could move it; the margins
+    // (1e-6, relative and in m^2) send the cells near the surface to distance() itself.
+    const double rho = r.thickness + reach_, rho2 = rho * rho;
+    const double out2 = rho2 * (1.0 + 1e-6) + 1e-6, in2 = rho2 * (1.0 - 1e-6) - 1e-6;
+    const double h_out = std::sqrt(out2);
     for (int k = lo[2]; k <= hi[2]; ++k)
       for (int j = lo[1]; j <= hi[1]; ++j)
         for (int i = lo[0]; i <= hi[0]; ++i) {
           std::uint8_t& cell = g_.cells_[g_.index(i, j, k)];
-          if (!cell && distance(r, g_.center(i, j, k)) <= reach_) cell = 1;
+          if (cell) continue;
+          const Vec3 p = g_.center(i, j, k), u = p - r.center;
+          const double h = u.dot(r.axis);
+          if (std::abs(h) > h_out) continue;
+          const double off = std::sqrt(std::max(0.0, u.squaredNorm() - h * h)) - r.radius;
+          const double d2 = off * off + h * h;
+          if (d2 > out2) continue;
+          if (d2 < in2 || distance(r, p) <= reach_) cell = 1;
         }
   }
 
@@ -83,33 +105,51 @@ class GridRasteriser {
     return c;
   }
 
-  // For a convex solid with bounding box [lo, hi] whose horizontal distance from the column
-  // through (x, y) is across(x, y) (the distance, in the plane, from (x, y) to the solid's
-  // shadow): the centres within reach are those with |dz| <= sqrt(reach^2 - across^2) of
-  // [lo.z, hi.z].
-  template <class Solid, class Across>
-  void columns(const Vec3& lo, const Vec3& hi, const Solid& solid, Across across) {
+  // For a convex solid with bounding box [lo, hi]: column(i, j) gives the horizontal distance
+  // from the column to the solid's shadow (across) and the exact test of the column's cells,
+  // in(k) = distance(solid, centre(i, j, k)) <= reach. The centres within reach are those with
+  // |dz| <= sqrt(reach^2 - across^2) of [lo.z, hi.z]: an estimate, whose two ends in() then
+  // settles, asking it at no cell twice (it is the costly part).
+  template <class Column>
+  void columns(const Vec3& lo, const Vec3& hi, Column column) {
     const auto a = clamped(g_.cell_of(lo - Vec3::Constant(reach_)));
     const auto b = clamped(g_.cell_of(hi + Vec3::Constant(reach_)));
     const int nk = g_.dims_[2];
+    const double inv_h = 1.0 / g_.h_;
+    auto z_cell = [&](double z) { return (z - g_.origin_.z()) * inv_h - 0.5; };
+    // When the solid's reach spans every layer's centre, the run is settled from the bottom
+    // and top layers without an estimate: for a solid as tall as the map (the paper's
+    // cylinders) the run is then the whole column, found by two tests.
+    const bool full_height = z_cell(lo.z() - reach_) <= 0.0 && z_cell(hi.z() + reach_) >= nk - 1;
     for (int j = a[1]; j <= b[1]; ++j)
       for (int i = a[0]; i <= b[0]; ++i) {
-        const Vec3 c = g_.center(i, j, 0);
-        const double d = across(c.x(), c.y());
+        const auto [d, in] = column(i, j);
         // The run's ends are settled exactly below; the estimate only has to be close.
         if (d > reach_ + 1e-9) continue;
-        const double dz = std::sqrt(std::max(0.0, reach_ * reach_ - d * d));
-        auto z_cell = [&](double z) { return (z - g_.origin_.z()) / g_.h_ - 0.5; };
-        int k0 = static_cast<int>(std::ceil(std::clamp(z_cell(lo.z() - dz), -1.0, nk + 1.0)));
-        int k1 = static_cast<int>(std::floor(std::clamp(z_cell(hi.z() + dz), -2.0, double(nk))));
-        // One cell wider than the estimate, so that its rounding cannot lose an end.
-        k0 = std::max(k0 - 1, 0), k1 = std::min(k1 + 1, nk - 1);
-        auto in = [&](int k) { return distance(solid, g_.center(i, j, k)) <= reach_; };
-        while (k0 <= k1 && !in(k0)) ++k0;
-        while (k0 > 0 && in(k0 - 1)) --k0;
-        while (k1 >= k0 && !in(k1)) --k1;
-        while (k1 + 1 < nk && k1 >= k0 && in(k1 + 1)) ++k1;
+        int k0 = 0, k1 = nk - 1;
+        if (!full_height) {
+          const double dz = std::sqrt(std::max(0.0, reach_ * reach_ - d * d));
+          k0 = static_cast<int>(std::ceil(std::clamp(z_cell(lo.z() - dz), -1.0, nk + 1.0)));
+          k1 = static_cast<int>(std::floor(std::clamp(z_cell(hi.z() + dz), -2.0, double(nk))));
+          // One cell wider than the estimate, so that its rounding cannot lose an end.
+          k0 = std::max(k0 - 1, 0), k1 = std::min(k1 + 1, nk - 1);
+        }
         if (k0 > k1) continue;
+        // The solid is convex, so the cells within reach are one run: from k0 up to its
+        // first cell, or down from k0 while the cells below are in; then k1 likewise.
+        if (in(k0)) {
+          while (k0 > 0 && in(k0 - 1)) --k0;
+        } else {
+          do ++k0;
+          while (k0 <= k1 && !in(k0));
+          if (k0 > k1) continue;
+        }
+        if (k1 == k0 || in(k1)) {  // in(k0) holds
+          while (k1 + 1 < nk && in(k1 + 1)) ++k1;
+        } else {
+          do --k1;
+          while (!in(k1));  // stops at k0 at the latest
+        }
         const std::ptrdiff_t step = g_.offset(0, 0, 1);
         std::uint8_t* p = &g_.cells_[g_.index(i, j, k0)];
         for (int k = k0; k <= k1; ++k, p += step) *p = 1;

@@ -1,0 +1,89 @@
+// The occupancy grid's rasteriser takes shortcuts (a cylinder's or a box's column settled at
+// its two ends, a torus's cells settled without distance() away from its surface, solids as
+// tall as the grid without an estimate): the grid must still be the one that testing every
+// cell gives, exactly. Checked cell by cell against that test on maps that exercise each
+// shortcut: full-height and short cylinders, tori at every tilt with holes wider and narrower
+// than the reach, boxes, two resolutions and three clearances.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "frontend/occupancy_grid.hpp"
+#include "frontend/random_map.hpp"
+
+namespace omnitraj {
+namespace {
+
+// The grid's rule, cell by cell: blocked when the centre lies less than `reach` inside a face
+// of the bounds along some axis, or within `reach` of a solid (distance() <= reach).
+bool blocked_by_rule(const ObstacleMap& m, const OccupancyGrid& g, int i, int j, int k,
+                     double reach) {
+  const Vec3 c = g.center(i, j, k);
+  for (int a = 0; a < 3; ++a)
+    if (!(std::min(c[a] - m.lo[a], m.hi[a] - c[a]) >= reach)) return true;
+  for (const Cylinder& o : m.cylinders)
+    if (distance(o, c) <= reach) return true;
+  for (const Ring& o : m.rings)
+    if (distance(o, c) <= reach) return true;
+  for (const Box& o : m.boxes)
+    if (distance(o, c) <= reach) return true;
+  return false;
+}
+
+ObstacleMap test_map(std::uint64_t seed) {
+  RandomMapOptions o;
+  o.size = Vec3(9, 8, 3);
+  o.cylinders = 12, o.rings = 6, o.seed = seed;
+  o.ring_radius_min = 0.2, o.ring_radius_max = 1.3;  // holes narrower and wider than the reach
+  o.ring_max_tilt = 1.5;                             // axes from horizontal to near vertical
+  o.corner_margin = 1.0, o.free_radius = 1.0;
+  ObstacleMap m = random_map(o);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int n = 0; n < 5; ++n) {  // cylinders that stop short of the floor or the ceiling
+    Cylinder c;
+    c.center = Eigen::Vector2d(9 * u(rng), 8 * u(rng));
+    c.radius = 0.05 + 0.4 * u(rng);
+    c.z0 = 1.5 * u(rng);
+    c.z1 = c.z0 + 0.2 + 1.5 * u(rng);
+    m.cylinders.push_back(c);
+  }
+  m.rings.push_back({Vec3(4.5, 4, 1.5), Vec3::UnitZ(), 0.8, 0.1});  // axis exactly vertical
+  m.rings.push_back({Vec3(2, 5, 1.2), Vec3::UnitX(), 0.5, 0.05});   // and exactly horizontal
+  for (int n = 0; n < 4; ++n) {
+    Box b;
+    b.min = Vec3(8 * u(rng), 7 * u(rng), 2 * u(rng));
+    b.max = b.min + Vec3(0.1 + u(rng), 0.1 + u(rng), 0.1 + u(rng));
+    m.boxes.push_back(b);
+  }
+  return m;
+}
+
+TEST(OccupancyGrid, EqualsTestingEveryCell) {
+  for (std::uint64_t seed : {1, 2, 3})
+    for (double h : {0.1, 0.23})
+      for (double clearance : {0.0, 0.3, 0.6}) {
+        const ObstacleMap m = test_map(seed);
+        const OccupancyGrid g(m, h, clearance);
+        const double reach = clearance + 0.5 * std::sqrt(3.0) * h;  // as the grid computes it
+        int blocked = 0, differ = 0;
+        for (int k = 0; k < g.dims()[2]; ++k)
+          for (int j = 0; j < g.dims()[1]; ++j)
+            for (int i = 0; i < g.dims()[0]; ++i) {
+              const bool rule = blocked_by_rule(m, g, i, j, k, reach);
+              blocked += rule;
+              if (g.blocked(i, j, k) != rule && ++differ <= 5)
+                ADD_FAILURE() << "seed " << seed << ", h " << h << ", clearance " << clearance
+                              << ": cell " << i << " " << j << " " << k << " is "
+                              << (rule ? "blocked" : "free") << " by the rule";
+            }
+        EXPECT_EQ(differ, 0);
+        EXPECT_EQ(static_cast<std::size_t>(blocked), g.blocked_count());
+        EXPECT_GT(blocked, 0);
+        EXPECT_LT(static_cast<std::size_t>(blocked), g.cell_count());
+      }
+}
+
+}  // namespace
+}  // namespace omnitraj
