@@ -43,4 +43,41 @@ class LargeBuffer {
   std::size_t capacity_ = 0;
 };
 
+// A std::allocator for large arrays that are written at once when made (the occupancy
+// grid): from 1 MiB on, whole 2 MiB blocks with the same huge-page advice, so that the first
+// writes fault once per 2 MiB instead of once per 4 KiB page (on the paper's 1.9 MB grid,
+// about 460 faults, which took about as long as rasterising it on this project's virtual
+// machine); below that, plain malloc.
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}
+
+  T* allocate(std::size_t n) {
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    if (n > std::size_t(-1) / sizeof(T) - kHuge) throw std::bad_alloc();
+    const std::size_t bytes = n * sizeof(T);
+    void* p = nullptr;
+    if (bytes >= kHuge / 2) {
+      const std::size_t whole = (bytes + kHuge - 1) / kHuge * kHuge;
+      p = std::aligned_alloc(kHuge, whole);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+      if (p) madvise(p, whole, MADV_HUGEPAGE);  // advice only
+#endif
+    } else {
+      p = std::malloc(bytes > 0 ? bytes : 1);
+    }
+    if (!p) throw std::bad_alloc();
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t) { std::free(p); }
+
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const { return true; }
+  template <class U>
+  bool operator!=(const HugePageAllocator<U>&) const { return false; }
+};
+
 }  // namespace omnitraj

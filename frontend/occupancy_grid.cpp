@@ -36,8 +36,7 @@ class GridRasteriser {
       while (hi + 1 < n && inner(hi + 1)) ++hi;
       first[a] = lo, last[a] = hi;
     }
-    // Everything (border included) starts blocked; clear the inner box.
-    std::fill(g_.cells_.begin(), g_.cells_.end(), std::uint8_t{1});
+    // Everything (the border included) starts blocked (the constructor); clear the inner box.
     if (first[0] > last[0]) return;
     for (int k = first[2]; k <= last[2]; ++k)
       for (int j = first[1]; j <= last[1]; ++j)
@@ -174,7 +173,7 @@ OccupancyGrid::OccupancyGrid(const ObstacleMap& map, double resolution, double c
     throw std::invalid_argument(fmt::format(
         "occupancy grid: {:.3g} cells at {} m is too many; use a coarser resolution", cells,
         resolution));
-  cells_.resize(static_cast<std::size_t>(cells));
+  cells_.assign(static_cast<std::size_t>(cells), std::uint8_t{1});  // all blocked
   GridRasteriser r(*this, clearance + 0.5 * std::sqrt(3.0) * h_);
   r.bounds(map);
   for (const auto& c : map.cylinders) r.cylinder(c);

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "frontend/large_buffer.hpp"
 #include "frontend/obstacle_map.hpp"
 
 namespace omnitraj {
@@ -72,7 +73,7 @@ class OccupancyGrid {
   Vec3 origin_ = Vec3::Zero();
   double h_ = 0.0;
   double clearance_ = 0.0;
-  std::vector<std::uint8_t> cells_;
+  std::vector<std::uint8_t, HugePageAllocator<std::uint8_t>> cells_;
 
   friend class GridRasteriser;
 };
