@@ -6,6 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <fmt/format.h>
 
 namespace omnitraj {
@@ -45,6 +49,8 @@ class GridRasteriser {
   }
 
   void cylinder(const Cylinder& c) {
+    const int nk = g_.dims_[2];
+    if (c.z0 <= g_.center(0, 0, 0).z() && c.z1 >= g_.center(0, 0, nk - 1).z()) return prism(c);
     columns(Vec3(c.center.x() - c.radius, c.center.y() - c.radius, c.z0),
             Vec3(c.center.x() + c.radius, c.center.y() + c.radius, c.z1), [&](int i, int j) {
               // x and y are fixed along a column: the radial part of distance(c, centre) once,
@@ -56,6 +62,56 @@ class GridRasteriser {
               };
               return std::make_pair(radial, in);
             });
+  }
+
+  // A cylinder that spans every layer's centre (the paper's, as tall as the map):
+  // cylinder_axial() is 0 at every cell, so a column is within reach at every layer or at
+  // none. In each row the columns within reach are one run (the test grows with |x - cx|):
+  // estimated from the disc of radius radius + reach, settled in the bottom layer like a
+  // column's run, and written layer by layer as a run of bytes.
+  void prism(const Cylinder& c) {
+    const double ro = c.radius + reach_;
+    const auto a = clamped(g_.cell_of(Vec3(c.center.x() - ro, c.center.y() - ro, 0.0)));
+    const auto b = clamped(g_.cell_of(Vec3(c.center.x() + ro, c.center.y() + ro, 0.0)));
+    const int nk = g_.dims_[2];
+    const std::ptrdiff_t layer = g_.offset(0, 0, 1);
+    const double inv_h = 1.0 / g_.h_;
+    const std::uint8_t* end = g_.cells_.data() + g_.cells_.size();
+    for (int j = a[1]; j <= b[1]; ++j) {
+      const double dy = g_.center(0, j, 0).y() - c.center.y();
+      if (std::abs(dy) > ro + 1e-9) continue;  // no column of the row is within reach
+      const double w = std::sqrt(std::max(0.0, ro * ro - dy * dy));
+      int i0 = static_cast<int>(std::ceil((c.center.x() - w - g_.origin_.x()) * inv_h - 0.5)) - 1;
+      int i1 = static_cast<int>(std::floor((c.center.x() + w - g_.origin_.x()) * inv_h - 0.5)) + 1;
+      i0 = std::max(i0, a[0]), i1 = std::min(i1, b[0]);
+      const auto in = [&](int i) {
+        const Vec3 p = g_.center(i, j, 0);
+        return cylinder_distance(cylinder_radial(c, p), cylinder_axial(c, p.z())) <= reach_;
+      };
+      if (!settle_run(i0, i1, a[0], b[0], in)) continue;
+      std::uint8_t* p = &g_.cells_[g_.index(i0, j, 0)];
+      const auto n = static_cast<std::size_t>(i1 - i0 + 1);
+      for (int k = 0; k < nk; ++k, p += layer) block_bytes(p, n, end);
+    }
+  }
+
+  // Sets the n bytes at p to 1 (blocked). A cylinder's rows are short (about 11 cells in the
+  // paper's maps, 30 layers each), where a call to memset costs more than the writing: up to
+  // 16 bytes are set by OR-ing a mask into one 16-byte load and store, which writes back the
+  // bytes past the run unchanged (when they lie inside the storage, before `end`).
+  static void block_bytes(std::uint8_t* p, std::size_t n, const std::uint8_t* end) {
+#if defined(__SSE2__)
+    alignas(16) static constexpr std::uint8_t kOnes[32] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+                                                           1, 1, 1, 1, 1};  // then 16 zeros
+    if (n <= 16 && end - p >= 16) {
+      const __m128i mask =
+          _mm_loadu_si128(reinterpret_cast<const __m128i*>(kOnes + 16 - n));  // n ones first
+      __m128i* q = reinterpret_cast<__m128i*>(p);
+      _mm_storeu_si128(q, _mm_or_si128(_mm_loadu_si128(q), mask));
+      return;
+    }
+#endif
+    std::memset(p, 1, n);
   }
 
   void box(const Box& b) {
@@ -84,18 +140,24 @@ class GridRasteriser {
     const double out2 = rho2 * (1.0 + 1e-6) + 1e-6, in2 = rho2 * (1.0 - 1e-6) - 1e-6;
     const double h_out = std::sqrt(out2);
     for (int k = lo[2]; k <= hi[2]; ++k)
-      for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        // In locals: the cells are bytes, which may alias anything, so the compiler would
+        // reload the grid's members after every write. p is centre(i, j, k), the same
+        // operations.
+        std::uint8_t* row = &g_.cells_[g_.index(0, j, k)];
+        const Vec3 origin = g_.origin_, cen = r.center, axis = r.axis;
+        const double h_cell = g_.h_, radius = r.radius, reach = reach_;
         for (int i = lo[0]; i <= hi[0]; ++i) {
-          std::uint8_t& cell = g_.cells_[g_.index(i, j, k)];
-          if (cell) continue;
-          const Vec3 p = g_.center(i, j, k), u = p - r.center;
-          const double h = u.dot(r.axis);
+          if (row[i]) continue;
+          const Vec3 p = origin + h_cell * Vec3(i + 0.5, j + 0.5, k + 0.5), u = p - cen;
+          const double h = u.dot(axis);
           if (std::abs(h) > h_out) continue;
-          const double off = std::sqrt(std::max(0.0, u.squaredNorm() - h * h)) - r.radius;
+          const double off = std::sqrt(std::max(0.0, u.squaredNorm() - h * h)) - radius;
           const double d2 = off * off + h * h;
           if (d2 > out2) continue;
-          if (d2 < in2 || distance(r, p) <= reach_) cell = 1;
+          if (d2 < in2 || distance(r, p) <= reach) row[i] = 1;
         }
+      }
   }
 
  private:
@@ -104,11 +166,33 @@ class GridRasteriser {
     return c;
   }
 
+  // The run of cells t in [first, last] with in(t), when in() holds on one run: from an
+  // estimate [t0, t1] (within [first, last]) that overlaps the run or borders it, t0 goes up
+  // to the run's first cell, or down while the cells below are in, and t1 likewise; in() is
+  // asked at no cell twice (it is the costly part). False when the run is empty.
+  template <class In>
+  static bool settle_run(int& t0, int& t1, int first, int last, In&& in) {
+    if (t0 > t1) return false;
+    if (in(t0)) {
+      while (t0 > first && in(t0 - 1)) --t0;
+    } else {
+      do ++t0;
+      while (t0 <= t1 && !in(t0));
+      if (t0 > t1) return false;
+    }
+    if (t1 == t0 || in(t1)) {  // in(t0) holds
+      while (t1 < last && in(t1 + 1)) ++t1;
+    } else {
+      do --t1;
+      while (!in(t1));  // stops at t0 at the latest
+    }
+    return true;
+  }
+
   // For a convex solid with bounding box [lo, hi]: column(i, j) gives the horizontal distance
   // from the column to the solid's shadow (across) and the exact test of the column's cells,
   // in(k) = distance(solid, centre(i, j, k)) <= reach. The centres within reach are those with
-  // |dz| <= sqrt(reach^2 - across^2) of [lo.z, hi.z]: an estimate, whose two ends in() then
-  // settles, asking it at no cell twice (it is the costly part).
+  // |dz| <= sqrt(reach^2 - across^2) of [lo.z, hi.z]: an estimate, settled by settle_run.
   template <class Column>
   void columns(const Vec3& lo, const Vec3& hi, Column column) {
     const auto a = clamped(g_.cell_of(lo - Vec3::Constant(reach_)));
@@ -133,22 +217,8 @@ class GridRasteriser {
           // One cell wider than the estimate, so that its rounding cannot lose an end.
           k0 = std::max(k0 - 1, 0), k1 = std::min(k1 + 1, nk - 1);
         }
-        if (k0 > k1) continue;
-        // The solid is convex, so the cells within reach are one run: from k0 up to its
-        // first cell, or down from k0 while the cells below are in; then k1 likewise.
-        if (in(k0)) {
-          while (k0 > 0 && in(k0 - 1)) --k0;
-        } else {
-          do ++k0;
-          while (k0 <= k1 && !in(k0));
-          if (k0 > k1) continue;
-        }
-        if (k1 == k0 || in(k1)) {  // in(k0) holds
-          while (k1 + 1 < nk && in(k1 + 1)) ++k1;
-        } else {
-          do --k1;
-          while (!in(k1));  // stops at k0 at the latest
-        }
+        // The solid is convex, so the cells within reach are one run.
+        if (!settle_run(k0, k1, 0, nk - 1, in)) continue;
         const std::ptrdiff_t step = g_.offset(0, 0, 1);
         std::uint8_t* p = &g_.cells_[g_.index(i, j, k0)];
         for (int k = k0; k <= k1; ++k, p += step) *p = 1;
