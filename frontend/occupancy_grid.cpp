@@ -79,7 +79,9 @@ class GridRasteriser {
     const std::uint8_t* end = g_.cells_.data() + g_.cells_.size();
     for (int j = a[1]; j <= b[1]; ++j) {
       const double dy = g_.center(0, j, 0).y() - c.center.y();
-      if (std::abs(dy) > ro + 1e-9) continue;  // no column of the row is within reach
+      // The radial distance is at least |dy| - radius, so no column of the row is within
+      // reach (the margin covers rounding at the map's coordinates, even far from 0).
+      if (std::abs(dy) - ro > 1e-9 * (1.0 + std::abs(c.center.y()))) continue;
       const double w = std::sqrt(std::max(0.0, ro * ro - dy * dy));
       int i0 = static_cast<int>(std::ceil((c.center.x() - w - g_.origin_.x()) * inv_h - 0.5)) - 1;
       int i1 = static_cast<int>(std::floor((c.center.x() + w - g_.origin_.x()) * inv_h - 0.5)) + 1;

@@ -3,7 +3,8 @@
 // tall as the grid without an estimate): the grid must still be the one that testing every
 // cell gives, exactly. Checked cell by cell against that test on maps that exercise each
 // shortcut: full-height and short cylinders, tori at every tilt with holes wider and narrower
-// than the reach, boxes, two resolutions and three clearances.
+// than the reach, boxes, two resolutions and three clearances; and one map far from the
+// origin, where rounding is larger.
 #include <cmath>
 #include <random>
 
@@ -60,11 +61,20 @@ ObstacleMap test_map(std::uint64_t seed) {
   return m;
 }
 
+// The same map far from the origin (as in UTM coordinates), where rounding is larger.
+ObstacleMap shifted(ObstacleMap m, const Vec3& by) {
+  m.lo += by, m.hi += by;
+  for (Cylinder& c : m.cylinders) c.center += by.head<2>(), c.z0 += by.z(), c.z1 += by.z();
+  for (Ring& r : m.rings) r.center += by;
+  for (Box& b : m.boxes) b.min += by, b.max += by;
+  return m;
+}
+
 TEST(OccupancyGrid, EqualsTestingEveryCell) {
-  for (std::uint64_t seed : {1, 2, 3})
+  for (std::uint64_t seed : {1, 2, 3, 4})
     for (double h : {0.1, 0.23})
       for (double clearance : {0.0, 0.3, 0.6}) {
-        const ObstacleMap m = test_map(seed);
+        const ObstacleMap m = seed < 4 ? test_map(seed) : shifted(test_map(1), Vec3(4.3e5, 5.2e6, 120));
         const OccupancyGrid g(m, h, clearance);
         const double reach = clearance + 0.5 * std::sqrt(3.0) * h;  // as the grid computes it
         int blocked = 0, differ = 0;
