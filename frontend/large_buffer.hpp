@@ -46,8 +46,8 @@ class LargeBuffer {
 // A std::allocator for large arrays that are written at once when made (the occupancy
 // grid): from 1 MiB on, whole 2 MiB blocks with the same huge-page advice, so that the first
 // writes fault once per 2 MiB instead of once per 4 KiB page (on the paper's 1.9 MB grid,
-// about 460 faults, which took about as long as rasterising it on this project's virtual
-// machine); below that, plain malloc.
+// about 460 faults, which took about half as long as rasterising it on this project's
+// virtual machine); below that, plain malloc.
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
