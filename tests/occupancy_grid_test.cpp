@@ -6,10 +6,13 @@
 // than the reach, boxes, two resolutions and three clearances; and one map far from the
 // origin, where rounding is larger.
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "frontend/large_buffer.hpp"
 #include "frontend/occupancy_grid.hpp"
 #include "frontend/random_map.hpp"
 
@@ -93,6 +96,45 @@ TEST(OccupancyGrid, EqualsTestingEveryCell) {
         EXPECT_GT(blocked, 0);
         EXPECT_LT(static_cast<std::size_t>(blocked), g.cell_count());
       }
+}
+
+// The grid's storage: from 1 MiB on whole 2 MiB blocks (aligned to them), below that plain
+// malloc; either way a working allocator for std::vector (copies, growth, contents).
+TEST(HugePageAllocator, LargeAndSmallVectorsWork) {
+  using Bytes = std::vector<std::uint8_t, HugePageAllocator<std::uint8_t>>;
+  Bytes large(3u << 20, 7);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large.data()) % (std::uintptr_t{2} << 20), 0u);
+  large.back() = 9;
+  Bytes copy = large;
+  EXPECT_EQ(copy, large);
+  Bytes small(100, 1);
+  small.resize(5000, 2);  // grows past the first block
+  EXPECT_EQ(small[99], 1);
+  EXPECT_EQ(small[4999], 2);
+  std::vector<double, HugePageAllocator<double>> wide(1u << 18, 0.5);  // 2 MiB of doubles
+  EXPECT_EQ(wide[12345], 0.5);
+  EXPECT_THROW((void)HugePageAllocator<double>().allocate(std::size_t(-1) / 4), std::bad_alloc);
+}
+
+// A grid above 1 MiB (on the huge-page path) against the rule, on a sparse map so that the
+// cell-by-cell test stays quick.
+TEST(OccupancyGrid, LargeGridEqualsTestingEveryCell) {
+  ObstacleMap m;
+  m.lo = Vec3(0, 0, 0), m.hi = Vec3(14, 12, 2);
+  Cylinder c;
+  c.center = Eigen::Vector2d(4, 5), c.radius = 0.3, c.z0 = 0, c.z1 = 2;
+  m.cylinders.push_back(c);
+  m.rings.push_back({Vec3(9, 6, 1), Vec3(0.6, 0.8, 0), 0.7, 0.08});
+  m.boxes.push_back({Vec3(11, 2, 0.5), Vec3(12, 3, 1.2)});
+  const OccupancyGrid g(m, 0.05, 0.2);  // 280 x 240 x 40 cells
+  ASSERT_GT(g.storage_size(), std::size_t{1} << 20);
+  const double reach = 0.2 + 0.5 * std::sqrt(3.0) * 0.05;
+  int differ = 0;
+  for (int k = 0; k < g.dims()[2]; ++k)
+    for (int j = 0; j < g.dims()[1]; ++j)
+      for (int i = 0; i < g.dims()[0]; ++i)
+        differ += g.blocked(i, j, k) != blocked_by_rule(m, g, i, j, k, reach);
+  EXPECT_EQ(differ, 0);
 }
 
 }  // namespace
