@@ -16,20 +16,30 @@
 
 namespace omnitraj {
 
+inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+// At least `bytes` (rounded up to whole huge pages, the size in *whole), aligned to a huge
+// page and advised to be backed by them; std::free releases it. Throws std::bad_alloc.
+inline void* allocate_huge_pages(std::size_t bytes, std::size_t* whole) {
+  if (bytes > std::size_t(-1) - kHugePage) throw std::bad_alloc();
+  *whole = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  void* p = std::aligned_alloc(kHugePage, *whole);
+  if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, *whole, MADV_HUGEPAGE);  // advice only: without it the memory still works
+#endif
+  return p;
+}
+
 template <class T>
 class LargeBuffer {
  public:
   // At least n elements, uninitialised (the previous contents when it did not grow).
   T* reserve(std::size_t n) {
     if (n > capacity_) {
-      constexpr std::size_t kHuge = std::size_t{2} << 20;
-      const std::size_t bytes = (n * sizeof(T) + kHuge - 1) / kHuge * kHuge;
-      void* p = std::aligned_alloc(kHuge, bytes);
-      if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-      madvise(p, bytes, MADV_HUGEPAGE);  // advice only: without it the buffer still works
-#endif
-      data_.reset(static_cast<T*>(p));
+      if (n > std::size_t(-1) / sizeof(T)) throw std::bad_alloc();
+      std::size_t bytes = 0;
+      data_.reset(static_cast<T*>(allocate_huge_pages(n * sizeof(T), &bytes)));
       capacity_ = bytes / sizeof(T);
     }
     return data_.get();
@@ -44,10 +54,10 @@ class LargeBuffer {
 };
 
 // A std::allocator for large arrays that are written at once when made (the occupancy
-// grid): from 1 MiB on, whole 2 MiB blocks with the same huge-page advice, so that the first
-// writes fault once per 2 MiB instead of once per 4 KiB page (on the paper's 1.9 MB grid,
-// about 460 faults, which took about half as long as rasterising it on this project's
-// virtual machine); below that, plain malloc.
+// grid): from 1 MiB on, huge pages as LargeBuffer's, so that the first writes fault once per
+// 2 MiB instead of once per 4 KiB page (on the paper's 1.9 MB grid, about 460 faults, which
+// took about half as long as rasterising it on this project's virtual machine); below that,
+// plain malloc.
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
@@ -56,19 +66,11 @@ struct HugePageAllocator {
   HugePageAllocator(const HugePageAllocator<U>&) {}
 
   T* allocate(std::size_t n) {
-    constexpr std::size_t kHuge = std::size_t{2} << 20;
-    if (n > std::size_t(-1) / sizeof(T) - kHuge) throw std::bad_alloc();
+    if (n > std::size_t(-1) / sizeof(T) - kHugePage) throw std::bad_alloc();
     const std::size_t bytes = n * sizeof(T);
-    void* p = nullptr;
-    if (bytes >= kHuge / 2) {
-      const std::size_t whole = (bytes + kHuge - 1) / kHuge * kHuge;
-      p = std::aligned_alloc(kHuge, whole);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-      if (p) madvise(p, whole, MADV_HUGEPAGE);  // advice only
-#endif
-    } else {
-      p = std::malloc(bytes > 0 ? bytes : 1);
-    }
+    std::size_t whole = 0;
+    if (bytes >= kHugePage / 2) return static_cast<T*>(allocate_huge_pages(bytes, &whole));
+    void* p = std::malloc(bytes > 0 ? bytes : 1);
     if (!p) throw std::bad_alloc();
     return static_cast<T*>(p);
   }

@@ -14,11 +14,12 @@
 
 namespace omnitraj {
 
-// Marks the cells whose centre is within `reach` of a solid. Cylinders and boxes are convex,
-// so the blocked cells of one column (i, j) are one run in k: it is found from the distance
-// across the column, then its two ends are settled by the exact test distance(solid, centre)
-// <= reach, so the grid is the same as testing every cell. Rings (tori) are tested cell by
-// cell inside their bounding box.
+// Marks the cells whose centre is within `reach` of a solid, the same cells as testing every
+// one with distance(solid, centre) <= reach. Cylinders and boxes are convex, so the blocked
+// cells of one column (i, j) are one run in k: it is estimated from the distance across the
+// column, then its two ends are settled by that exact test. A cylinder that spans every layer
+// is a prism, settled row by row in one layer. Rings (tori) are visited cell by cell inside
+// their bounding box, and only the cells near their surface ask the exact test.
 class GridRasteriser {
  public:
   GridRasteriser(OccupancyGrid& g, double reach) : g_(g), reach_(reach) {}
@@ -86,10 +87,7 @@ class GridRasteriser {
       int i0 = static_cast<int>(std::ceil((c.center.x() - w - g_.origin_.x()) * inv_h - 0.5)) - 1;
       int i1 = static_cast<int>(std::floor((c.center.x() + w - g_.origin_.x()) * inv_h - 0.5)) + 1;
       i0 = std::max(i0, a[0]), i1 = std::min(i1, b[0]);
-      const auto in = [&](int i) {
-        const Vec3 p = g_.center(i, j, 0);
-        return cylinder_distance(cylinder_radial(c, p), cylinder_axial(c, p.z())) <= reach_;
-      };
+      const auto in = [&](int i) { return distance(c, g_.center(i, j, 0)) <= reach_; };
       if (!settle_run(i0, i1, a[0], b[0], in)) continue;
       std::uint8_t* p = &g_.cells_[g_.index(i0, j, 0)];
       const auto n = static_cast<std::size_t>(i1 - i0 + 1);
@@ -141,14 +139,13 @@ class GridRasteriser {
     const double rho = r.thickness + reach_, rho2 = rho * rho;
     const double out2 = rho2 * (1.0 + 1e-6) + 1e-6, in2 = rho2 * (1.0 - 1e-6) - 1e-6;
     const double h_out = std::sqrt(out2);
+    // In locals: the cells are bytes, which may alias anything, so the compiler would reload
+    // the grid's members after every write. p is centre(i, j, k), the same operations.
+    const Vec3 origin = g_.origin_, cen = r.center, axis = r.axis;
+    const double h_cell = g_.h_, radius = r.radius, reach = reach_;
     for (int k = lo[2]; k <= hi[2]; ++k)
       for (int j = lo[1]; j <= hi[1]; ++j) {
-        // In locals: the cells are bytes, which may alias anything, so the compiler would
-        // reload the grid's members after every write. p is centre(i, j, k), the same
-        // operations.
         std::uint8_t* row = &g_.cells_[g_.index(0, j, k)];
-        const Vec3 origin = g_.origin_, cen = r.center, axis = r.axis;
-        const double h_cell = g_.h_, radius = r.radius, reach = reach_;
         for (int i = lo[0]; i <= hi[0]; ++i) {
           if (row[i]) continue;
           const Vec3 p = origin + h_cell * Vec3(i + 0.5, j + 0.5, k + 0.5), u = p - cen;
@@ -203,8 +200,8 @@ class GridRasteriser {
     const double inv_h = 1.0 / g_.h_;
     auto z_cell = [&](double z) { return (z - g_.origin_.z()) * inv_h - 0.5; };
     // When the solid's reach spans every layer's centre, the run is settled from the bottom
-    // and top layers without an estimate: for a solid as tall as the map (the paper's
-    // cylinders) the run is then the whole column, found by two tests.
+    // and top layers without an estimate (cylinders that span the layers themselves are
+    // prisms and do not come here).
     const bool full_height = z_cell(lo.z() - reach_) <= 0.0 && z_cell(hi.z() + reach_) >= nk - 1;
     for (int j = a[1]; j <= b[1]; ++j)
       for (int i = a[0]; i <= b[0]; ++i) {
