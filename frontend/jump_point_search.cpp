@@ -38,7 +38,8 @@
 // forced: one is exactly when some move q across the run (one of the 8 in the plane across
 // it) is legal within that plane at the cell and was not at the one before. Diagonal runs
 // leave notes in the cells they pass and stop where an earlier run already did their work at
-// no higher cost (Search::seen).
+// no higher cost (Search::seen). The open list is a radix heap (frontend/radix_heap.hpp): it
+// pops in the same order as one heap of all entries, for less per pop.
 #include "frontend/jump_point_search.hpp"
 
 #include <algorithm>
@@ -53,6 +54,8 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+
+#include "frontend/radix_heap.hpp"
 
 namespace omnitraj {
 namespace {
@@ -177,20 +180,8 @@ struct Node {
   Cost g;
   std::uint32_t mask;  // moves queued from this cell at cost g (scanned or still to scan)
   std::uint32_t todo;  // moves still to scan
-  std::uint32_t pos;   // in the heap, or kNone
+  bool queued;         // on the open list (its entry there has f = g.value() + h)
   double h;
-};
-
-// The open list's entries: f, then (equal f) nearer the goal first, then the older node.
-struct HeapEntry {
-  double f;
-  float h;
-  std::uint32_t id;
-  bool operator<(const HeapEntry& o) const {
-    if (f != o.f) return f < o.f;
-    if (h != o.h) return h < o.h;
-    return id < o.id;
-  }
 };
 
 struct HashSlot {
@@ -281,10 +272,10 @@ class Search {
  public:
   Search(const OccupancyGrid& grid, std::size_t start, std::size_t goal,
          const std::array<AxisBits, 3>& bits, std::vector<Node>& nodes,
-         std::vector<HeapEntry>& heap, std::vector<HashSlot>& hash, std::uint64_t* notes,
+         RadixHeap& open, std::vector<HashSlot>& hash, std::uint64_t* notes,
          std::uint64_t stamp)
       : grid_(grid), blk_(grid.cells()), goal_(goal), mv_(moves()), bits_(bits),
-        nodes_(nodes), heap_(heap), hash_(hash), notes_(notes), stamp_(stamp) {
+        nodes_(nodes), open_(open), hash_(hash), notes_(notes), stamp_(stamp) {
     const auto& dims = grid.dims();
     size_ = {dims[0] + 2, dims[1] + 2, dims[2] + 2};
     goal_at_ = at(goal);
@@ -329,7 +320,7 @@ class Search {
       }
     }
     nodes_.clear();
-    heap_.clear();
+    open_.reset(heuristic(start));
     hash_.assign(std::size_t{1} << 12, HashSlot{kNone, kNone});
     hash_shift_ = 64 - 12;
     reach(start, Cost{}, kNone, (1u << 26) - 1, 0);
@@ -337,8 +328,13 @@ class Search {
 
   JumpPointResult run() {
     JumpPointResult r;
-    while (!heap_.empty()) {
-      const std::uint32_t id = pop();
+    while (!open_.empty()) {
+      const RadixHeap::Entry e = open_.pop();
+      const std::uint32_t id = e.id;
+      // The next node is fetched from memory while this one is expanded.
+      if (const RadixHeap::Entry* next = open_.peek()) __builtin_prefetch(&nodes_[next->id]);
+      if (!nodes_[id].queued || e.f != nodes_[id].g.value() + nodes_[id].h) continue;  // stale
+      nodes_[id].queued = false;
       ++r.expanded;
       if (nodes_[id].cell == goal_) {
         r.found = true;
@@ -588,7 +584,7 @@ class Search {
     HashSlot& slot = lookup(static_cast<std::uint32_t>(cell));
     if (slot.cell == kNone) {
       slot = {static_cast<std::uint32_t>(cell), static_cast<std::uint32_t>(nodes_.size())};
-      nodes_.push_back({static_cast<std::uint32_t>(cell), parent, g, succ, succ & ~done, kNone,
+      nodes_.push_back({static_cast<std::uint32_t>(cell), parent, g, succ, succ & ~done, false,
                         heuristic(cell)});
       if (nodes_.back().todo || cell == goal_) push(slot.id);
       return;
@@ -599,7 +595,7 @@ class Search {
       const std::uint32_t add = succ & ~nd.mask;
       nd.mask |= succ;
       nd.todo |= add & ~done;
-      if (nd.todo && nd.pos == kNone) push(id);
+      if (nd.todo && !nd.queued) push(id);
       return;
     }
     if (!(g.value() < nd.g.value())) return;
@@ -607,12 +603,7 @@ class Search {
     nd.parent = parent;
     nd.mask = succ;
     nd.todo = succ & ~done;
-    if (nd.pos != kNone) {
-      heap_[nd.pos].f = g.value() + nd.h;
-      up(nd.pos);
-    } else if (nd.todo || cell == goal_) {
-      push(id);
-    }
+    if (nd.queued || nd.todo || cell == goal_) push(id);  // a queued node's old entry goes stale
   }
 
   // Cell -> node id: open addressing, at most half full.
@@ -632,47 +623,10 @@ class Search {
       if (hash_[i].cell == kNone || hash_[i].cell == cell) return i;
   }
 
-  // The open list: a 4-ary heap.
-  void place(std::size_t i, const HeapEntry& e) {
-    heap_[i] = e;
-    nodes_[e.id].pos = static_cast<std::uint32_t>(i);
-  }
   void push(std::uint32_t id) {
-    const Node& nd = nodes_[id];
-    heap_.push_back({nd.g.value() + nd.h, static_cast<float>(nd.h), id});
-    up(heap_.size() - 1);
-  }
-  void up(std::size_t i) {
-    const HeapEntry e = heap_[i];
-    while (i > 0) {
-      const std::size_t parent = (i - 1) / 4;
-      if (!(e < heap_[parent])) break;
-      place(i, heap_[parent]);
-      i = parent;
-    }
-    place(i, e);
-  }
-  std::uint32_t pop() {
-    const std::uint32_t top = heap_.front().id;
-    nodes_[top].pos = kNone;
-    const HeapEntry last = heap_.back();
-    heap_.pop_back();
-    if (heap_.empty()) return top;
-    std::size_t i = 0;
-    const std::size_t n = heap_.size();
-    while (true) {
-      const std::size_t first = 4 * i + 1;
-      if (first >= n) break;
-      std::size_t best = first;
-      const std::size_t end = std::min(first + 4, n);
-      for (std::size_t c = first + 1; c < end; ++c)
-        if (heap_[c] < heap_[best]) best = c;
-      if (!(heap_[best] < last)) break;
-      place(i, heap_[best]);
-      i = best;
-    }
-    place(i, last);
-    return top;
+    Node& nd = nodes_[id];
+    nd.queued = true;
+    open_.push({nd.g.value() + nd.h, static_cast<float>(nd.h), id});
   }
 
   // The cells from the start to `cell`: the jump points by their parents, and between two of
@@ -717,7 +671,7 @@ class Search {
   std::array<std::array<std::array<std::ptrdiff_t, 4>, 2>, 26> side_{};  // face diagonals
   std::size_t scanned_ = 0;
   std::vector<Node>& nodes_;
-  std::vector<HeapEntry>& heap_;
+  RadixHeap& open_;
   std::vector<HashSlot>& hash_;
   std::uint64_t* notes_;
   std::uint64_t stamp_;
@@ -730,7 +684,7 @@ JumpPointResult jump_point_search(const OccupancyGrid& grid, std::size_t start,
                                   std::size_t goal) {
   thread_local std::array<AxisBits, 3> bits;
   thread_local std::vector<Node> nodes;
-  thread_local std::vector<HeapEntry> heap;
+  thread_local RadixHeap open;
   thread_local std::vector<HashSlot> hash;
   build_bits(grid, bits);
   // The notes need clearing only when the stamp wraps, every 31 searches.
@@ -740,7 +694,7 @@ JumpPointResult jump_point_search(const OccupancyGrid& grid, std::size_t start,
     notes.assign(std::max(notes.size(), grid.storage_size()), 0);
     stamp = 1;
   }
-  Search search(grid, start, goal, bits, nodes, heap, hash, notes.data(), stamp);
+  Search search(grid, start, goal, bits, nodes, open, hash, notes.data(), stamp);
   return search.run();
 }
 

@@ -6,6 +6,7 @@
 // many random grids.
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <queue>
 #include <random>
 
@@ -15,6 +16,7 @@
 #include "frontend/indexed_heap.hpp"
 #include "frontend/occupancy_grid.hpp"
 #include "frontend/path_search.hpp"
+#include "frontend/radix_heap.hpp"
 #include "frontend/random_map.hpp"
 
 namespace omnitraj {
@@ -186,6 +188,54 @@ double dijkstra_cells(const OccupancyGrid& g, std::array<int, 3> s, std::array<i
         }
   }
   return 1e300;
+}
+
+// The jump point search's open list pops in the order of one heap of all its entries: f, then
+// h, then id. Keys are pushed mostly as A* pushes them (never below the last f popped but by
+// rounding), with many equal f (and equal f and h), f spread over a few cells and sometimes far
+// above, across refills of the lowest bucket; and some well below the last f, which the heap
+// must order too.
+TEST(RadixHeap, PopsInTheOrderOfOneHeapOfAllEntries) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int run = 0; run < 20; ++run) {
+    RadixHeap heap;
+    std::priority_queue<RadixHeap::Entry, std::vector<RadixHeap::Entry>,
+                        std::function<bool(const RadixHeap::Entry&, const RadixHeap::Entry&)>>
+        reference([](const RadixHeap::Entry& a, const RadixHeap::Entry& b) { return b < a; });
+    const double f0 = 300.0 * u(rng);
+    heap.reset(f0);
+    double last = f0;
+    std::uint32_t id = 0;
+    int pops = 0;
+    for (int step = 0; step < 20000; ++step) {
+      if (u(rng) < 0.55 || reference.empty()) {
+        double f;
+        const double r = u(rng);
+        if (r < 0.2) f = last;                                      // a tie with the last
+        else if (r < 0.24) f = last - 1e-13 * u(rng);                // below it by rounding
+        else if (r < 0.25) f = last - 3 * u(rng);                    // well below it
+        else if (r < 0.95) f = last + std::floor(64 * u(rng)) / 32;  // near, many equal
+        else f = last + 1000 * u(rng);                               // far above
+        const RadixHeap::Entry e{f, static_cast<float>(std::floor(4 * u(rng))), id++};
+        heap.push(e);
+        reference.push(e);
+      } else {
+        ASSERT_FALSE(heap.empty());
+        const RadixHeap::Entry* next = heap.peek();
+        const RadixHeap::Entry want = reference.top();
+        reference.pop();
+        if (next) ASSERT_EQ(next->id, want.id) << "run " << run << ", step " << step;
+        const RadixHeap::Entry got = heap.pop();
+        ASSERT_EQ(got.id, want.id) << "run " << run << ", step " << step;
+        ASSERT_EQ(got.f, want.f);
+        last = got.f;
+        ++pops;
+      }
+      ASSERT_EQ(heap.empty(), reference.empty());
+    }
+    EXPECT_GT(pops, 8000);
+  }
 }
 
 TEST(IndexedHeap, PopsInTheOrderOfFThenIndexWithKeysLowered) {
