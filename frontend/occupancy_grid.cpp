@@ -292,17 +292,25 @@ bool OccupancyGrid::segment_free(const Vec3& a, const Vec3& b) const {
       t_delta[k] = std::numeric_limits<double>::infinity();
     }
   }
-  // Walk until the cell of b; the step count bound guards against rounding at the end.
+  // Walk until the cell of b; the step count bound guards against rounding at the end. The
+  // walk keeps the storage index: a step leaves the grid only onto its border, which is blocked,
+  // so no bounds test is needed.
   const int max_steps = std::abs(last[0] - c[0]) + std::abs(last[1] - c[1]) +
                         std::abs(last[2] - c[2]) + 3;
+  const std::array<std::ptrdiff_t, 3> next{offset(step[0], 0, 0), offset(0, step[1], 0),
+                                           offset(0, 0, step[2])};
+  std::size_t idx = index(c[0], c[1], c[2]);
   for (int n = 0; n < max_steps && c != last; ++n) {
-    int axis = 0;
-    if (t_max[1] < t_max[axis]) axis = 1;
-    if (t_max[2] < t_max[axis]) axis = 2;
+    // The axis of the nearest boundary, chosen without branches: which one it is changes
+    // from step to step in a way no branch predictor follows.
+    const bool y_first = t_max[1] < t_max[0];
+    const double t01 = y_first ? t_max[1] : t_max[0];
+    const int axis = t_max[2] < t01 ? 2 : static_cast<int>(y_first);
     if (t_max[axis] > 1.0) break;
     c[axis] += step[axis];
+    idx += next[axis];
     t_max[axis] += t_delta[axis];
-    if (blocked(c[0], c[1], c[2])) return false;
+    if (cells_[idx]) return false;
   }
   return !blocked(last[0], last[1], last[2]);
 }

@@ -5,6 +5,7 @@
 // shortcut: full-height and short cylinders, tori at every tilt with holes wider and narrower
 // than the reach, boxes, two resolutions and three clearances; and one map far from the
 // origin, where rounding is larger.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -135,6 +136,49 @@ TEST(OccupancyGrid, LargeGridEqualsTestingEveryCell) {
       for (int i = 0; i < g.dims()[0]; ++i)
         differ += g.blocked(i, j, k) != blocked_by_rule(m, g, i, j, k, reach);
   EXPECT_EQ(differ, 0);
+}
+
+// segment_free walks the cells a segment crosses (a 3-D DDA on storage indices). The oracle
+// here finds them another way: every parameter t where the segment crosses a cell face, sorted;
+// the midpoint of each interval between two crossings lies in one of its cells. The segment is
+// free exactly when all of those cells are inside the grid and free (random segments meet no
+// edge or corner exactly). Some segments end outside the map.
+TEST(OccupancyGrid, SegmentFreeCrossesExactlyTheCellsOnTheSegment) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int free_count = 0, blocked_count = 0;
+  for (std::uint64_t seed : {1, 2, 3})
+    for (double h : {0.1, 0.23}) {
+      const ObstacleMap m = test_map(seed);
+      const OccupancyGrid g(m, h, 0.3);
+      const Vec3 lo = g.origin();
+      const Vec3 span = h * Vec3(g.dims()[0], g.dims()[1], g.dims()[2]);
+      for (int n = 0; n < 3000; ++n) {
+        const Vec3 a = lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(span * 1.1) - 0.05 * span;
+        const Vec3 b = a + (n % 2 ? 0.5 : 4.0) * Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+        std::vector<double> ts{0.0, 1.0};
+        for (int k = 0; k < 3; ++k) {
+          const double d = b[k] - a[k];
+          if (d == 0.0) continue;
+          const double c0 = (std::min(a[k], b[k]) - lo[k]) / h, c1 = (std::max(a[k], b[k]) - lo[k]) / h;
+          for (double f = std::ceil(c0); f <= c1; f += 1.0) {
+            const double t = (lo[k] + f * h - a[k]) / d;
+            if (t > 0.0 && t < 1.0) ts.push_back(t);
+          }
+        }
+        std::sort(ts.begin(), ts.end());
+        bool expect_free = true;
+        for (std::size_t i = 0; i + 1 < ts.size() && expect_free; ++i) {
+          const auto c = g.cell_of(a + 0.5 * (ts[i] + ts[i + 1]) * (b - a));
+          expect_free = !g.blocked(c[0], c[1], c[2]);
+        }
+        ASSERT_EQ(g.segment_free(a, b), expect_free)
+            << "map " << seed << ", h " << h << ", from " << a.transpose() << " to " << b.transpose();
+        (expect_free ? free_count : blocked_count) += 1;
+      }
+    }
+  EXPECT_GT(free_count, 1000);  // both answers are exercised
+  EXPECT_GT(blocked_count, 3000);
 }
 
 }  // namespace
