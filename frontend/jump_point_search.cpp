@@ -188,15 +188,25 @@ struct HashSlot {
   std::uint32_t cell, id;  // cell kNone: empty
 };
 
-// 64 x 64 bit matrix transposed in place: bit j of a[i] goes to bit i of a[j].
-void transpose64(std::uint64_t* a) {
-  std::uint64_t m = 0x00000000FFFFFFFFull;
-  for (int j = 32; j != 0; j >>= 1, m ^= m << j)
-    for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
-      const std::uint64_t t = ((a[k] >> j) ^ a[k | j]) & m;
-      a[k] ^= t << j;
-      a[k | j] ^= t;
+// 64 x 64 bit matrix transposed in place: bit j of a[i] goes to bit i of a[j]. Stage j swaps
+// the j x j blocks off the diagonal of every 2j x 2j block. The stages are written out with
+// their shifts constant so that the compiler runs each one's inner loop on vector registers.
+template <int J>
+inline void transpose_stage(std::uint64_t* a, std::uint64_t m) {
+  for (int k0 = 0; k0 < 64; k0 += 2 * J)
+    for (int k = k0; k < k0 + J; ++k) {
+      const std::uint64_t t = ((a[k] >> J) ^ a[k + J]) & m;
+      a[k] ^= t << J;
+      a[k + J] ^= t;
     }
+}
+void transpose64(std::uint64_t* a) {
+  transpose_stage<32>(a, 0x00000000FFFFFFFFull);
+  transpose_stage<16>(a, 0x0000FFFF0000FFFFull);
+  transpose_stage<8>(a, 0x00FF00FF00FF00FFull);
+  transpose_stage<4>(a, 0x0F0F0F0F0F0F0F0Full);
+  transpose_stage<2>(a, 0x3333333333333333ull);
+  transpose_stage<1>(a, 0x5555555555555555ull);
 }
 
 // The free cells of the storage (border included) as bits, in rows along one axis: row (u, v)
@@ -237,6 +247,14 @@ void build_bits(const OccupancyGrid& grid, std::array<AxisBits, 3>& bits) {
         const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + t));
         const auto free16 = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
         word |= std::uint64_t{free16} << (t - begin);
+      }
+      // The row's last cells: the 16 bytes that end with them (the row before supplies the
+      // rest, except at the storage's start), shifted to drop the bytes that are not its.
+      if (t < end && row * X + end >= 16) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + end - 16));
+        const auto free16 = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)));
+        word |= std::uint64_t{free16 >> (16 - (end - t))} << (t - begin);
+        t = end;
       }
 #endif
       for (; t < end; ++t) word |= std::uint64_t{src[t] == 0} << (t - begin);
@@ -440,6 +458,7 @@ class Search {
       }
       scanned_ += k;
       const std::size_t c = from + st * static_cast<std::ptrdiff_t>(k);
+      __builtin_prefetch(&hash_[home(static_cast<std::uint32_t>(c))]);  // for reach() below
       // The forced moves (the same as forced_moves(c, m)): across by each q that became legal
       // here; and on along the run and across by q, where that move is legal (the next cell
       // and its q-box free). Moving back and across is never forced.
@@ -616,10 +635,13 @@ class Search {
     }
     return hash_[probe(cell)];
   }
+  // The slot a cell's probe starts at.
+  std::size_t home(std::uint32_t cell) const {
+    return (cell * std::uint64_t{0x9E3779B97F4A7C15u}) >> hash_shift_;
+  }
   std::size_t probe(std::uint32_t cell) const {
     const std::size_t mask = hash_.size() - 1;
-    for (std::size_t i = (cell * std::uint64_t{0x9E3779B97F4A7C15u}) >> hash_shift_;;
-         i = (i + 1) & mask)
+    for (std::size_t i = home(cell);; i = (i + 1) & mask)
       if (hash_[i].cell == kNone || hash_[i].cell == cell) return i;
   }
 
