@@ -16,21 +16,34 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace omnitraj {
 
 class RadixHeap {
  public:
-  // f, then (equal f) the lower h (nearer the goal), then the lower id (the older node).
+  // f, then (equal f) the lower h (nearer the goal), then the lower id (the older node); f
+  // and h are never negative.
   struct Entry {
     double f;
     float h;
     std::uint32_t id;
+    // f and h are not negative, so their bits order as the numbers do: two integer compares
+    // without branches (which of f, h or id decides is not predictable).
     bool operator<(const Entry& o) const {
-      if (f != o.f) return f < o.f;
-      if (h != o.h) return h < o.h;
-      return id < o.id;
+      const std::uint64_t a = f_bits(), b = o.f_bits(), x = rest(), y = o.rest();
+      return (a < b) | ((a == b) & (x < y));
+    }
+    std::uint64_t f_bits() const {
+      std::uint64_t b;
+      std::memcpy(&b, &f, sizeof b);
+      return b;
+    }
+    std::uint64_t rest() const {
+      std::uint32_t b;
+      std::memcpy(&b, &h, sizeof b);
+      return std::uint64_t{b} << 32 | id;
     }
   };
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <queue>
 #include <random>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -202,7 +203,9 @@ TEST(RadixHeap, PopsInTheOrderOfOneHeapOfAllEntries) {
     RadixHeap heap;
     std::priority_queue<RadixHeap::Entry, std::vector<RadixHeap::Entry>,
                         std::function<bool(const RadixHeap::Entry&, const RadixHeap::Entry&)>>
-        reference([](const RadixHeap::Entry& a, const RadixHeap::Entry& b) { return b < a; });
+        reference([](const RadixHeap::Entry& a, const RadixHeap::Entry& b) {
+          return std::tie(b.f, b.h, b.id) < std::tie(a.f, a.h, a.id);  // not Entry's own <
+        });
     const double f0 = 300.0 * u(rng);
     heap.reset(f0);
     double last = f0;
@@ -214,7 +217,7 @@ TEST(RadixHeap, PopsInTheOrderOfOneHeapOfAllEntries) {
         const double r = u(rng);
         if (r < 0.2) f = last;                                      // a tie with the last
         else if (r < 0.24) f = last - 1e-13 * u(rng);                // below it by rounding
-        else if (r < 0.25) f = last - 3 * u(rng);                    // well below it
+        else if (r < 0.25) f = std::max(0.0, last - 3 * u(rng));     // well below it
         else if (r < 0.95) f = last + std::floor(64 * u(rng)) / 32;  // near, many equal
         else f = last + 1000 * u(rng);                               // far above
         const RadixHeap::Entry e{f, static_cast<float>(std::floor(4 * u(rng))), id++};
