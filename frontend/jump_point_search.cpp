@@ -338,10 +338,10 @@ class Search {
       }
     }
     nodes_.clear();
-    open_.reset(heuristic(start));
+    open_.reset(heuristic(at(start)));
     hash_.assign(std::size_t{1} << 12, HashSlot{kNone, kNone});
     hash_shift_ = 64 - 12;
-    reach(start, Cost{}, kNone, (1u << 26) - 1, 0);
+    reach(start, at(start), Cost{}, kNone, (1u << 26) - 1, 0);
   }
 
   JumpPointResult run() {
@@ -481,7 +481,9 @@ class Search {
           if (next_free && (next_L[i] >> nb & 1)) f |= 1u << across[i][1];
         }
       assert(c == goal_ || f == forced_moves(c, m));
-      reach(c, g0.plus(1, k), static_cast<std::uint32_t>(from), mv_[m].natural | f, 0);
+      std::array<int, 3> pc = p;
+      pc[a] += forward ? static_cast<int>(k) : -static_cast<int>(k);
+      reach(c, pc, g0.plus(1, k), static_cast<std::uint32_t>(from), mv_[m].natural | f, 0);
       return true;
     }
   }
@@ -504,7 +506,7 @@ class Search {
       ++scanned_;
       const Cost g = g0.plus(2, k);
       if (c == goal_) {
-        reach(c, g, parent, 0, 0);
+        reach(c, p, g, parent, 0, 0);
         return true;
       }
       // A forced move leaves the plane to a side whose cell next to c is free while one of the
@@ -516,14 +518,18 @@ class Search {
       if (maybe) {
         const std::uint32_t f = forced_moves(c, m);
         if (f) {
-          reach(c, g, parent, mi.natural | f, 0);
+          reach(c, p, g, parent, mi.natural | f, 0);
           return true;
         }
       }
       if (seen(c, g, m)) return false;
       __builtin_prefetch(notes_ + c + st);
-      if (straight(c, p, g, u) | straight(c, p, g, v)) {
-        reach(c, g, parent, mi.natural, mi.natural & ~(1u << m));
+      // A straight run whose first cell is blocked finds nothing (about one in eight here).
+      bool found = false;
+      if (!blk_[c + su]) found |= straight(c, p, g, u);
+      if (!blk_[c + sv]) found |= straight(c, p, g, v);
+      if (found) {
+        reach(c, p, g, parent, mi.natural, mi.natural & ~(1u << m));
         return true;
       }
     }
@@ -547,7 +553,7 @@ class Search {
       ++scanned_;
       const Cost g = g0.plus(3, k);
       if (c == goal_) {
-        reach(c, g, parent, 0, 0);
+        reach(c, p, g, parent, 0, 0);
         return true;
       }
       if (seen(c, g, m)) return false;
@@ -555,7 +561,7 @@ class Search {
       bool found = false;
       for (int j = 0; j < mi.n_subs; ++j) found |= scan(c, p, g, mi.subs[j]);
       if (found) {
-        reach(c, g, parent, mi.natural, mi.natural & ~(1u << m));
+        reach(c, p, g, parent, mi.natural, mi.natural & ~(1u << m));
         return true;
       }
     }
@@ -586,25 +592,25 @@ class Search {
     return false;
   }
 
-  double heuristic(std::size_t cell) const {
-    const auto c = at(cell);
+  double heuristic(const std::array<int, 3>& c) const {
     const int x = std::abs(c[0] - goal_at_[0]), y = std::abs(c[1] - goal_at_[1]),
               z = std::abs(c[2] - goal_at_[2]);
     const int hi = std::max({x, y, z}), lo = std::min({x, y, z}), mid = x + y + z - hi - lo;
     return hi + (kSqrt2 - 1.0) * mid + (kSqrt3 - kSqrt2) * lo;
   }
 
-  // Records that `cell` is reached at cost g from `parent`, to scan the moves `succ` from it
+  // Records that `cell` (at storage coordinates c) is reached at cost g from `parent`, to scan
+  // the moves `succ` from it
   // of which `done` were scanned already. A lower cost replaces the record (and reopens a
   // cell already expanded); an equal cost adds its moves, since which moves a cell needs
   // depends on how it was reached.
-  void reach(std::size_t cell, const Cost& g, std::uint32_t parent, std::uint32_t succ,
-             std::uint32_t done) {
+  void reach(std::size_t cell, const std::array<int, 3>& c, const Cost& g, std::uint32_t parent,
+             std::uint32_t succ, std::uint32_t done) {
     HashSlot& slot = lookup(static_cast<std::uint32_t>(cell));
     if (slot.cell == kNone) {
       slot = {static_cast<std::uint32_t>(cell), static_cast<std::uint32_t>(nodes_.size())};
       nodes_.push_back({static_cast<std::uint32_t>(cell), parent, g, succ, succ & ~done, false,
-                        heuristic(cell)});
+                        heuristic(c)});
       if (nodes_.back().todo || cell == goal_) push(slot.id);
       return;
     }
