@@ -337,10 +337,14 @@ class Search {
         }
       }
     }
+    // The hash table starts large enough for as many nodes as the thread's last search made
+    // (searches on one map size make about as many): each doubling rehashes every node.
+    int log_size = 12;
+    while ((std::size_t{1} << log_size) < 2 * (nodes_.size() + 1)) ++log_size;
     nodes_.clear();
     open_.reset(heuristic(at(start)));
-    hash_.assign(std::size_t{1} << 12, HashSlot{kNone, kNone});
-    hash_shift_ = 64 - 12;
+    hash_.assign(std::size_t{1} << log_size, HashSlot{kNone, kNone});
+    hash_shift_ = 64 - log_size;
     reach(start, at(start), Cost{}, kNone, (1u << 26) - 1, 0);
   }
 
