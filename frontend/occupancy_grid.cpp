@@ -300,16 +300,22 @@ bool OccupancyGrid::segment_free(const Vec3& a, const Vec3& b) const {
   const std::array<std::ptrdiff_t, 3> next{offset(step[0], 0, 0), offset(0, step[1], 0),
                                            offset(0, 0, step[2])};
   std::size_t idx = index(c[0], c[1], c[2]);
-  for (int n = 0; n < max_steps && c != last; ++n) {
-    // The axis of the nearest boundary, chosen without branches: which one it is changes
-    // from step to step in a way no branch predictor follows.
-    const bool y_first = t_max[1] < t_max[0];
-    const double t01 = y_first ? t_max[1] : t_max[0];
-    const int axis = t_max[2] < t01 ? 2 : static_cast<int>(y_first);
-    if (t_max[axis] > 1.0) break;
-    c[axis] += step[axis];
-    idx += next[axis];
-    t_max[axis] += t_delta[axis];
+  // The walk's state in registers, each step's axis chosen without branches (which boundary
+  // is nearest changes from step to step in a way no branch predictor follows).
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  int cx = c[0], cy = c[1], cz = c[2];
+  for (int n = 0; n < max_steps && (cx != last[0] || cy != last[1] || cz != last[2]); ++n) {
+    const bool y_first = ty < tx;
+    const double t01 = y_first ? ty : tx;
+    const bool on_z = tz < t01, on_y = !on_z && y_first, on_x = !on_z && !y_first;
+    if ((on_z ? tz : t01) > 1.0) break;
+    cx += on_x ? step[0] : 0;
+    cy += on_y ? step[1] : 0;
+    cz += on_z ? step[2] : 0;
+    idx += on_z ? next[2] : on_y ? next[1] : next[0];
+    tx = on_x ? tx + t_delta[0] : tx;
+    ty = on_y ? ty + t_delta[1] : ty;
+    tz = on_z ? tz + t_delta[2] : tz;
     if (cells_[idx]) return false;
   }
   return !blocked(last[0], last[1], last[2]);
