@@ -273,6 +273,25 @@ void build_bits(const OccupancyGrid& grid, std::array<AxisBits, 3>& bits) {
         for (int i = 0; i < 64 && 64 * wx + i < X; ++i)
           by.words[(std::size_t{1} * z * X + 64 * wx + i) * by.per_row + wy] = a[i];
       }
+  if (Z <= 32) {
+    // Half a transpose's rows would be zero: two x-words go through one, the second in rows
+    // 32 to 63, so that the high halves of the results are the z-bits of its cells.
+    for (int y = 0; y < Y; ++y)
+      for (int wx = 0; wx < bx.per_row; wx += 2) {
+        for (int i = 0; i < 32; ++i) {
+          const std::size_t src = (std::size_t{1} * i * Y + y) * bx.per_row + wx;
+          a[i] = i < Z ? bx.words[src] : 0;
+          a[32 + i] = i < Z && wx + 1 < bx.per_row ? bx.words[src + 1] : 0;
+        }
+        transpose64(a);
+        for (int i = 0; i < 64; ++i) {
+          const int x0 = 64 * wx + i, x1 = x0 + 64;
+          if (x0 < X) bz.words[std::size_t{1} * y * X + x0] = a[i] & 0xFFFFFFFFull;
+          if (x1 < X) bz.words[std::size_t{1} * y * X + x1] = a[i] >> 32;
+        }
+      }
+    return;
+  }
   for (int y = 0; y < Y; ++y)  // plane y: rows z of x-bits -> rows x of z-bits
     for (int wz = 0; wz < bz.per_row; ++wz)
       for (int wx = 0; wx < bx.per_row; ++wx) {
