@@ -14,9 +14,10 @@ void ColumnDistance::compute(const std::uint8_t* open, int X, int Y, std::size_t
   bound_.assign(n, std::numeric_limits<double>::infinity());  // the distances, until the end
   done_.assign(n, 0);
   for (auto& q : queue_) q.clear();
-  const std::ptrdiff_t x = 1, y = X;
-  const std::ptrdiff_t straight[4] = {x, -x, y, -y};
-  const std::ptrdiff_t diagonal[4][2] = {{x, y}, {x, -y}, {-x, y}, {-x, -y}};  // its two parts
+  // The four straight neighbours are looked at once: a diagonal step needs the two beside it
+  // open, which they are among.
+  const std::ptrdiff_t side[4] = {1, -1, X, -X};        // +x, -x, +y, -y
+  const int pair[4][2] = {{0, 2}, {0, 3}, {1, 2}, {1, 3}};  // the diagonals, by their sides
   bound_[goal_column] = 0.0;
   queue_[0].push_back({0.0, static_cast<std::uint32_t>(goal_column)});
   std::size_t head[2] = {0, 0};
@@ -28,18 +29,22 @@ void ColumnDistance::compute(const std::uint8_t* open, int X, int Y, std::size_t
     const int k = any0 && (!any1 || queue_[0][head[0]].first <= queue_[1][head[1]].first) ? 0 : 1;
     const auto [d, c] = queue_[k][head[k]++];
     done_[c] = 1;
-    for (const std::ptrdiff_t s : straight) {
-      const std::size_t t = c + s;  // the edge columns are closed: no bounds test
-      if (open[t] && !done_[t] && d + 1.0 < bound_[t]) {
-        bound_[t] = d + 1.0;
-        queue_[0].push_back({d + 1.0, static_cast<std::uint32_t>(t)});
+    bool beside[4];
+    const double d1 = d + 1.0, d2 = d + kSqrt2;
+    for (int i = 0; i < 4; ++i) {
+      const std::size_t t = c + side[i];  // the edge columns are closed: no bounds test
+      beside[i] = open[t] != 0;
+      if (beside[i] && !done_[t] && d1 < bound_[t]) {
+        bound_[t] = d1;
+        queue_[0].push_back({d1, static_cast<std::uint32_t>(t)});
       }
     }
-    for (const auto& dg : diagonal) {
-      const std::size_t t = c + dg[0] + dg[1];
-      if (open[t] && open[c + dg[0]] && open[c + dg[1]] && !done_[t] && d + kSqrt2 < bound_[t]) {
-        bound_[t] = d + kSqrt2;
-        queue_[1].push_back({d + kSqrt2, static_cast<std::uint32_t>(t)});
+    for (const auto& pr : pair) {
+      if (!beside[pr[0]] || !beside[pr[1]]) continue;
+      const std::size_t t = c + side[pr[0]] + side[pr[1]];
+      if (open[t] && !done_[t] && d2 < bound_[t]) {
+        bound_[t] = d2;
+        queue_[1].push_back({d2, static_cast<std::uint32_t>(t)});
       }
     }
   }

@@ -314,7 +314,7 @@ class Search {
  public:
   Search(const OccupancyGrid& grid, std::size_t start, std::size_t goal,
          const std::array<AxisBits, 3>& bits, std::vector<Node>& nodes,
-         const ColumnDistance& columns, RadixHeap& open, std::vector<HashSlot>& hash,
+         const ColumnDistance* columns, RadixHeap& open, std::vector<HashSlot>& hash,
          std::uint64_t* notes, std::uint64_t stamp)
       : grid_(grid), blk_(grid.cells()), goal_(goal), mv_(moves()), bits_(bits), columns_(columns),
         nodes_(nodes), open_(open), hash_(hash), notes_(notes), stamp_(stamp) {
@@ -625,7 +625,8 @@ class Search {
               z = std::abs(c[2] - goal_at_[2]);
     const int hi = std::max({x, y, z}), lo = std::min({x, y, z}), mid = x + y + z - hi - lo;
     const double free_space = hi + (kSqrt2 - 1.0) * mid + (kSqrt3 - kSqrt2) * lo;
-    return std::max(free_space, columns_[std::size_t{1} * c[1] * size_[0] + c[0]]);
+    if (!columns_) return free_space;
+    return std::max(free_space, (*columns_)[std::size_t{1} * c[1] * size_[0] + c[0]]);
   }
 
   // Records that `cell` (at storage coordinates c) is reached at cost g from `parent`, to scan
@@ -719,7 +720,7 @@ class Search {
   std::size_t goal_;
   const std::array<MoveInfo, 26>& mv_;
   const std::array<AxisBits, 3>& bits_;
-  const ColumnDistance& columns_;
+  const ColumnDistance* columns_;  // null: no column is closed, the bound would add nothing
   std::array<int, 3> size_{};     // of the storage
   std::array<int, 3> goal_at_{};  // storage coordinates
   std::array<std::ptrdiff_t, 26> step_{};
@@ -745,19 +746,24 @@ JumpPointResult jump_point_search(const OccupancyGrid& grid, std::size_t start,
   thread_local RadixHeap open;
   thread_local std::vector<HashSlot> hash;
   build_bits(grid, bits);
-  // The columns with a free cell (a z row of bits not all zero), and their distance bound.
+  // The columns with a free cell (a z row of bits not all zero), and their distance bound,
+  // unless every column inside the border has one (then it is the straight line's in the
+  // plane, never above the 26-connected one).
   thread_local std::vector<std::uint8_t> open_columns;
   thread_local ColumnDistance columns;
   const auto& dims = grid.dims();
   const int X = dims[0] + 2, Y = dims[1] + 2;
   const AxisBits& bz = bits[2];
   open_columns.assign(std::size_t{1} * X * Y, 0);
+  std::size_t open_count = 0;
   for (std::size_t c = 0; c < open_columns.size(); ++c) {
     std::uint64_t any = 0;
     for (int w = 0; w < bz.per_row; ++w) any |= bz.words[c * bz.per_row + w];
     open_columns[c] = any != 0;
+    open_count += any != 0;
   }
-  columns.compute(open_columns.data(), X, Y, goal % open_columns.size());
+  const bool bounded = open_count < std::size_t{1} * dims[0] * dims[1];
+  if (bounded) columns.compute(open_columns.data(), X, Y, goal % open_columns.size());
   // The notes need clearing only when the stamp wraps, every 31 searches.
   thread_local std::vector<std::uint64_t> notes;
   thread_local std::uint64_t stamp = 31;
@@ -765,7 +771,8 @@ JumpPointResult jump_point_search(const OccupancyGrid& grid, std::size_t start,
     notes.assign(std::max(notes.size(), grid.storage_size()), 0);
     stamp = 1;
   }
-  Search search(grid, start, goal, bits, nodes, columns, open, hash, notes.data(), stamp);
+  Search search(grid, start, goal, bits, nodes, bounded ? &columns : nullptr, open, hash,
+                notes.data(), stamp);
   return search.run();
 }
 
