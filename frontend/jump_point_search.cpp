@@ -193,6 +193,56 @@ struct HashSlot {
   std::uint32_t cell, id;  // cell kNone: empty
 };
 
+// The diagonal runs' notes (Search::seen), by cell: open addressing, at most half full, 0 for
+// a cell without one. A note per grid cell in a dense array (8 bytes each) cost the first
+// search of a process 40 ms of page faults on the paper's maps, where the runs note a few
+// thousand cells.
+class CellNotes {
+ public:
+  // Empties the table, sized for `expected` notes.
+  void reset(std::size_t expected) {
+    int log_size = 12;
+    while ((std::size_t{1} << log_size) < 2 * (expected + 1)) ++log_size;
+    slots_.assign(std::size_t{1} << log_size, Slot{kNone, 0});
+    shift_ = 64 - log_size;
+    count_ = 0;
+  }
+  std::size_t size() const { return count_; }
+  // The note of `cell`, 0 if it has none (then the slot is kept for it).
+  std::uint64_t& at(std::uint32_t cell) {
+    if (2 * (count_ + 1) > slots_.size()) grow();
+    Slot& slot = slots_[probe(cell)];
+    if (slot.cell == kNone) slot.cell = cell, ++count_;
+    return slot.note;
+  }
+  void prefetch(std::uint32_t cell) const { __builtin_prefetch(&slots_[home(cell)]); }
+
+ private:
+  struct Slot {
+    std::uint32_t cell;
+    std::uint64_t note;
+  };
+  std::size_t home(std::uint32_t cell) const {
+    return (cell * std::uint64_t{0x9E3779B97F4A7C15u}) >> shift_;
+  }
+  std::size_t probe(std::uint32_t cell) const {
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = home(cell);; i = (i + 1) & mask)
+      if (slots_[i].cell == kNone || slots_[i].cell == cell) return i;
+  }
+  void grow() {
+    std::vector<Slot> old(2 * slots_.size(), Slot{kNone, 0});
+    old.swap(slots_);
+    --shift_;
+    for (const Slot& s : old)
+      if (s.cell != kNone) slots_[probe(s.cell)] = s;
+  }
+
+  std::vector<Slot> slots_;
+  int shift_ = 52;
+  std::size_t count_ = 0;
+};
+
 // 64 x 64 bit matrix transposed in place: bit j of a[i] goes to bit i of a[j]. Stage j swaps
 // the j x j blocks off the diagonal of every 2j x 2j block. The stages are written out with
 // their shifts constant so that the compiler runs each one's inner loop on vector registers.
@@ -315,9 +365,9 @@ class Search {
   Search(const OccupancyGrid& grid, std::size_t start, std::size_t goal,
          const std::array<AxisBits, 3>& bits, std::vector<Node>& nodes,
          const ColumnDistance* columns, RadixHeap& open, std::vector<HashSlot>& hash,
-         std::uint64_t* notes, std::uint64_t stamp)
+         CellNotes& notes)
       : grid_(grid), blk_(grid.cells()), goal_(goal), mv_(moves()), bits_(bits), columns_(columns),
-        nodes_(nodes), open_(open), hash_(hash), notes_(notes), stamp_(stamp) {
+        nodes_(nodes), open_(open), hash_(hash), notes_(notes) {
     const auto& dims = grid.dims();
     size_ = {dims[0] + 2, dims[1] + 2, dims[2] + 2};
     goal_at_ = at(goal);
@@ -551,7 +601,7 @@ class Search {
         }
       }
       if (seen(c, g, m)) return false;
-      __builtin_prefetch(notes_ + c + st);
+      notes_.prefetch(static_cast<std::uint32_t>(c + st));
       // A straight run whose first cell is blocked finds nothing (about one in eight here).
       bool found = false;
       if (!blk_[c + su]) found |= straight(c, p, g, u);
@@ -585,7 +635,7 @@ class Search {
         return true;
       }
       if (seen(c, g, m)) return false;
-      __builtin_prefetch(notes_ + c + st);
+      notes_.prefetch(static_cast<std::uint32_t>(c + st));
       bool found = false;
       for (int j = 0; j < mi.n_subs; ++j) found |= scan(c, p, g, mi.subs[j]);
       if (found) {
@@ -596,7 +646,7 @@ class Search {
   }
 
   // Diagonal runs leave a note at each cell they pass, before its sub-runs: the cost they
-  // reached it at (the three counts, 18 bits each), their move, and the search's stamp (5 bits).
+  // reached it at (the three counts, 18 bits each) and their move, above a bit that is 1.
   // A later run into the cell at a higher cost, or at the same cost by a move whose sub-moves
   // are among the noted move's, would only repeat that work (or do it more expensively, off
   // every shortest path): it stops there. A cell that is a jump point has been dealt with
@@ -606,9 +656,9 @@ class Search {
     if (g.n[0] > kMax || g.n[1] > kMax || g.n[2] > kMax) return false;  // too long to note
     const std::uint64_t note = (std::uint64_t{g.n[0]} | std::uint64_t{g.n[1]} << 18 |
                                 std::uint64_t{g.n[2]} << 36) << 10 |
-                               std::uint64_t(m) << 5 | stamp_;
-    std::uint64_t& old = notes_[c];
-    if ((old & 31) == stamp_) {
+                               std::uint64_t(m) << 5 | 1;
+    std::uint64_t& old = notes_.at(static_cast<std::uint32_t>(c));
+    if (old) {
       const std::uint64_t counts = old >> 10;
       const Cost o{{static_cast<std::uint32_t>(counts & kMax),
                     static_cast<std::uint32_t>(counts >> 18 & kMax),
@@ -732,8 +782,7 @@ class Search {
   std::vector<Node>& nodes_;
   RadixHeap& open_;
   std::vector<HashSlot>& hash_;
-  std::uint64_t* notes_;
-  std::uint64_t stamp_;
+  CellNotes& notes_;
   int hash_shift_ = 52;
 };
 
@@ -764,15 +813,11 @@ JumpPointResult jump_point_search(const OccupancyGrid& grid, std::size_t start,
   }
   const bool bounded = open_count < std::size_t{1} * dims[0] * dims[1];
   if (bounded) columns.compute(open_columns.data(), X, Y, goal % open_columns.size());
-  // The notes need clearing only when the stamp wraps, every 31 searches.
-  thread_local std::vector<std::uint64_t> notes;
-  thread_local std::uint64_t stamp = 31;
-  if (notes.size() < grid.storage_size() || ++stamp == 32) {
-    notes.assign(std::max(notes.size(), grid.storage_size()), 0);
-    stamp = 1;
-  }
+  // Sized for as many notes as the thread's last search left.
+  thread_local CellNotes notes;
+  notes.reset(notes.size());
   Search search(grid, start, goal, bits, nodes, bounded ? &columns : nullptr, open, hash,
-                notes.data(), stamp);
+                notes);
   return search.run();
 }
 
