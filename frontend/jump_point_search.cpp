@@ -189,38 +189,37 @@ struct Node {
   double h;
 };
 
-struct HashSlot {
-  std::uint32_t cell, id;  // cell kNone: empty
-};
-
-// The diagonal runs' notes (Search::seen), by cell: open addressing, at most half full, 0 for
-// a cell without one. A note per grid cell in a dense array (8 bytes each) cost the first
-// search of a process 40 ms of page faults on the paper's maps, where the runs note a few
-// thousand cells.
-class CellNotes {
+// A map from storage index to a value, by open addressing (at most half full, linear probes
+// from a multiplicative hash): the nodes' ids, and the diagonal runs' notes. Both are keyed by
+// the few cells a search touches; an array over every grid cell would have to be cleared (the
+// notes' dense array cost the first search of a process 40 ms of page faults on the paper's
+// maps, against 1.5 ms for the search).
+template <class Value, Value kAbsent>
+class CellTable {
  public:
-  // Empties the table, sized for `expected` notes.
+  // Empties the table, sized for `expected` entries.
   void reset(std::size_t expected) {
     int log_size = 12;
     while ((std::size_t{1} << log_size) < 2 * (expected + 1)) ++log_size;
-    slots_.assign(std::size_t{1} << log_size, Slot{kNone, 0});
+    slots_.assign(std::size_t{1} << log_size, Slot{kNone, kAbsent});
     shift_ = 64 - log_size;
     count_ = 0;
   }
   std::size_t size() const { return count_; }
-  // The note of `cell`, 0 if it has none (then the slot is kept for it).
-  std::uint64_t& at(std::uint32_t cell) {
+  // The value of `cell`, kAbsent if it has none yet (its slot is then kept for it).
+  Value& at(std::uint32_t cell) {
     if (2 * (count_ + 1) > slots_.size()) grow();
     Slot& slot = slots_[probe(cell)];
     if (slot.cell == kNone) slot.cell = cell, ++count_;
-    return slot.note;
+    return slot.value;
   }
+  Value find(std::uint32_t cell) const { return slots_[probe(cell)].value; }
   void prefetch(std::uint32_t cell) const { __builtin_prefetch(&slots_[home(cell)]); }
 
  private:
   struct Slot {
-    std::uint32_t cell;
-    std::uint64_t note;
+    std::uint32_t cell;  // kNone: empty
+    Value value;
   };
   std::size_t home(std::uint32_t cell) const {
     return (cell * std::uint64_t{0x9E3779B97F4A7C15u}) >> shift_;
@@ -231,17 +230,19 @@ class CellNotes {
       if (slots_[i].cell == kNone || slots_[i].cell == cell) return i;
   }
   void grow() {
-    std::vector<Slot> old(2 * slots_.size(), Slot{kNone, 0});
+    std::vector<Slot> old(2 * slots_.size(), Slot{kNone, kAbsent});
     old.swap(slots_);
     --shift_;
-    for (const Slot& s : old)
-      if (s.cell != kNone) slots_[probe(s.cell)] = s;
+    for (const Slot& slot : old)
+      if (slot.cell != kNone) slots_[probe(slot.cell)] = slot;
   }
 
   std::vector<Slot> slots_;
   int shift_ = 52;
   std::size_t count_ = 0;
 };
+using NodeIds = CellTable<std::uint32_t, kNone>;
+using CellNotes = CellTable<std::uint64_t, 0>;  // 0: no note (a note's lowest bit is 1)
 
 // 64 x 64 bit matrix transposed in place: bit j of a[i] goes to bit i of a[j]. Stage j swaps
 // the j x j blocks off the diagonal of every 2j x 2j block. The stages are written out with
@@ -364,10 +365,10 @@ class Search {
  public:
   Search(const OccupancyGrid& grid, std::size_t start, std::size_t goal,
          const std::array<AxisBits, 3>& bits, std::vector<Node>& nodes,
-         const ColumnDistance* columns, RadixHeap& open, std::vector<HashSlot>& hash,
+         const ColumnDistance* columns, RadixHeap& open, NodeIds& ids,
          CellNotes& notes)
       : grid_(grid), blk_(grid.cells()), goal_(goal), mv_(moves()), bits_(bits), columns_(columns),
-        nodes_(nodes), open_(open), hash_(hash), notes_(notes) {
+        nodes_(nodes), open_(open), ids_(ids), notes_(notes) {
     const auto& dims = grid.dims();
     size_ = {dims[0] + 2, dims[1] + 2, dims[2] + 2};
     goal_at_ = at(goal);
@@ -411,14 +412,12 @@ class Search {
         }
       }
     }
-    // The hash table starts large enough for as many nodes as the thread's last search made
-    // (searches on one map size make about as many): each doubling rehashes every node.
-    int log_size = 12;
-    while ((std::size_t{1} << log_size) < 2 * (nodes_.size() + 1)) ++log_size;
+    // The tables start large enough for as many entries as the thread's last search made
+    // (searches on one map size make about as many): each doubling rehashes every entry.
+    ids_.reset(nodes_.size());
+    notes_.reset(notes_.size());
     nodes_.clear();
     open_.reset(heuristic(at(start)));
-    hash_.assign(std::size_t{1} << log_size, HashSlot{kNone, kNone});
-    hash_shift_ = 64 - log_size;
     reach(start, at(start), Cost{}, kNone, (1u << 26) - 1, 0);
   }
 
@@ -536,7 +535,7 @@ class Search {
       }
       scanned_ += k;
       const std::size_t c = from + st * static_cast<std::ptrdiff_t>(k);
-      __builtin_prefetch(&hash_[home(static_cast<std::uint32_t>(c))]);  // for reach() below
+      ids_.prefetch(static_cast<std::uint32_t>(c));  // for reach() below
       // The forced moves (the same as forced_moves(c, m)): across by each q that became legal
       // here; and on along the run and across by q, where that move is legal (the next cell
       // and its q-box free). Moving back and across is never forced.
@@ -680,21 +679,20 @@ class Search {
   }
 
   // Records that `cell` (at storage coordinates c) is reached at cost g from `parent`, to scan
-  // the moves `succ` from it
-  // of which `done` were scanned already. A lower cost replaces the record (and reopens a
-  // cell already expanded); an equal cost adds its moves, since which moves a cell needs
-  // depends on how it was reached.
+  // the moves `succ` from it of which `done` were scanned already. A lower cost replaces the
+  // record (and reopens a cell already expanded); an equal cost adds its moves, since which
+  // moves a cell needs depends on how it was reached.
   void reach(std::size_t cell, const std::array<int, 3>& c, const Cost& g, std::uint32_t parent,
              std::uint32_t succ, std::uint32_t done) {
-    HashSlot& slot = lookup(static_cast<std::uint32_t>(cell));
-    if (slot.cell == kNone) {
-      slot = {static_cast<std::uint32_t>(cell), static_cast<std::uint32_t>(nodes_.size())};
+    std::uint32_t& slot = ids_.at(static_cast<std::uint32_t>(cell));
+    if (slot == kNone) {
+      slot = static_cast<std::uint32_t>(nodes_.size());
       nodes_.push_back({static_cast<std::uint32_t>(cell), parent, g, succ, succ & ~done, false,
                         heuristic(c)});
-      if (nodes_.back().todo || cell == goal_) push(slot.id);
+      if (nodes_.back().todo || cell == goal_) push(slot);
       return;
     }
-    const std::uint32_t id = slot.id;
+    const std::uint32_t id = slot;
     Node& nd = nodes_[id];
     if (g == nd.g) {
       const std::uint32_t add = succ & ~nd.mask;
@@ -711,26 +709,6 @@ class Search {
     if (nd.queued || nd.todo || cell == goal_) push(id);  // a queued node's old entry goes stale
   }
 
-  // Cell -> node id: open addressing, at most half full.
-  HashSlot& lookup(std::uint32_t cell) {
-    if (2 * (nodes_.size() + 1) > hash_.size()) {
-      hash_.assign(2 * hash_.size(), HashSlot{kNone, kNone});
-      --hash_shift_;
-      for (std::uint32_t id = 0; id < nodes_.size(); ++id)
-        hash_[probe(nodes_[id].cell)] = {nodes_[id].cell, id};
-    }
-    return hash_[probe(cell)];
-  }
-  // The slot a cell's probe starts at.
-  std::size_t home(std::uint32_t cell) const {
-    return (cell * std::uint64_t{0x9E3779B97F4A7C15u}) >> hash_shift_;
-  }
-  std::size_t probe(std::uint32_t cell) const {
-    const std::size_t mask = hash_.size() - 1;
-    for (std::size_t i = home(cell);; i = (i + 1) & mask)
-      if (hash_[i].cell == kNone || hash_[i].cell == cell) return i;
-  }
-
   void push(std::uint32_t id) {
     Node& nd = nodes_[id];
     nd.queued = true;
@@ -744,7 +722,7 @@ class Search {
     std::vector<std::size_t> jumps;
     for (std::uint32_t c = static_cast<std::uint32_t>(cell); c != kNone;) {
       jumps.push_back(c);
-      c = nodes_[hash_[probe(c)].id].parent;
+      c = nodes_[ids_.find(c)].parent;
     }
     std::reverse(jumps.begin(), jumps.end());
     std::vector<std::size_t> out{jumps.front()};
@@ -781,9 +759,8 @@ class Search {
   std::size_t scanned_ = 0;
   std::vector<Node>& nodes_;
   RadixHeap& open_;
-  std::vector<HashSlot>& hash_;
+  NodeIds& ids_;
   CellNotes& notes_;
-  int hash_shift_ = 52;
 };
 
 }  // namespace
@@ -793,7 +770,7 @@ JumpPointResult jump_point_search(const OccupancyGrid& grid, std::size_t start,
   thread_local std::array<AxisBits, 3> bits;
   thread_local std::vector<Node> nodes;
   thread_local RadixHeap open;
-  thread_local std::vector<HashSlot> hash;
+  thread_local NodeIds ids;
   build_bits(grid, bits);
   // The columns with a free cell (a z row of bits not all zero), and their distance bound,
   // unless every column inside the border has one (then it is the straight line's in the
@@ -813,11 +790,8 @@ JumpPointResult jump_point_search(const OccupancyGrid& grid, std::size_t start,
   }
   const bool bounded = open_count < std::size_t{1} * dims[0] * dims[1];
   if (bounded) columns.compute(open_columns.data(), X, Y, goal % open_columns.size());
-  // Sized for as many notes as the thread's last search left.
   thread_local CellNotes notes;
-  notes.reset(notes.size());
-  Search search(grid, start, goal, bits, nodes, bounded ? &columns : nullptr, open, hash,
-                notes);
+  Search search(grid, start, goal, bits, nodes, bounded ? &columns : nullptr, open, ids, notes);
   return search.run();
 }
 
