@@ -1,11 +1,9 @@
 // ColumnDistance, the jump point search's bound from the grid's columns: the distances are
-// Dijkstra's (written here again, with a heap), unreachable columns get kFar, and the bound
-// never exceeds the grid's own 26-connected distance to the goal, on grids with pillars as tall
-// as the grid (where it does most) and with obstacles that leave columns open.
+// Dijkstra's (tests/support/grid_dijkstra.hpp, with a heap), unreachable columns get kFar, and
+// the bound never exceeds the grid's own 26-connected distance to the goal, on grids with
+// pillars as tall as the grid (where it does most) and with obstacles that leave columns open.
 #include <cmath>
 #include <cstdint>
-#include <functional>
-#include <queue>
 #include <random>
 #include <vector>
 
@@ -13,39 +11,26 @@
 
 #include "frontend/column_distance.hpp"
 #include "frontend/occupancy_grid.hpp"
+#include "support/grid_dijkstra.hpp"
 
 namespace omnitraj {
 namespace {
-
-using Item = std::pair<double, std::size_t>;
-using MinQueue = std::priority_queue<Item, std::vector<Item>, std::greater<Item>>;
 
 // Distances in the plane between open columns, 8 neighbours, a diagonal step needing both
 // columns beside it open.
 std::vector<double> plane_dijkstra(const std::vector<std::uint8_t>& open, int X, int Y,
                                    std::size_t goal) {
-  std::vector<double> d(open.size(), INFINITY);
-  MinQueue q;
-  d[goal] = 0.0;
-  q.push({0.0, goal});
-  while (!q.empty()) {
-    const auto [du, u] = q.top();
-    q.pop();
-    if (du > d[u]) continue;
+  auto at = [&](int i, int j) { return open[std::size_t{1} * j * X + i] != 0; };
+  return testing::dijkstra_all(open.size(), goal, [&](std::size_t u, const auto& relax) {
     const int x = static_cast<int>(u % X), y = static_cast<int>(u / X);
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
-        if (!dx && !dy) continue;
         const int nx = x + dx, ny = y + dy;
-        if (nx < 0 || ny < 0 || nx >= X || ny >= Y) continue;
-        auto at = [&](int i, int j) { return open[std::size_t{1} * j * X + i] != 0; };
-        if (!at(nx, ny) || !at(nx, y) || !at(x, ny)) continue;
-        const std::size_t v = std::size_t{1} * ny * X + nx;
-        const double nd = du + std::sqrt(double(dx * dx + dy * dy));
-        if (nd < d[v]) d[v] = nd, q.push({nd, v});
+        if ((!dx && !dy) || nx < 0 || ny < 0 || nx >= X || ny >= Y) continue;
+        if (at(nx, ny) && at(nx, y) && at(x, ny))
+          relax(std::size_t{1} * ny * X + nx, std::sqrt(double(dx * dx + dy * dy)));
       }
-  }
-  return d;
+  });
 }
 
 TEST(ColumnDistance, EqualsDijkstraInThePlane) {
@@ -81,36 +66,6 @@ TEST(ColumnDistance, EqualsDijkstraInThePlane) {
   }
   EXPECT_GT(reached, 20000);
   EXPECT_GT(far, 500);  // open columns cut off from the goal
-}
-
-// Every free cell's 26-connected distance to the goal (a diagonal move needs its box free),
-// by Dijkstra over the storage.
-std::vector<double> grid_distances(const OccupancyGrid& g, std::size_t goal) {
-  std::vector<double> d(g.storage_size(), INFINITY);
-  MinQueue q;
-  d[goal] = 0.0;
-  q.push({0.0, goal});
-  while (!q.empty()) {
-    const auto [du, u] = q.top();
-    q.pop();
-    if (du > d[u]) continue;
-    const auto [i, j, k] = g.cell_at(u);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (!dx && !dy && !dz) continue;
-          bool ok = true;
-          for (int a = std::min(0, dx); a <= std::max(0, dx); ++a)
-            for (int b = std::min(0, dy); b <= std::max(0, dy); ++b)
-              for (int c = std::min(0, dz); c <= std::max(0, dz); ++c)
-                ok = ok && !g.blocked(i + a, j + b, k + c);
-          if (!ok) continue;
-          const std::size_t v = g.index(i + dx, j + dy, k + dz);
-          const double nd = du + std::sqrt(double(dx * dx + dy * dy + dz * dz));
-          if (nd < d[v]) d[v] = nd, q.push({nd, v});
-        }
-  }
-  return d;
 }
 
 TEST(ColumnDistance, NeverAboveTheGridDistance) {
@@ -151,7 +106,7 @@ TEST(ColumnDistance, NeverAboveTheGridDistance) {
     if (free_cells.empty()) continue;
     const auto goal = free_cells[rng() % free_cells.size()];
     cd.compute(open.data(), X, Y, std::size_t{1} * (goal[1] + 1) * X + (goal[0] + 1));
-    const std::vector<double> dist = grid_distances(g, g.index(goal[0], goal[1], goal[2]));
+    const std::vector<double> dist = testing::grid_distances(g, g.index(goal[0], goal[1], goal[2]));
     for (const auto& c : free_cells) {
       const double bound = cd[std::size_t{1} * (c[1] + 1) * X + (c[0] + 1)];
       const double d = dist[g.index(c[0], c[1], c[2])];

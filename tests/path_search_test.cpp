@@ -19,6 +19,7 @@
 #include "frontend/path_search.hpp"
 #include "frontend/radix_heap.hpp"
 #include "frontend/random_map.hpp"
+#include "support/grid_dijkstra.hpp"
 
 namespace omnitraj {
 namespace {
@@ -159,36 +160,12 @@ TEST(PathSearch, BlockedOrOutsideEndsAreNamed) {
   EXPECT_NE(message(Vec3(-1, 1, 2), Vec3(8, 6, 2)).find("outside the map"), std::string::npos);
 }
 
-// Dijkstra on the same graph (26 neighbours, a diagonal move needs its whole box free),
-// written independently: A*'s cost must match within its tie-break factor.
+// Dijkstra on the same graph (tests/support/grid_dijkstra.hpp), written independently: A*'s
+// cost must match within its tie-break factor.
 double dijkstra_cells(const OccupancyGrid& g, std::array<int, 3> s, std::array<int, 3> t) {
-  std::vector<double> dist(g.storage_size(), 1e300);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-  dist[g.index(s[0], s[1], s[2])] = 0.0;
-  q.push({0.0, g.index(s[0], s[1], s[2])});
-  while (!q.empty()) {
-    auto [du, u] = q.top();
-    q.pop();
-    if (du > dist[u]) continue;
-    const auto [i, j, k] = g.cell_at(u);
-    if (std::array<int, 3>{i, j, k} == t) return du;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (!dx && !dy && !dz) continue;
-          bool ok = true;
-          for (int a = std::min(0, dx); a <= std::max(0, dx); ++a)
-            for (int b = std::min(0, dy); b <= std::max(0, dy); ++b)
-              for (int c = std::min(0, dz); c <= std::max(0, dz); ++c)
-                ok = ok && !g.blocked(i + a, j + b, k + c);
-          if (!ok) continue;
-          const std::size_t v = g.index(i + dx, j + dy, k + dz);
-          const double nd = du + std::sqrt(double(dx * dx + dy * dy + dz * dz));
-          if (nd < dist[v]) dist[v] = nd, q.push({nd, v});
-        }
-  }
-  return 1e300;
+  const double d =
+      testing::grid_distances(g, g.index(s[0], s[1], s[2]))[g.index(t[0], t[1], t[2])];
+  return std::isfinite(d) ? d : 1e300;
 }
 
 // The jump point search's open list pops in the order of one heap of all its entries: f, then
