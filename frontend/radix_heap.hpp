@@ -87,9 +87,11 @@ class RadixHeap {
   };
   static constexpr double kScale = 1024.0;  // keys per cell of f
 
+  // Monotone in f; f beyond 2^63 / kScale cells shares the last key (and is ordered exactly
+  // in bucket 0 when its turn comes).
   std::uint64_t key(double f) const {
     const double q = (f - f0_) * kScale;
-    return q > 0.0 ? static_cast<std::uint64_t>(q) : 0;
+    return q > 0.0 ? static_cast<std::uint64_t>(std::min(q, 9.0e18)) : 0;
   }
   int bucket(std::uint64_t k) const { return k == last_ ? 0 : 64 - __builtin_clzll(k ^ last_); }
   // Bucket 0 is empty: the lowest key of the lowest other bucket becomes the last key, and that

@@ -171,8 +171,8 @@ double dijkstra_cells(const OccupancyGrid& g, std::array<int, 3> s, std::array<i
 // The jump point search's open list pops in the order of one heap of all its entries: f, then
 // h, then id. Keys are pushed mostly as A* pushes them (never below the last f popped but by
 // rounding), with many equal f (and equal f and h), f spread over a few cells and sometimes far
-// above, across refills of the lowest bucket; and some well below the last f, which the heap
-// must order too.
+// above (some beyond the quantised keys' range), across refills of the lowest bucket; and some
+// well below the last f, which the heap must order too.
 TEST(RadixHeap, PopsInTheOrderOfOneHeapOfAllEntries) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -196,7 +196,8 @@ TEST(RadixHeap, PopsInTheOrderOfOneHeapOfAllEntries) {
         else if (r < 0.24) f = last - 1e-13 * u(rng);                // below it by rounding
         else if (r < 0.25) f = std::max(0.0, last - 3 * u(rng));     // well below it
         else if (r < 0.95) f = last + std::floor(64 * u(rng)) / 32;  // near, many equal
-        else f = last + 1000 * u(rng);                               // far above
+        else if (r < 0.99) f = last + 1000 * u(rng);                 // far above
+        else f = last + 1e17 * u(rng);  // beyond the keys' range: they share the last key
         const RadixHeap::Entry e{f, static_cast<float>(std::floor(4 * u(rng))), id++};
         heap.push(e);
         reference.push(e);
