@@ -27,7 +27,8 @@ inline std::vector<double> dijkstra_all(
   dist[source] = 0.0;
   q.push({0.0, source});
   while (!q.empty()) {
-    const auto [du, u] = q.top();
+    const double du = q.top().first;  // not a structured binding: the lambda below uses it
+    const std::size_t u = q.top().second;
     q.pop();
     if (du > dist[u]) continue;
     edges(u, [&](std::size_t v, double cost) {
