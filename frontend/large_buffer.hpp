@@ -31,6 +31,56 @@ inline void* allocate_huge_pages(std::size_t bytes, std::size_t* whole) {
   return p;
 }
 
+// The last huge-page block a thread released, kept for its next allocation of the same size
+// (the next grid of a map of the same size): its pages stay mapped, so the writes that fill
+// the next grid fault nothing. On this project's virtual machines the faults of a fresh 2 MB
+// grid (the kernel clearing its pages) took about a sixth of building it. One block of at most
+// 256 MiB per thread, freed at the thread's end; a block given back after that (by an object
+// destroyed later, e.g. a static one) is freed at once.
+struct HugeBlockCache {
+  void* block = nullptr;
+  std::size_t size = 0;
+  bool closed = false;  // the thread is ending
+};
+inline HugeBlockCache& huge_block_cache() {
+  // The cache is trivially destructible, so it stays usable after the guard has run.
+  thread_local HugeBlockCache cache;
+  struct Guard {
+    ~Guard() {
+      std::free(cache.block);
+      cache = HugeBlockCache{nullptr, 0, true};
+    }
+  };
+  thread_local Guard guard;
+  (void)guard;
+  return cache;
+}
+
+// allocate_huge_pages() for arrays that come and go: a block of the cached size is the cached
+// one.
+inline void* take_huge_pages(std::size_t bytes, std::size_t* whole) {
+  HugeBlockCache& cache = huge_block_cache();
+  if (cache.block && bytes <= std::size_t(-1) - kHugePage &&
+      (bytes + kHugePage - 1) / kHugePage * kHugePage == cache.size) {
+    *whole = cache.size;
+    void* p = cache.block;
+    cache.block = nullptr;
+    return p;
+  }
+  return allocate_huge_pages(bytes, whole);
+}
+// Gives back a block of take_huge_pages() (whole bytes): kept if it is small enough.
+inline void give_back_huge_pages(void* p, std::size_t whole) {
+  HugeBlockCache& cache = huge_block_cache();
+  if (cache.closed || whole > (std::size_t{256} << 20)) {
+    std::free(p);
+    return;
+  }
+  std::free(cache.block);
+  cache.block = p;
+  cache.size = whole;
+}
+
 template <class T>
 class LargeBuffer {
  public:
@@ -69,12 +119,18 @@ struct HugePageAllocator {
     if (n > std::size_t(-1) / sizeof(T) - kHugePage) throw std::bad_alloc();
     const std::size_t bytes = n * sizeof(T);
     std::size_t whole = 0;
-    if (bytes >= kHugePage / 2) return static_cast<T*>(allocate_huge_pages(bytes, &whole));
+    if (bytes >= kHugePage / 2) return static_cast<T*>(take_huge_pages(bytes, &whole));
     void* p = std::malloc(bytes > 0 ? bytes : 1);
     if (!p) throw std::bad_alloc();
     return static_cast<T*>(p);
   }
-  void deallocate(T* p, std::size_t) { std::free(p); }
+  void deallocate(T* p, std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes >= kHugePage / 2)
+      give_back_huge_pages(p, (bytes + kHugePage - 1) / kHugePage * kHugePage);
+    else
+      std::free(p);
+  }
 
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const { return true; }

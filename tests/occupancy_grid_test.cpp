@@ -117,6 +117,25 @@ TEST(HugePageAllocator, LargeAndSmallVectorsWork) {
   EXPECT_THROW((void)HugePageAllocator<double>().allocate(std::size_t(-1) / 4), std::bad_alloc);
 }
 
+// A huge-page block given back is kept for the thread's next block of its size (the next grid
+// of a map of the same size), and only for that size.
+TEST(HugePageAllocator, TheLastBlockIsReusedForTheSameSize) {
+  using Bytes = std::vector<std::uint8_t, HugePageAllocator<std::uint8_t>>;
+  const std::uint8_t* first = nullptr;
+  {
+    Bytes grid(3u << 20, 1);
+    first = grid.data();
+  }
+  Bytes other(5u << 20, 2);  // another size: a block of its own
+  EXPECT_NE(other.data(), first);
+  Bytes again(3u << 20, 3);  // still cached: `other` took none
+  EXPECT_EQ(again.data(), first);
+  EXPECT_EQ(again.front(), 3);
+  EXPECT_EQ(again.back(), 3);
+  Bytes next(3u << 20, 4);  // the cache is empty now
+  EXPECT_NE(next.data(), first);
+}
+
 // A grid above 1 MiB (on the huge-page path) against the rule, on a sparse map so that the
 // cell-by-cell test stays quick.
 TEST(OccupancyGrid, LargeGridEqualsTestingEveryCell) {
