@@ -361,6 +361,20 @@ void build_bits(const OccupancyGrid& grid, std::array<AxisBits, 3>& bits) {
       }
 }
 
+// open[c] = 1 where column c (x + X y, storage coordinates) has a free cell: its row of z
+// bits is not all zero. Returns how many do.
+std::size_t mark_open_columns(const AxisBits& bz, std::vector<std::uint8_t>& open) {
+  open.assign(bz.words.size() / bz.per_row, 0);
+  std::size_t count = 0;
+  for (std::size_t c = 0; c < open.size(); ++c) {
+    std::uint64_t any = 0;
+    for (int w = 0; w < bz.per_row; ++w) any |= bz.words[c * bz.per_row + w];
+    open[c] = any != 0;
+    count += any != 0;
+  }
+  return count;
+}
+
 class Search {
  public:
   Search(const OccupancyGrid& grid, std::size_t start, std::size_t goal,
@@ -684,15 +698,15 @@ class Search {
   // moves a cell needs depends on how it was reached.
   void reach(std::size_t cell, const std::array<int, 3>& c, const Cost& g, std::uint32_t parent,
              std::uint32_t succ, std::uint32_t done) {
-    std::uint32_t& slot = ids_.at(static_cast<std::uint32_t>(cell));
-    if (slot == kNone) {
-      slot = static_cast<std::uint32_t>(nodes_.size());
+    std::uint32_t& cell_id = ids_.at(static_cast<std::uint32_t>(cell));  // kNone: a new node
+    if (cell_id == kNone) {
+      cell_id = static_cast<std::uint32_t>(nodes_.size());
       nodes_.push_back({static_cast<std::uint32_t>(cell), parent, g, succ, succ & ~done, false,
                         heuristic(c)});
-      if (nodes_.back().todo || cell == goal_) push(slot);
+      if (nodes_.back().todo || cell == goal_) push(cell_id);
       return;
     }
-    const std::uint32_t id = slot;
+    const std::uint32_t id = cell_id;
     Node& nd = nodes_[id];
     if (g == nd.g) {
       const std::uint32_t add = succ & ~nd.mask;
@@ -772,23 +786,14 @@ JumpPointResult jump_point_search(const OccupancyGrid& grid, std::size_t start,
   thread_local RadixHeap open;
   thread_local NodeIds ids;
   build_bits(grid, bits);
-  // The columns with a free cell (a z row of bits not all zero), and their distance bound,
-  // unless every column inside the border has one (then it is the straight line's in the
-  // plane, never above the 26-connected one).
+  // The columns' distance bound, unless every column inside the border has a free cell (then
+  // it is the straight line's in the plane, never above the 26-connected one).
   thread_local std::vector<std::uint8_t> open_columns;
   thread_local ColumnDistance columns;
   const auto& dims = grid.dims();
   const int X = dims[0] + 2, Y = dims[1] + 2;
-  const AxisBits& bz = bits[2];
-  open_columns.assign(std::size_t{1} * X * Y, 0);
-  std::size_t open_count = 0;
-  for (std::size_t c = 0; c < open_columns.size(); ++c) {
-    std::uint64_t any = 0;
-    for (int w = 0; w < bz.per_row; ++w) any |= bz.words[c * bz.per_row + w];
-    open_columns[c] = any != 0;
-    open_count += any != 0;
-  }
-  const bool bounded = open_count < std::size_t{1} * dims[0] * dims[1];
+  const std::size_t inner_columns = std::size_t{1} * dims[0] * dims[1];
+  const bool bounded = mark_open_columns(bits[2], open_columns) < inner_columns;
   if (bounded) columns.compute(open_columns.data(), X, Y, goal % open_columns.size());
   thread_local CellNotes notes;
   Search search(grid, start, goal, bits, nodes, bounded ? &columns : nullptr, open, ids, notes);

@@ -18,11 +18,16 @@ namespace omnitraj {
 
 inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
 
+// `bytes` rounded up to whole huge pages (bytes at most size_t(-1) - kHugePage).
+inline std::size_t whole_huge_pages(std::size_t bytes) {
+  return (bytes + kHugePage - 1) / kHugePage * kHugePage;
+}
+
 // At least `bytes` (rounded up to whole huge pages, the size in *whole), aligned to a huge
 // page and advised to be backed by them; std::free releases it. Throws std::bad_alloc.
 inline void* allocate_huge_pages(std::size_t bytes, std::size_t* whole) {
   if (bytes > std::size_t(-1) - kHugePage) throw std::bad_alloc();
-  *whole = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  *whole = whole_huge_pages(bytes);
   void* p = std::aligned_alloc(kHugePage, *whole);
   if (!p) throw std::bad_alloc();
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
@@ -51,8 +56,7 @@ inline HugeBlockCache& huge_block_cache() {
       cache = HugeBlockCache{nullptr, 0, true};
     }
   };
-  thread_local Guard guard;
-  (void)guard;
+  thread_local Guard guard;  // registered when control first passes here
   return cache;
 }
 
@@ -61,7 +65,7 @@ inline HugeBlockCache& huge_block_cache() {
 inline void* take_huge_pages(std::size_t bytes, std::size_t* whole) {
   HugeBlockCache& cache = huge_block_cache();
   if (cache.block && bytes <= std::size_t(-1) - kHugePage &&
-      (bytes + kHugePage - 1) / kHugePage * kHugePage == cache.size) {
+      whole_huge_pages(bytes) == cache.size) {
     *whole = cache.size;
     void* p = cache.block;
     cache.block = nullptr;
@@ -127,7 +131,7 @@ struct HugePageAllocator {
   void deallocate(T* p, std::size_t n) {
     const std::size_t bytes = n * sizeof(T);
     if (bytes >= kHugePage / 2)
-      give_back_huge_pages(p, (bytes + kHugePage - 1) / kHugePage * kHugePage);
+      give_back_huge_pages(p, whole_huge_pages(bytes));
     else
       std::free(p);
   }
