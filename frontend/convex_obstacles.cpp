@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace omnitraj {
 namespace {
@@ -81,6 +82,13 @@ double ring_cover_excess(double R, int segments) {
 std::vector<ConvexObstacle> convex_cover(const ObstacleMap& map, int ring_segments) {
   ring_segments = std::max(8, ring_segments);
   std::vector<ConvexObstacle> out;
+  out.reserve(map.cylinders.size() + map.rings.size() * ring_segments + map.boxes.size());
+  // The chords' angles are the same on every torus: their sines and cosines once.
+  std::vector<Eigen::Vector2d> turn(map.rings.empty() ? 0 : ring_segments + 1);
+  for (int i = 0; i < static_cast<int>(turn.size()); ++i) {
+    const double th = 2.0 * M_PI * i / ring_segments;
+    turn[i] = Eigen::Vector2d(std::cos(th), std::sin(th));
+  }
   int source = 0;
   for (const auto& c : map.cylinders) {
     ConvexObstacle o;
@@ -97,15 +105,15 @@ std::vector<ConvexObstacle> convex_cover(const ObstacleMap& map, int ring_segmen
     const Vec3 n = r.axis.normalized();
     const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
     const Vec3 u = n.cross(helper).normalized(), v = n.cross(u);
-    auto at = [&](int i) {
-      const double th = 2.0 * M_PI * i / ring_segments;
-      return Vec3(r.center + r.radius * (std::cos(th) * u + std::sin(th) * v));
-    };
+    auto at = [&](int i) { return Vec3(r.center + r.radius * (turn[i].x() * u + turn[i].y() * v)); };
+    const double radius = r.thickness + ring_cover_excess(r.radius, ring_segments);
+    Vec3 a = at(0);
     for (int i = 0; i < ring_segments; ++i) {
       ConvexObstacle o;
       o.kind = ConvexObstacle::Kind::capsule;
-      o.a = at(i), o.b = at(i + 1);
-      o.radius = r.thickness + ring_cover_excess(r.radius, ring_segments);
+      o.a = a, o.b = at(i + 1);  // each chord's end is the next one's start
+      a = o.b;
+      o.radius = radius;
       o.source = source;
       set_bounds(o);
       out.push_back(o);

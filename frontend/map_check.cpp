@@ -20,24 +20,31 @@ MapChecker::MapChecker(const ObstacleMap& map, std::vector<Vec3> shape,
   const Vec3 size = map.hi - map.lo;
   nx_ = std::max(1, static_cast<int>(std::ceil(size.x() / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(size.y() / cell_)));
-  buckets_.assign(static_cast<std::size_t>(nx_) * ny_, {});
+  // Each cell's solids, in solid order, in one array: counted first, then placed.
   const double reach = body_radius_ + options.exact_within;
-  for (int s = 0; s < static_cast<int>(solids_.size()); ++s) {
-    const ConvexObstacle& o = solids_[s];
+  const auto cells_of = [&](const ConvexObstacle& o, auto&& f) {
     auto cell = [&](double x, double lo, int n) {
       return std::clamp(static_cast<int>(std::floor((x - lo) / cell_)), 0, n - 1);
     };
     const int i0 = cell(o.lo.x() - reach, map.lo.x(), nx_), i1 = cell(o.hi.x() + reach, map.lo.x(), nx_);
     const int j0 = cell(o.lo.y() - reach, map.lo.y(), ny_), j1 = cell(o.hi.y() + reach, map.lo.y(), ny_);
     for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) buckets_[static_cast<std::size_t>(j) * nx_ + i].push_back(s);
-  }
+      for (int i = i0; i <= i1; ++i) f(static_cast<std::size_t>(j) * nx_ + i);
+  };
+  bucket_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+  for (const ConvexObstacle& o : solids_) cells_of(o, [&](std::size_t c) { ++bucket_start_[c + 1]; });
+  for (std::size_t c = 1; c < bucket_start_.size(); ++c) bucket_start_[c] += bucket_start_[c - 1];
+  bucket_solids_.resize(static_cast<std::size_t>(bucket_start_.back()));
+  std::vector<int> fill(bucket_start_.begin(), bucket_start_.end() - 1);
+  for (int s = 0; s < static_cast<int>(solids_.size()); ++s)
+    cells_of(solids_[s], [&](std::size_t c) { bucket_solids_[static_cast<std::size_t>(fill[c]++)] = s; });
 }
 
-const std::vector<int>& MapChecker::bucket(const Vec3& p) const {
+std::pair<const int*, const int*> MapChecker::bucket(const Vec3& p) const {
   const int i = std::clamp(static_cast<int>(std::floor((p.x() - map_.lo.x()) / cell_)), 0, nx_ - 1);
   const int j = std::clamp(static_cast<int>(std::floor((p.y() - map_.lo.y()) / cell_)), 0, ny_ - 1);
-  return buckets_[static_cast<std::size_t>(j) * nx_ + i];
+  const std::size_t c = static_cast<std::size_t>(j) * nx_ + i;
+  return {bucket_solids_.data() + bucket_start_[c], bucket_solids_.data() + bucket_start_[c + 1]};
 }
 
 double MapChecker::clearance(const Vec3& p, const Mat3& R, int* nearest) const {
@@ -57,8 +64,9 @@ double MapChecker::clearance(const Vec3& p, const Mat3& R, int* nearest) const {
     }
     return world_[arg];
   };
-  for (int s : bucket(p)) {
-    const ConvexObstacle& o = solids_[s];
+  const auto [first, last] = bucket(p);
+  for (const int* s = first; s != last; ++s) {
+    const ConvexObstacle& o = solids_[static_cast<std::size_t>(*s)];
     // Cheap bound first: centre's distance less the body's radius.
     const double rough = (o.project(p) - p).norm() - body_radius_;
     if (rough >= best) continue;
@@ -107,6 +115,7 @@ MapCheckReport MapChecker::check(const Trajectory& trajectory) const {
   std::vector<double> t;
   std::vector<Vec3> p;
   std::vector<Vec4> q;
+  t.reserve(n + 2), p.reserve(n + 2), q.reserve(n + 2);
   for (int k = 0; k <= n + 1; ++k) {
     const double tk = k <= n ? std::min(T, k * options_.dt) : T;
     if (k == n + 1 && (t.empty() || t.back() >= T - 1e-12)) break;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "problem/trajectory.hpp"
@@ -43,7 +44,7 @@ class MapChecker {
   const ObstacleMap& map() const { return map_; }
 
  private:
-  const std::vector<int>& bucket(const Vec3& p) const;
+  std::pair<const int*, const int*> bucket(const Vec3& p) const;  // the solids near p's cell
   const ObstacleMap& map_;
   std::vector<Vec3> shape_;
   MapCheckOptions options_;
@@ -51,7 +52,8 @@ class MapChecker {
   std::vector<ConvexObstacle> solids_;
   double cell_ = 2.0;
   int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<int>> buckets_;
+  std::vector<int> bucket_start_;   // cell c's solids: bucket_solids_[start[c] .. start[c + 1])
+  std::vector<int> bucket_solids_;
   mutable std::vector<Vec3> world_;  // scratch: the body's vertices in the world
 };
 
