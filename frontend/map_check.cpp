@@ -79,24 +79,84 @@ double MapChecker::clearance(const Vec3& p, const Mat3& R, int* nearest) const {
   return best;
 }
 
+// Most samples need no distance computation. Between two poses every point of the body moves
+// by at most the largest move of a vertex (a point of the hull is the same convex combination
+// of the vertices in both), and a distance to a fixed set moves by no more than the set it is
+// measured from, so clearance(k) >= clearance(j) - move(j, k); a reported clearance is a lower
+// bound, so the reported one at j may stand in for clearance(j). A sample whose bound exceeds
+// 0 and the least clearance reported so far by more than GJK's tolerance can then be neither
+// the least nor a collision, and is counted without its distances. The samples every kStride-th
+// are computed first, so that the least clearance is known early and each skipped sample
+// has a computed one on either side.
+namespace {
+constexpr std::size_t kStride = 16;
+constexpr double kMargin = 1e-6;  // above GJK's tolerance (1e-7): a skipped sample would
+                                  // have reported more than the least clearance
+}  // namespace
+
+void MapChecker::place(const Vec3& p, const Vec4& q, std::vector<Vec3>& world) const {
+  const Mat3 R = rotation_matrix(q);
+  world.resize(shape_.size());
+  for (std::size_t l = 0; l < shape_.size(); ++l) world[l] = p + R * shape_[l];
+}
+
 MapCheckReport MapChecker::check(const std::vector<double>& t, const std::vector<Vec3>& p,
                                  const std::vector<Vec4>& q) const {
+  const std::size_t n = t.size();
+  std::vector<double> value(n, 0.0);
+  std::vector<int> who(n, -2);
+  std::vector<char> computed(n, 0);
+  double least = std::numeric_limits<double>::infinity();
+  const auto compute = [&](std::size_t k) {
+    value[k] = clearance(p[k], rotation_matrix(q[k]), &who[k]);
+    computed[k] = 1;
+    least = std::min(least, value[k]);
+  };
+  for (std::size_t k = 0; k < n; k += kStride) compute(k);
+  // The largest move of a vertex between the poses `a` and `b` (vertices in the world).
+  const auto move = [](const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    double m = 0.0;
+    for (std::size_t l = 0; l < a.size(); ++l) m = std::max(m, (a[l] - b[l]).norm());
+    return m;
+  };
+  std::vector<Vec3> here, before, after;
+  std::size_t prev = 0, next = 0;  // computed samples on either side of k
+  if (n > 0) place(p[0], q[0], before);
+  for (std::size_t k = 1; k < n; ++k) {
+    if (k % kStride == 0) {  // computed in the first pass
+      prev = k;
+      place(p[k], q[k], before);
+      continue;
+    }
+    if (next <= k) {
+      next = std::min(n, (k / kStride + 1) * kStride);
+      if (next < n) place(p[next], q[next], after);
+    }
+    place(p[k], q[k], here);
+    double bound = value[prev] - move(before, here);
+    if (next < n) bound = std::max(bound, value[next] - move(after, here));
+    if (bound > least + kMargin && bound > kMargin) continue;
+    compute(k);
+    prev = k;
+    before.swap(here);
+  }
+  // The report in time order, as if every sample had been computed: a skipped one is above
+  // the least clearance and above 0.
   MapCheckReport r;
   r.min_clearance = std::numeric_limits<double>::infinity();
-  int who = -2;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const Mat3 R = rotation_matrix(q[k]);
-    int near = -2;
-    const double c = clearance(p[k], R, &near);
+  int nearest = -2;
+  for (std::size_t k = 0; k < n; ++k) {
     ++r.samples;
+    if (!computed[k]) continue;
+    const double c = value[k];
     if (c <= 0.0) {
       ++r.colliding_samples;
       if (r.first_collision < 0.0) r.first_collision = t[k];
     }
-    if (c < r.min_clearance) r.min_clearance = c, r.at_time = t[k], who = near;
+    if (c < r.min_clearance) r.min_clearance = c, r.at_time = t[k], nearest = who[k];
   }
   r.collision_free = r.colliding_samples == 0;
-  r.nearest = who == -1 ? "bounds" : who >= 0 ? map_.obstacle_name(who) : "";
+  r.nearest = nearest == -1 ? "bounds" : nearest >= 0 ? map_.obstacle_name(nearest) : "";
   return r;
 }
 

@@ -2,7 +2,10 @@
 // samples, the distance between the whole body (the convex hull of its vertices, so edges and
 // faces count, not only vertices) and every nearby obstacle, by GJK against cylinders and
 // boxes as they are and tori as a fine capsule cover (which contains the torus), and the body's vertices against the bounds. Distances are lower
-// bounds, so "collision-free" never passes a body that touches an obstacle at a sample.
+// bounds, so "collision-free" never passes a body that touches an obstacle at a sample. A sample
+// whose clearance the computed samples around it bound above 0 and above the least clearance is
+// counted without its distances (map_check.cpp); the report is the one computing every sample
+// would give.
 // (The capsules stick out of a torus by at most 2 R (1 - cos(pi / segments)), 1.5e-4 R at 256.)
 #pragma once
 
@@ -45,6 +48,7 @@ class MapChecker {
 
  private:
   std::pair<const int*, const int*> bucket(const Vec3& p) const;  // the solids near p's cell
+  void place(const Vec3& p, const Vec4& q, std::vector<Vec3>& world) const;  // the vertices
   const ObstacleMap& map_;
   std::vector<Vec3> shape_;
   MapCheckOptions options_;

@@ -50,7 +50,7 @@ omnitraj_test(scenario_test LIBS omnitraj)
 omnitraj_test(cli_test LIBS omnitraj)
 omnitraj_test(initial_guess_test LIBS omnitraj)
 omnitraj_test(bench_runner_test LIBS omnitraj)
-foreach(t map_test occupancy_grid_test path_search_test column_distance_test
+foreach(t map_test map_check_test occupancy_grid_test path_search_test column_distance_test
           corridor_generation_test pipeline_test bench_command_test constrained_test plugin_test
           check_test omav_limits_test simulate_test determinism_test failure_handling_test)
   omnitraj_test(${t} LIBS omnitraj)
