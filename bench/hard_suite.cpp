@@ -652,9 +652,7 @@ WitnessCheck check_witness(const ProblemSpec& problem, const Witness& witness,
   for (const Vec3& v : shape) radius = std::max(radius, v.norm());
   // m the body at (p, R) keeps from polytope k shrunk by the margin (< 0: outside).
   auto body_spare = [&](int k, const Vec3& p, const Mat3& R) {
-    double worst = -std::numeric_limits<double>::infinity();
-    for (const Vec3& v : shape) worst = std::max(worst, P[k].signed_distance(p + R * v));
-    return -worst - c.margin;
+    return -P[k].signed_distance(shape, p, R) - c.margin;
   };
   const double start_spare = body_spare(0, problem.start.position, rotation_matrix(problem.start.attitude));
   if (start_spare < 0)

@@ -26,10 +26,7 @@ std::vector<Vec4> candidate_attitudes() {
 
 double body_protrusion(const ConvexPolytope& region, const std::vector<Vec3>& shape,
                        const Vec3& p, const Vec4& q) {
-  const Mat3 R = rotation_matrix(q);
-  double worst = -1e300;
-  for (const Vec3& v : shape) worst = std::max(worst, region.signed_distance(p + R * v));
-  return worst;
+  return std::max(-1e300, region.signed_distance(shape, p, rotation_matrix(q)));
 }
 
 std::optional<BodyFit> fit_body(const ConvexPolytope& region, const std::vector<Vec3>& shape,

@@ -128,6 +128,31 @@ double ConvexPolytope::signed_distance(const Vec3& p) const {
   return worst;
 }
 
+double ConvexPolytope::signed_distance(const std::vector<Vec3>& body, const Vec3& p,
+                                       const Mat3& R) const {
+  constexpr std::size_t kChunk = 8;
+  double worst = -std::numeric_limits<double>::infinity();
+  for (std::size_t first = 0; first < body.size(); first += kChunk) {
+    const std::size_t m = std::min(kChunk, body.size() - first);
+    double x[kChunk], y[kChunk], z[kChunk], lane[kChunk];
+    for (std::size_t l = 0; l < m; ++l) {
+      const Vec3 w = p + R * body[first + l];
+      x[l] = w.x(), y[l] = w.y(), z[l] = w.z();
+      lane[l] = -std::numeric_limits<double>::infinity();
+    }
+    for (int k = 0; k < size(); ++k) {
+      const double a = normals(k, 0), b = normals(k, 1), c = normals(k, 2), d = offsets[k];
+      // (a x + b y) + c z: the association of Eigen's dot of a row of the row-major
+      // normals (one packet of two, then the third), so every value is the one
+      // signed_distance(p) forms (tests/polytope_test.cpp).
+      for (std::size_t l = 0; l < m; ++l)
+        lane[l] = std::max(lane[l], (a * x[l] + b * y[l]) + c * z[l] - d);
+    }
+    for (std::size_t l = 0; l < m; ++l) worst = std::max(worst, lane[l]);
+  }
+  return worst;
+}
+
 Vec3 ConvexPolytope::centroid() const {
   if (vertices.empty()) return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   Vec3 c = Vec3::Zero();

@@ -20,6 +20,11 @@ struct ConvexPolytope {
   int size() const { return static_cast<int>(offsets.size()); }
   // max_k (n_k . p - d_k): <= 0 inside, > 0 is the distance outside the worst plane.
   double signed_distance(const Vec3& p) const;
+  // max over the body's vertices v of signed_distance(p + R v): how far the body at (p, R)
+  // sticks out (<= 0 inside). The same values as that loop over the vertices, formed with the
+  // planes outside and the vertices inside, which the compiler vectorises (the dense check
+  // runs it at every sample).
+  double signed_distance(const std::vector<Vec3>& body, const Vec3& p, const Mat3& R) const;
   bool contains(const Vec3& p, double tol = 0.0) const { return signed_distance(p) <= tol; }
   Vec3 centroid() const;        // mean of the vertices (an interior point when full-dimensional)
 };

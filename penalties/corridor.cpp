@@ -144,10 +144,7 @@ void CorridorPenalty::residuals(const SampleState& s, double* r, StateGradient* 
 }
 
 double CorridorPenalty::violation(const SampleState& s) const {
-  const ConvexPolytope& P = given_[s.polytope];
-  double worst = -std::numeric_limits<double>::infinity();
-  for (const Vec3& v : shape_) worst = std::max(worst, P.signed_distance(s.p + s.R * v));
-  return worst;
+  return given_[s.polytope].signed_distance(shape_, s.p, s.R);
 }
 
 }  // namespace omnitraj

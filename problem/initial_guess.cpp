@@ -55,9 +55,7 @@ Vec4 times(const Vec4& a, const Vec4& b) {
 double protrusion(const ConvexPolytope& P, const std::vector<Vec3>& shape, const Vec3& p,
                   const Vec4& q) {
   const Mat3 R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
-  double worst = -1e300;
-  for (const Vec3& v : shape) worst = std::max(worst, P.signed_distance(p + R * v));
-  return worst;
+  return std::max(-1e300, P.signed_distance(shape, p, R));
 }
 
 // q turned by angle a about body axis `axis`.

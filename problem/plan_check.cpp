@@ -49,11 +49,9 @@ CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajec
     Vec3 sigma;
     const SampleState s = trajectory.sample(t, &sigma);
     const ConvexPolytope& P = model.corridor.given[s.polytope];
-    for (const Vec3& v : model.spec.vehicle.shape) {
-      double d = P.signed_distance(s.p + s.R * v);
-      if (std::isnan(d)) d = std::numeric_limits<double>::infinity();
-      if (d > report.body_outside) report.body_outside = d, report.body_outside_time = t;
-    }
+    double d = P.signed_distance(model.spec.vehicle.shape, s.p, s.R);
+    if (std::isnan(d)) d = std::numeric_limits<double>::infinity();
+    if (d > report.body_outside) report.body_outside = d, report.body_outside_time = t;
     for (size_t i = 0; i < model.terms.size(); ++i) {
       double v = model.terms[i].penalty->violation(s);
       if (std::isnan(v)) v = std::numeric_limits<double>::infinity();  // never "satisfied"

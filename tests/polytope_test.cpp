@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 namespace omnitraj {
@@ -352,6 +353,42 @@ TEST(Polytope, DistancesAndCentroid) {
   EXPECT_TRUE(p.contains(Vec3(2, 4, 6)));
   EXPECT_FALSE(p.contains(Vec3(2, 4, 6.1)));
   EXPECT_TRUE(p.contains(Vec3(2, 4, 6.1), 0.2));
+}
+
+// The body's signed distance is the loop over its vertices, bit for bit: the same values (an
+// association of the dot product other than Eigen's differs in the last bits at about a third
+// of them), for bodies of fewer vertices than one chunk, exactly one, and several.
+TEST(Polytope, BodySignedDistanceIsTheLoopOverItsVertices) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int outside = 0, inside = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    PlaneList planes;  // a random polytope around a far-off centre, as in UTM-like maps
+    const Vec3 centre(3e5 + 10 * u(rng), 5e6 + 10 * u(rng), 20 * u(rng));
+    for (int k = 0; k < 8 + trial % 13; ++k) {
+      const Vec3 n = Vec3(u(rng), u(rng), u(rng)).normalized();
+      planes.add(n, n.dot(centre) + 1.5 + u(rng));
+    }
+    for (int a = 0; a < 3; ++a) {  // bounded
+      planes.add(Vec3::Unit(a), centre[a] + 3.0);
+      planes.add(-Vec3::Unit(a), -centre[a] + 3.0);
+    }
+    const PolytopeResult r = planes.make();
+    ASSERT_TRUE(r.polytope) << r.message;
+    const ConvexPolytope& P = *r.polytope;
+    std::vector<Vec3> body(static_cast<std::size_t>(1 + trial % 20));
+    for (Vec3& v : body) v = 0.6 * Vec3(u(rng), u(rng), u(rng));
+    const Vec3 p = centre + 1.2 * Vec3(u(rng), u(rng), u(rng));
+    const Mat3 R = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+    double loop = -std::numeric_limits<double>::infinity();
+    for (const Vec3& v : body) loop = std::max(loop, P.signed_distance(p + R * v));
+    EXPECT_EQ(P.signed_distance(body, p, R), loop) << "trial " << trial;
+    ++(loop > 0.0 ? outside : inside);
+  }
+  EXPECT_GT(outside, 20);
+  EXPECT_GT(inside, 20);
+  EXPECT_EQ(ConvexPolytope().signed_distance(std::vector<Vec3>{}, Vec3::Zero(), Mat3::Identity()),
+            -std::numeric_limits<double>::infinity());
 }
 
 TEST(Intersect, OverlappingBoxes) {
