@@ -53,7 +53,9 @@ Poses flight(std::mt19937& rng, const ObstacleMap& map, int n, double speed, dou
   Vec3 p = lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo);
   Vec3 heading = Vec3(s(rng), s(rng), 0.3 * s(rng)).normalized();
   const Vec3 axis = Vec3(s(rng), s(rng), s(rng)).normalized();
-  Eigen::Quaterniond q = Eigen::Quaterniond::UnitRandom();
+  // From this test's own generator (UnitRandom draws from std::rand, shared by every test).
+  Eigen::Quaterniond q(s(rng), s(rng), s(rng), s(rng));
+  q.normalize();
   const double dt = 0.01;
   for (int k = 0; k < n; ++k) {
     f.t.push_back(k * dt);

@@ -379,7 +379,7 @@ TEST(Polytope, BodySignedDistanceIsTheLoopOverItsVertices) {
     std::vector<Vec3> body(static_cast<std::size_t>(1 + trial % 20));
     for (Vec3& v : body) v = 0.6 * Vec3(u(rng), u(rng), u(rng));
     const Vec3 p = centre + 1.2 * Vec3(u(rng), u(rng), u(rng));
-    const Mat3 R = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+    const Mat3 R = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
     double loop = -std::numeric_limits<double>::infinity();
     for (const Vec3& v : body) loop = std::max(loop, P.signed_distance(p + R * v));
     EXPECT_EQ(P.signed_distance(body, p, R), loop) << "trial " << trial;
