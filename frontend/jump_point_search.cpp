@@ -701,9 +701,11 @@ class Search {
     std::uint32_t& cell_id = ids_.at(static_cast<std::uint32_t>(cell));  // kNone: a new node
     if (cell_id == kNone) {
       cell_id = static_cast<std::uint32_t>(nodes_.size());
-      nodes_.push_back({static_cast<std::uint32_t>(cell), parent, g, succ, succ & ~done, false,
+      const std::uint32_t todo = succ & ~done;
+      nodes_.push_back({static_cast<std::uint32_t>(cell), parent, g, succ, todo, false,
                         heuristic(c)});
-      if (nodes_.back().todo || cell == goal_) push(cell_id);
+      // With no move left to scan only the goal is queued: popping it ends the search.
+      if (todo || cell == goal_) push(cell_id);
       return;
     }
     const std::uint32_t id = cell_id;

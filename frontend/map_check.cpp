@@ -47,11 +47,16 @@ std::pair<const int*, const int*> MapChecker::bucket(const Vec3& p) const {
   return {bucket_solids_.data() + bucket_start_[c], bucket_solids_.data() + bucket_start_[c + 1]};
 }
 
+void MapChecker::place(const Vec3& p, const Mat3& R, std::vector<Vec3>& world) const {
+  world.resize(shape_.size());
+  for (std::size_t l = 0; l < shape_.size(); ++l) world[l] = p + R * shape_[l];
+}
+
 double MapChecker::clearance(const Vec3& p, const Mat3& R, int* nearest) const {
   double best = options_.exact_within;
   int who = -2;  // nothing within exact_within
+  place(p, R, world_);
   for (std::size_t l = 0; l < shape_.size(); ++l) {
-    world_[l] = p + R * shape_[l];
     const double inner = std::min((world_[l] - map_.lo).minCoeff(), (map_.hi - world_[l]).minCoeff());
     if (inner < best) best = inner, who = -1;
   }
@@ -94,11 +99,6 @@ constexpr double kMargin = 1e-6;  // above GJK's tolerance (1e-7): a skipped sam
                                   // have reported more than the least clearance
 }  // namespace
 
-void MapChecker::place(const Vec3& p, const Vec4& q, std::vector<Vec3>& world) const {
-  const Mat3 R = rotation_matrix(q);
-  world.resize(shape_.size());
-  for (std::size_t l = 0; l < shape_.size(); ++l) world[l] = p + R * shape_[l];
-}
 
 MapCheckReport MapChecker::check(const std::vector<double>& t, const std::vector<Vec3>& p,
                                  const std::vector<Vec4>& q) const {
@@ -121,18 +121,18 @@ MapCheckReport MapChecker::check(const std::vector<double>& t, const std::vector
   };
   std::vector<Vec3> here, before, after;
   std::size_t prev = 0, next = 0;  // computed samples on either side of k
-  if (n > 0) place(p[0], q[0], before);
+  if (n > 0) place(p[0], rotation_matrix(q[0]), before);
   for (std::size_t k = 1; k < n; ++k) {
     if (k % kStride == 0) {  // computed in the first pass
       prev = k;
-      place(p[k], q[k], before);
+      place(p[k], rotation_matrix(q[k]), before);
       continue;
     }
     if (next <= k) {
       next = std::min(n, (k / kStride + 1) * kStride);
-      if (next < n) place(p[next], q[next], after);
+      if (next < n) place(p[next], rotation_matrix(q[next]), after);
     }
-    place(p[k], q[k], here);
+    place(p[k], rotation_matrix(q[k]), here);
     double bound = value[prev] - move(before, here);
     if (next < n) bound = std::max(bound, value[next] - move(after, here));
     if (bound > least + kMargin && bound > kMargin) continue;

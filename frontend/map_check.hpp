@@ -48,7 +48,7 @@ class MapChecker {
 
  private:
   std::pair<const int*, const int*> bucket(const Vec3& p) const;  // the solids near p's cell
-  void place(const Vec3& p, const Vec4& q, std::vector<Vec3>& world) const;  // the vertices
+  void place(const Vec3& p, const Mat3& R, std::vector<Vec3>& world) const;  // the vertices
   const ObstacleMap& map_;
   std::vector<Vec3> shape_;
   MapCheckOptions options_;
