@@ -27,6 +27,10 @@ void set_bounds(ConvexObstacle& o) {
       o.lo = o.a.cwiseMin(o.b) - Vec3::Constant(o.radius);
       o.hi = o.a.cwiseMax(o.b) + Vec3::Constant(o.radius);
       break;
+    case ConvexObstacle::Kind::triangle:
+      o.lo = o.a.cwiseMin(o.b).cwiseMin(o.c);
+      o.hi = o.a.cwiseMax(o.b).cwiseMax(o.c);
+      break;
   }
 }
 
@@ -49,6 +53,8 @@ Vec3 ConvexObstacle::project(const Vec3& p) const {
       const double len = r.norm();
       return len > radius ? Vec3(c + r * (radius / len)) : p;
     }
+    case Kind::triangle:
+      return closest_on_triangle(a, b, c, p);
   }
   return p;
 }
@@ -71,6 +77,10 @@ Vec3 ConvexObstacle::support(const Vec3& d) const {
       if (len > 0.0) s += d * (radius / len);
       return s;
     }
+    case Kind::triangle: {
+      const double da = d.dot(a), db = d.dot(b), dc = d.dot(c);
+      return da >= db ? (da >= dc ? a : c) : (db >= dc ? b : c);
+    }
   }
   return a;
 }
@@ -82,7 +92,8 @@ double ring_cover_excess(double R, int segments) {
 std::vector<ConvexObstacle> convex_cover(const ObstacleMap& map, int ring_segments) {
   ring_segments = std::max(8, ring_segments);
   std::vector<ConvexObstacle> out;
-  out.reserve(map.cylinders.size() + map.rings.size() * ring_segments + map.boxes.size());
+  out.reserve(map.cylinders.size() + map.rings.size() * ring_segments + map.boxes.size() +
+              map.mesh.faces.size());
   // The chords' angles are the same on every torus: their sines and cosines once.
   std::vector<Eigen::Vector2d> turn(map.rings.empty() ? 0 : ring_segments + 1);
   for (int i = 0; i < static_cast<int>(turn.size()); ++i) {
@@ -124,6 +135,15 @@ std::vector<ConvexObstacle> convex_cover(const ObstacleMap& map, int ring_segmen
     ConvexObstacle o;
     o.kind = ConvexObstacle::Kind::box;
     o.a = b.min, o.b = b.max;
+    o.source = source++;
+    set_bounds(o);
+    out.push_back(o);
+  }
+  const auto& v = map.mesh.vertices;
+  for (const auto& f : map.mesh.faces) {
+    ConvexObstacle o;
+    o.kind = ConvexObstacle::Kind::triangle;
+    o.a = v[f[0]], o.b = v[f[1]], o.c = v[f[2]];
     o.source = source++;
     set_bounds(o);
     out.push_back(o);

@@ -1,6 +1,7 @@
 // The map's obstacles as convex solids, for the corridor generator and the obstacle check:
-// cylinders and boxes as they are, each torus covered by capsules (one per chord of its centre
-// circle, radius thickness + sagitta, so that their union contains the whole torus).
+// cylinders, boxes and a mesh's triangles as they are, each torus covered by capsules (one per
+// chord of its centre circle, radius thickness + sagitta, so that their union contains the whole
+// torus).
 #pragma once
 
 #include <vector>
@@ -10,11 +11,11 @@
 namespace omnitraj {
 
 struct ConvexObstacle {
-  enum class Kind { cylinder, capsule, box };
+  enum class Kind { cylinder, capsule, box, triangle };
   Kind kind = Kind::box;
   // cylinder: axis from a to b (vertical), radius; capsule: segment a-b, radius;
-  // box: a = min, b = max.
-  Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+  // box: a = min, b = max; triangle: a, b, c.
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero(), c = Vec3::Zero();
   double radius = 0.0;
   int source = -1;          // index of the map obstacle it covers (ObstacleMap::obstacle_name)
   Vec3 lo, hi;              // axis-aligned bounding box

@@ -88,13 +88,43 @@ json vec_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return a;
 }
 
+// "mesh": {"vertices": [[x, y, z], ...], "faces": [[i, j, k], ...]}, every index a vertex's.
+void read_mesh(const MapReader& r, const json& m, TriangleMesh& mesh) {
+  r.object(m, "mesh");
+  r.only_keys(m, "mesh", {"vertices", "faces"});
+  const json& vertices = r.array(r.required(m, "mesh", "vertices"), "mesh.vertices");
+  const json& faces = r.array(r.required(m, "mesh", "faces"), "mesh.faces");
+  if (faces.size() > kMaxMeshFaces)
+    r.fail("mesh.faces", fmt::format("the mesh has {} faces, more than the {} allowed",
+                                     faces.size(), kMaxMeshFaces));
+  mesh.vertices.reserve(vertices.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    mesh.vertices.push_back(r.vec<3>(vertices[i], fmt::format("mesh.vertices[{}]", i)));
+  const double n = static_cast<double>(vertices.size());
+  mesh.faces.reserve(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const std::string f = fmt::format("mesh.faces[{}]", i);
+    const Vec3 ids = r.vec<3>(faces[i], f);
+    std::array<int, 3> face{};
+    for (int k = 0; k < 3; ++k) {
+      if (!(ids[k] >= 0.0 && ids[k] < n && ids[k] == std::floor(ids[k])))
+        r.fail(fmt::format("{}[{}]", f, k),
+               fmt::format("must be a vertex index, 0 to {} (got {})", vertices.size() - 1, ids[k]));
+      face[k] = static_cast<int>(ids[k]);
+    }
+    mesh.faces.push_back(face);
+  }
+}
+
 }  // namespace
 
 std::string ObstacleMap::obstacle_name(int i) const {
   const int nc = static_cast<int>(cylinders.size()), nr = static_cast<int>(rings.size());
   if (i < nc) return fmt::format("cylinders[{}]", i);
   if (i < nc + nr) return fmt::format("rings[{}]", i - nc);
-  return fmt::format("boxes[{}]", i - nc - nr);
+  const int nb = static_cast<int>(boxes.size());
+  if (i < nc + nr + nb) return fmt::format("boxes[{}]", i - nc - nr);
+  return fmt::format("mesh.faces[{}]", i - nc - nr - nb);
 }
 
 double distance(const Cylinder& c, const Vec3& p) {
@@ -114,11 +144,50 @@ double distance(const Box& b, const Vec3& p) {
   return out.norm();
 }
 
+// The nearest point lies in one of the triangle's seven Voronoi regions (three vertices, three
+// edges, the face); the barycentric tests below pick it from p's projections on the edges.
+Vec3 closest_on_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + ab * (d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + ac * (d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const double denom = va + vb + vc;
+  if (!(std::abs(denom) > 0.0)) {  // degenerate (collinear) triangle: its longest edge
+    Vec3 best = a;
+    for (const auto& [u, w] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+      const Vec3 d = w - u;
+      const double dd = d.squaredNorm();
+      const Vec3 x = dd > 0.0 ? Vec3(u + d * std::clamp((p - u).dot(d) / dd, 0.0, 1.0)) : u;
+      if ((x - p).squaredNorm() < (best - p).squaredNorm()) best = x;
+    }
+    return best;
+  }
+  return a + ab * (vb / denom) + ac * (vc / denom);
+}
+
+double distance_to_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p) {
+  return (closest_on_triangle(a, b, c, p) - p).norm();
+}
+
 double distance_to_obstacles(const ObstacleMap& map, const Vec3& p) {
   double d = std::numeric_limits<double>::infinity();
   for (const auto& c : map.cylinders) d = std::min(d, distance(c, p));
   for (const auto& r : map.rings) d = std::min(d, distance(r, p));
   for (const auto& b : map.boxes) d = std::min(d, distance(b, p));
+  const auto& v = map.mesh.vertices;
+  for (const auto& f : map.mesh.faces) d = std::min(d, distance_to_triangle(v[f[0]], v[f[1]], v[f[2]], p));
   return d;
 }
 
@@ -144,6 +213,12 @@ json map_to_json(const ObstacleMap& map) {
   j["cylinders"] = cyl;
   j["rings"] = rings;
   j["boxes"] = boxes;
+  if (!map.mesh.empty()) {
+    json vertices = json::array(), faces = json::array();
+    for (const Vec3& v : map.mesh.vertices) vertices.push_back(vec_json(v));
+    for (const auto& f : map.mesh.faces) faces.push_back({f[0], f[1], f[2]});
+    j["mesh"] = {{"vertices", vertices}, {"faces", faces}};
+  }
   return j;
 }
 
@@ -151,7 +226,8 @@ ObstacleMap map_from_json(const json& doc, const std::string& source) {
   MapReader r(source);
   r.object(doc, "");
   r.only_keys(doc, "",
-              {"format", "bounds", "cylinders", "rings", "boxes", "start", "goal", "generator"});
+              {"format", "bounds", "cylinders", "rings", "boxes", "mesh", "start", "goal",
+               "generator"});
   const json& format = r.required(doc, "", "format");
   if (!format.is_string() || format.get<std::string>() != kMapFormat)
     r.fail("format", fmt::format("must be \"{}\" (got {})", kMapFormat, capped(format.dump())));
@@ -229,6 +305,7 @@ ObstacleMap map_from_json(const json& doc, const std::string& source) {
       map.boxes.push_back(b);
     }
   }
+  if (doc.contains("mesh")) read_mesh(r, doc["mesh"], map.mesh);
   return map;
 }
 
@@ -245,11 +322,20 @@ void write_map_file(const std::string& path, const ObstacleMap& map) {
     text += first ? "" : ",\n";
     first = false;
     text += " " + json(it.key()).dump() + ": ";
-    if (it->is_array() && !it->empty()) {
+    const auto rows = [&text](const json& a, const char* indent) {
       text += "[\n";
-      for (std::size_t i = 0; i < it->size(); ++i)
-        text += "  " + (*it)[i].dump() + (i + 1 < it->size() ? ",\n" : "\n");
-      text += " ]";
+      for (std::size_t i = 0; i < a.size(); ++i)
+        text += indent + a[i].dump() + (i + 1 < a.size() ? ",\n" : "\n");
+      text += std::string(indent).substr(1) + "]";
+    };
+    if (it->is_array() && !it->empty()) {
+      rows(*it, "  ");
+    } else if (it.key() == "mesh") {
+      text += "{\n  \"vertices\": ";
+      rows((*it)["vertices"], "   ");
+      text += ",\n  \"faces\": ";
+      rows((*it)["faces"], "   ");
+      text += "\n }";
     } else {
       text += it->dump();
     }

@@ -1,9 +1,11 @@
-// The obstacle map: an axis-aligned bounding box of the world and the solid obstacles in it
-// (vertical cylinders, tori, boxes), as read from and written to omnitraj-map/1 files.
-// Everything outside `bounds` counts as occupied too (floor, ceiling and walls).
+// The obstacle map: an axis-aligned bounding box of the world and the obstacles in it (vertical
+// cylinders, tori and boxes as solids; a mesh's triangles as the surfaces they are), as read from
+// and written to omnitraj-map/1 files. Everything outside `bounds` counts as occupied too
+// (floor, ceiling and walls).
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -37,19 +39,30 @@ struct Box {
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();
 };
 
+// A triangle soup as read from a mesh file (frontend/mesh_reader.hpp): each face is the
+// closed triangle of its three vertices. A mesh is a surface, not a solid: the inside of a
+// closed mesh is not an obstacle, and a path cannot reach it from outside without crossing
+// the surface.
+struct TriangleMesh {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> faces;  // indices into vertices
+  bool empty() const { return faces.empty(); }
+};
+
 struct ObstacleMap {
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  // bounds
   std::vector<Cylinder> cylinders;
   std::vector<Ring> rings;
   std::vector<Box> boxes;
+  TriangleMesh mesh;
   // Optional suggestions stored with generated maps (used when --start/--goal are not given).
   std::optional<Vec3> start, goal;
   nlohmann::json generator;  // how the map was made (null when unknown)
 
   int obstacle_count() const {
-    return static_cast<int>(cylinders.size() + rings.size() + boxes.size());
+    return static_cast<int>(cylinders.size() + rings.size() + boxes.size() + mesh.faces.size());
   }
-  // "cylinders[12]", "rings[3]", "boxes[0]" for obstacle i in that order.
+  // "cylinders[12]", "rings[3]", "boxes[0]", "mesh.faces[7]" for obstacle i in that order.
   std::string obstacle_name(int i) const;
 };
 
@@ -70,6 +83,9 @@ inline double cylinder_distance(double radial, double axial) {
 }
 double distance(const Ring& r, const Vec3& p);
 double distance(const Box& b, const Vec3& p);
+// The point of triangle (a, b, c) nearest to p (Voronoi regions of its vertices, edges, face).
+Vec3 closest_on_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p);
+double distance_to_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p);
 // Distance from p to the nearest obstacle of the map (not the bounds); +inf when there is none.
 double distance_to_obstacles(const ObstacleMap& map, const Vec3& p);
 

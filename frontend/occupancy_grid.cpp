@@ -124,6 +124,35 @@ class GridRasteriser {
     });
   }
 
+  // A mesh's triangle blocks the cells it overlaps when each cell is grown by the clearance on
+  // every side (triangle_box_overlap: exact). That box holds every point within `clearance` of
+  // the cell, so a free cell keeps the clearance as the other solids' cells do, with fewer
+  // cells blocked than the centre's reach would block. A triangle is convex, so in each
+  // column the cells it overlaps are one run; a column whose whole height misses it is skipped.
+  void triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const double half = 0.5 * g_.h_ + g_.clearance_;
+    const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+    const auto p = clamped(g_.cell_of(lo - Vec3::Constant(g_.clearance_)));
+    const auto q = clamped(g_.cell_of(hi + Vec3::Constant(g_.clearance_)));
+    const double zc = 0.5 * (g_.center(0, 0, p[2]).z() + g_.center(0, 0, q[2]).z());
+    const double zh = 0.5 * (q[2] - p[2]) * g_.h_ + half;
+    const std::ptrdiff_t step = g_.offset(0, 0, 1);
+    for (int j = p[1]; j <= q[1]; ++j)
+      for (int i = p[0]; i <= q[0]; ++i) {
+        const Vec3 centre = g_.center(i, j, 0);
+        if (!triangle_box_overlap(a, b, c, Vec3(centre.x(), centre.y(), zc),
+                                  Vec3(half, half, zh)))
+          continue;
+        const auto in = [&](int k) {
+          return triangle_box_overlap(a, b, c, g_.center(i, j, k), Vec3::Constant(half));
+        };
+        int k0 = p[2], k1 = q[2];
+        if (!settle_run(k0, k1, p[2], q[2], in)) continue;
+        std::uint8_t* cell = &g_.cells_[g_.index(i, j, k0)];
+        for (int k = k0; k <= k1; ++k, cell += step) *cell = 1;
+      }
+  }
+
   void ring(const Ring& r) {
     // Extent of the torus along each world axis: radius * sqrt(1 - axis_a^2) + thickness.
     Vec3 ext;
@@ -248,6 +277,31 @@ OccupancyGrid::OccupancyGrid(const ObstacleMap& map, double resolution, double c
   for (const auto& c : map.cylinders) r.cylinder(c);
   for (const auto& ring : map.rings) r.ring(ring);
   for (const auto& b : map.boxes) r.box(b);
+  const auto& v = map.mesh.vertices;
+  for (const auto& f : map.mesh.faces) r.triangle(v[f[0]], v[f[1]], v[f[2]]);
+}
+
+// The separating axis test (Akenine-Moller's thirteen axes): a triangle and a box overlap
+// unless their projections on some axis are disjoint, and for a triangle and a box the axes to
+// try are the box's three, the triangle's normal and the nine products of an edge with a box
+// axis. Touching counts as overlap.
+bool triangle_box_overlap(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& centre,
+                          const Vec3& half) {
+  const Vec3 v0 = a - centre, v1 = b - centre, v2 = c - centre;
+  for (int k = 0; k < 3; ++k) {
+    if (std::min({v0[k], v1[k], v2[k]}) > half[k]) return false;
+    if (std::max({v0[k], v1[k], v2[k]}) < -half[k]) return false;
+  }
+  const Vec3 e[3] = {v1 - v0, v2 - v1, v0 - v2};
+  const auto separates = [&](const Vec3& axis) {
+    const double p0 = axis.dot(v0), p1 = axis.dot(v1), p2 = axis.dot(v2);
+    const double r = half.dot(axis.cwiseAbs());
+    return std::min({p0, p1, p2}) > r || std::max({p0, p1, p2}) < -r;
+  };
+  for (const Vec3& edge : e)
+    for (int k = 0; k < 3; ++k)
+      if (separates(edge.cross(Vec3::Unit(k)))) return false;
+  return !separates(e[0].cross(e[1]));
 }
 
 std::size_t OccupancyGrid::blocked_count() const {

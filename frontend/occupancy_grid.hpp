@@ -4,6 +4,9 @@
 // is at least `clearance` from every obstacle and from the bounds, which is what the path and
 // the corridor seeds rely on.
 //
+// A mesh's triangles block the cells they overlap when each cell is grown by `clearance` on
+// every side (exact box-triangle overlap), which keeps the same promise.
+//
 // The cells are stored with a border one cell wide that is always blocked, so that a search
 // can step to any of a cell's 26 neighbours by a fixed offset of its storage index without a
 // bounds check (offset()).
@@ -77,5 +80,10 @@ class OccupancyGrid {
 
   friend class GridRasteriser;
 };
+
+// Whether the closed triangle (a, b, c) and the closed box centre +- half meet (separating
+// axes; exact up to rounding).
+bool triangle_box_overlap(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& centre,
+                          const Vec3& half);
 
 }  // namespace omnitraj

@@ -38,6 +38,12 @@ inline constexpr std::size_t kMaxTrajectorySamples = 200'001;  // what the write
 
 // ---- map files and point clouds (frontend/)
 inline constexpr std::size_t kMaxMapObstacles = 100'000;  // cylinders + rings + boxes
+// A mesh's triangles (a map's "mesh", a mesh file): a building scanned at centimetres has a
+// few million; each costs ~80 bytes in the map and the BVH of the check.
+inline constexpr std::size_t kMaxMeshFaces = 5'000'000;
+inline constexpr std::size_t kMaxMeshFileBytes = 2048 * kMiB;
+// An OctoMap's occupied leaves, each a box of the map.
+inline constexpr std::size_t kMaxOctreeLeaves = 5'000'000;
 inline constexpr std::size_t kMaxCloudFileBytes = 1024 * kMiB;
 inline constexpr std::size_t kMaxCloudPoints = 10'000'000;
 inline constexpr std::size_t kMaxCloudLineBytes = 4096;     // a text cloud's line
