@@ -17,6 +17,14 @@ MapChecker::MapChecker(const ObstacleMap& map, std::vector<Vec3> shape,
   for (const Vec3& v : shape_) body_radius_ = std::max(body_radius_, v.norm());
   world_.resize(shape_.size());
   solids_ = convex_cover(map, options.ring_segments);
+  // The mesh's triangles go to FCL's hierarchy, not to the columns' lists.
+  solids_.erase(std::remove_if(solids_.begin(), solids_.end(),
+                               [](const ConvexObstacle& o) { return o.kind == ConvexObstacle::Kind::triangle; }),
+                solids_.end());
+  if (!map.mesh.empty()) {
+    mesh_.emplace(map.mesh, shape_);
+    mesh_first_ = map.obstacle_count() - static_cast<int>(map.mesh.faces.size());
+  }
   const Vec3 size = map.hi - map.lo;
   nx_ = std::max(1, static_cast<int>(std::ceil(size.x() / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(size.y() / cell_)));
@@ -79,6 +87,11 @@ double MapChecker::clearance(const Vec3& p, const Mat3& R, int* nearest) const {
     const GjkResult g = gjk_distance(body_support, [&o](const Vec3& d) { return o.support(d); },
                                      1e-7, 200, best);
     if (g.lower < best) best = g.lower, who = o.source;
+  }
+  if (mesh_) {
+    int face = -1;
+    const double d = mesh_->signed_distance(p, R, &face);
+    if (d < best) best = d, who = face >= 0 ? mesh_first_ + face : mesh_first_;
   }
   if (nearest) *nearest = who;
   return best;

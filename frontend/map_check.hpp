@@ -1,7 +1,9 @@
 // The obstacle check of a trajectory against the map itself (not the corridor): on dense
 // samples, the distance between the whole body (the convex hull of its vertices, so edges and
 // faces count, not only vertices) and every nearby obstacle, by GJK against cylinders and
-// boxes as they are and tori as a fine capsule cover (which contains the torus), and the body's vertices against the bounds. Distances are lower
+// boxes as they are and tori as a fine capsule cover (which contains the torus), by FCL against
+// a mesh's triangles (frontend/fcl_mesh_distance.hpp), and the body's vertices against the
+// bounds. Distances are lower
 // bounds, so "collision-free" never passes a body that touches an obstacle at a sample. A sample
 // whose clearance the computed samples around it bound above 0 and above the least clearance is
 // counted without its distances (map_check.cpp); the report is the one computing every sample
@@ -9,12 +11,14 @@
 // (The capsules stick out of a torus by at most 2 R (1 - cos(pi / segments)), 1.5e-4 R at 256.)
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "problem/trajectory.hpp"
 #include "frontend/convex_obstacles.hpp"
+#include "frontend/fcl_mesh_distance.hpp"
 
 namespace omnitraj {
 
@@ -26,7 +30,8 @@ struct MapCheckOptions {
 
 struct MapCheckReport {
   bool collision_free = true;  // no sample touches an obstacle or leaves the bounds
-  double min_clearance = 0.0;  // m, over samples, obstacles and bounds (a lower bound)
+  double min_clearance = 0.0;  // m, over samples, obstacles and bounds (a lower bound);
+                               // in contact with a mesh, minus FCL's penetration depth
   double at_time = 0.0;
   std::string nearest;         // "cylinders[3]", "rings[0]", "boxes[1]" or "bounds"
   int samples = 0;
@@ -58,6 +63,8 @@ class MapChecker {
   int nx_ = 1, ny_ = 1;
   std::vector<int> bucket_start_;   // cell c's solids: bucket_solids_[start[c] .. start[c + 1])
   std::vector<int> bucket_solids_;
+  std::optional<FclMeshDistance> mesh_;  // the map's triangles, when it has any
+  int mesh_first_ = 0;                   // obstacle index of the mesh's face 0
   mutable std::vector<Vec3> world_;  // scratch: the body's vertices in the world
 };
 

@@ -165,11 +165,10 @@ TriangleMesh read_mesh_file(const std::string& path, const MeshReadOptions& opti
   check_declared_size(path, ext, bytes);
 
   Assimp::Importer importer;
-  // Lines and points are dropped on the way (they bound nothing), polygons triangulated, and
-  // the scene validated (indices in range) before it is read here.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  // Polygons triangulated, and the scene validated (indices in range) before it is read here;
+  // collect() skips lines and points (they bound nothing).
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
   if (!scene || !scene->mRootNode) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "assimp could not read it";

@@ -296,13 +296,3 @@ ObstacleMap map_from_points(const std::vector<Vec3>& points, const CloudMapOptio
 }
 
 }  // namespace omnitraj
-
-namespace omnitraj {
-
-ObstacleMap load_map_or_cloud(const std::string& path, const CloudMapOptions& options) {
-  const std::string ext = lower(path.size() >= 5 ? path.substr(path.size() - 5) : "");
-  if (ext == ".json") return read_map_file(path);
-  return map_from_points(read_point_cloud(path), options);
-}
-
-}  // namespace omnitraj

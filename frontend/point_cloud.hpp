@@ -17,10 +17,13 @@ namespace omnitraj {
 // on unreadable or malformed input (and on an empty cloud).
 std::vector<Vec3> read_point_cloud(const std::string& path);
 
+// How a file becomes a map (clouds, and meshes and OctoMaps through load_world()).
 struct CloudMapOptions {
   double voxel = 0.1;         // m
   std::optional<Vec3> lo, hi; // bounds; default: the points' bounding box grown by `padding`
   double padding = 1.0;       // m
+  double scale = 1.0;             // meshes: multiplies every coordinate (frontend/mesh_reader.hpp)
+  std::string up_axis = "auto";   // meshes: the file's up axis, turned to z
 };
 
 // Points outside explicit bounds are dropped.
@@ -30,8 +33,8 @@ ObstacleMap map_from_points(const std::vector<Vec3>& points, const CloudMapOptio
 
 namespace omnitraj {
 
-// A map file (".json": omnitraj-map/1) or a point cloud (anything else, voxelised by
-// `options`).
+// The same as load_world() (frontend/world_reader.hpp), which it forwards to; kept for the
+// callers written when only maps and clouds were read.
 ObstacleMap load_map_or_cloud(const std::string& path, const CloudMapOptions& options);
 
 }  // namespace omnitraj

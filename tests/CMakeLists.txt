@@ -52,7 +52,8 @@ omnitraj_test(initial_guess_test LIBS omnitraj)
 omnitraj_test(bench_runner_test LIBS omnitraj)
 foreach(t map_test map_check_test occupancy_grid_test path_search_test column_distance_test
           corridor_generation_test pipeline_test bench_command_test constrained_test plugin_test
-          check_test omav_limits_test simulate_test determinism_test failure_handling_test)
+          check_test omav_limits_test simulate_test determinism_test failure_handling_test
+          mesh_map_test)
   omnitraj_test(${t} LIBS omnitraj)
 endforeach()
 omnitraj_test(solver_conformance_test LIBS omnitraj_solvers)
@@ -113,3 +114,5 @@ if(OMNITRAJ_SANITIZE OR OMNITRAJ_FUZZ)  # about 10 times slower: a share of the 
   target_compile_definitions(study_command_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
 endif()
 omnitraj_test(independent_check_test LIBS omnitraj_verify)
+# GJK against FCL: the test needs FCL's own headers and library.
+omnitraj_test(fcl_agreement_test LIBS omnitraj fcl)
