@@ -18,11 +18,14 @@
 #include "frontend/mesh_worlds.hpp"
 #include "frontend/mesh_writer.hpp"
 #include "frontend/occupancy_grid.hpp"
+#include "io/json_file.hpp"
+#include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 
 namespace omnitraj {
 namespace {
 
+using testing::run_omnitraj;
 using testing::TempDir;
 
 const MeshWorld& world_of(const std::string& kind) {
@@ -376,6 +379,56 @@ TEST(MeshWorlds, RefusesOptionsThatMakeNoWorld) {
   hall.aisle_min = 1.0;
   EXPECT_THROW(warehouse_world(hall), std::invalid_argument);
   EXPECT_THROW(make_world("castle", 1), std::invalid_argument);
+}
+
+TEST(WorldCommand, WritesTheMapTheMeshAndThePairs) {
+  TempDir dir;
+  const MeshWorld w = make_world("warehouse", 4);
+  auto r = run_omnitraj(dir, "world warehouse --seed 4 -o " + dir.file("w.json") + " --pairs " +
+                                 dir.file("pairs.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const ObstacleMap map = read_map_file(dir.file("w.json"));
+  EXPECT_EQ(map.mesh.faces, w.map.mesh.faces);
+  ASSERT_TRUE(map.start && map.goal);
+  EXPECT_EQ(*map.start, *w.map.start);
+  const nlohmann::json pairs = read_json_file(dir.file("pairs.json"));
+  EXPECT_EQ(pairs, world_pairs_json(w));
+  EXPECT_EQ(map.generator["pairs"], pairs["pairs"]);
+  EXPECT_EQ(map.generator["pairs"][0]["label"], passage_name(w.pairs[0].label));
+  // The first passable pair is the map's start and goal.
+  for (const WorldPair& p : w.pairs)
+    if (p.label == Passage::passable && p.start_room != p.goal_room) {
+      EXPECT_EQ(p.start, *map.start);
+      EXPECT_EQ(p.goal, *map.goal);
+      break;
+    }
+
+  const TriangleMesh shaft = make_world("shaft", 1).map.mesh;
+  r = run_omnitraj(dir, "world shaft -o " + dir.file("s.stl"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing::slurp(dir.file("s.stl")), mesh_file_bytes(shaft, "stl"));
+  r = run_omnitraj(dir, "world shaft --format ply -o " + dir.file("s.mesh"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(testing::slurp(dir.file("s.mesh")), mesh_file_bytes(shaft, "ply"));
+}
+
+TEST(WorldCommand, BadInputIsExitTwoAndWritesNothing) {
+  for (const std::string args :
+       {"world castle -o OUT.obj", "world rooms -o OUT.gltf", "world rooms --format pie -o OUT.obj",
+        "world rooms -o OUT.obj --dae-up-axis Y_UP", "world rooms -o OUT.dae --dae-up-axis X_UP",
+        "world rooms -o OUT.dae --dae-meter 0", "world rooms --seed -3 -o OUT.obj",
+        "world rooms --seed 18446744073709551616 -o OUT.obj", "world rooms --seed 1x -o OUT.obj",
+        "world rooms -o OUT.obj --pairs OUT.obj",
+        "world rooms -o OUT.obj --pairs no/such/p.json"}) {
+    TempDir dir;
+    std::string line = args;
+    for (std::size_t at; (at = line.find("OUT")) != std::string::npos;)
+      line.replace(at, 3, dir.file("out"));
+    const auto r = run_omnitraj(dir, line);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << args;
+    EXPECT_EQ(dir.entries(), (std::vector<std::string>{"stderr.txt", "stdout.txt"})) << args;
+  }
 }
 
 }  // namespace
