@@ -81,6 +81,12 @@ std::string stl_bytes(const TriangleMesh& mesh) {
   return out;
 }
 
+// The name is for people; readers go by `meter`.
+const char* unit_name(double meter) {
+  return meter == 1.0 ? "meter" : meter == 0.01 ? "centimeter" : meter == 0.001 ? "millimeter"
+                                                                                : "unit";
+}
+
 std::string dae_text(const TriangleMesh& mesh, const MeshWriteOptions& o) {
   if (!(o.collada_meter > 0.0) || !std::isfinite(o.collada_meter))
     throw InputError("", "collada unit", fmt::format("must be a finite number > 0 (got {})",
@@ -107,7 +113,7 @@ std::string dae_text(const TriangleMesh& mesh, const MeshWriteOptions& o) {
       "      <mesh>\n"
       "        <source id=\"world-positions\">\n"
       "          <float_array id=\"world-positions-array\" count=\"{}\">",
-      o.collada_meter == 1.0 ? "meter" : "unit", o.collada_meter, o.collada_up_axis,
+      unit_name(o.collada_meter), o.collada_meter, o.collada_up_axis,
       3 * mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) {
     // A Y_UP file holds (x, z, -y) of the z-up world: turned to z up, that is (x, y, z) again.

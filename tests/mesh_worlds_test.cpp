@@ -291,34 +291,48 @@ TEST(MeshWorlds, PassableRoutesGoThroughWideEnoughOpenings) {
 // The labels against occupancy grids at 0.1 m: a passable pair is joined with the cells grown
 // by the body's radius (any attitude), a pair that needs a turn only with them grown by half
 // its edge-on width, and a blocked pair not even at half its thickness.
+void check_labels_on_grids(const MeshWorld& w, const std::string& name) {
+  const WorldBody& b = w.body;
+  const Connectivity any(w.map, b.radius());
+  const Connectivity turned(w.map, 0.5 * b.turn_across());
+  const Connectivity thin(w.map, b.half.minCoeff());
+  for (const WorldPair& p : w.pairs) {
+    const std::string what = fmt::format("{}: {} -> {} ({})", name, w.rooms[p.start_room].name,
+                                         w.rooms[p.goal_room].name, passage_name(p.label));
+    switch (p.label) {
+      case Passage::passable:
+        EXPECT_TRUE(any.joined(p.start, p.goal)) << what;
+        break;
+      case Passage::needs_turn:
+        EXPECT_FALSE(any.joined(p.start, p.goal)) << what;
+        EXPECT_TRUE(turned.joined(p.start, p.goal)) << what;
+        break;
+      case Passage::blocked:
+        EXPECT_GE(thin.at(p.start), 0) << what;
+        EXPECT_GE(thin.at(p.goal), 0) << what;
+        EXPECT_FALSE(thin.joined(p.start, p.goal)) << what;
+        break;
+    }
+  }
+}
+
 TEST(MeshWorlds, LabelsHoldOnOccupancyGrids) {
   for (const std::string& kind : world_kinds())
-    for (std::uint64_t seed : {1, 2, 3}) {
-      const MeshWorld w = make_world(kind, seed);
-      const WorldBody& b = w.body;
-      const Connectivity any(w.map, b.radius());
-      const Connectivity turned(w.map, 0.5 * b.turn_across());
-      const Connectivity thin(w.map, b.half.minCoeff());
-      for (const WorldPair& p : w.pairs) {
-        const std::string what =
-            fmt::format("{} seed {}: {} -> {} ({})", kind, seed, w.rooms[p.start_room].name,
-                        w.rooms[p.goal_room].name, passage_name(p.label));
-        switch (p.label) {
-          case Passage::passable:
-            EXPECT_TRUE(any.joined(p.start, p.goal)) << what;
-            break;
-          case Passage::needs_turn:
-            EXPECT_FALSE(any.joined(p.start, p.goal)) << what;
-            EXPECT_TRUE(turned.joined(p.start, p.goal)) << what;
-            break;
-          case Passage::blocked:
-            EXPECT_GE(thin.at(p.start), 0) << what;
-            EXPECT_GE(thin.at(p.goal), 0) << what;
-            EXPECT_FALSE(thin.joined(p.start, p.goal)) << what;
-            break;
-        }
-      }
-    }
+    for (std::uint64_t seed : {1, 2, 3})
+      check_labels_on_grids(make_world(kind, seed), fmt::format("{} seed {}", kind, seed));
+  // Other shapes of building: a row of five rooms, two by two, and a larger body.
+  RoomsOptions row;
+  row.columns = 5, row.rows = 1, row.seed = 7;
+  check_labels_on_grids(rooms_world(row), "rooms 5 x 1");
+  RoomsOptions square;
+  square.columns = 2, square.rows = 2, square.seed = 8;
+  check_labels_on_grids(rooms_world(square), "rooms 2 x 2");
+  WarehouseOptions big;
+  big.body.half = Vec3(0.6, 0.45, 0.15);
+  big.aisle_min = 2.9, big.aisle_max = 4.0;
+  const MeshWorld hall = warehouse_world(big);
+  EXPECT_GT(count(hall, Passage::needs_turn), 0);
+  check_labels_on_grids(hall, "warehouse, body 1.2 x 0.9 x 0.3");
 }
 
 // Walls 1-2 cm thick in cells of 10 cm: with every opening closed by a box of triangles as
