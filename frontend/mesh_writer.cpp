@@ -117,7 +117,7 @@ std::string dae_text(const TriangleMesh& mesh, const MeshWriteOptions& o) {
       3 * mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) {
     // A Y_UP file holds (x, z, -y) of the z-up world: turned to z up, that is (x, y, z) again.
-    const Vec3 w = per_metre * (y_up ? Vec3(v.x(), v.z(), -v.y()) : v);
+    const Vec3 w = per_metre * (y_up ? Vec3(v.x(), v.z(), 0.0 - v.y()) : v);  // no "-0"
     put(" {} {} {}", w.x(), w.y(), w.z());
   }
   put("</float_array>\n"
