@@ -49,6 +49,14 @@ inline constexpr std::size_t kMaxCloudPoints = 10'000'000;
 inline constexpr std::size_t kMaxCloudLineBytes = 4096;     // a text cloud's line
 inline constexpr std::size_t kMaxPlyHeaderBytes = 64 * 1024;
 inline constexpr std::size_t kMaxPlyProperties = 256;       // of the vertex element
+// A PCD file's header (frontend/pcd_reader.hpp) and the bytes of one point (its fields' SIZE
+// x COUNT summed): a real point with normals, colour and a 308-value descriptor takes ~1.3 kB.
+inline constexpr std::size_t kMaxPcdHeaderBytes = 64 * 1024;
+inline constexpr std::size_t kMaxPcdFields = 256;
+inline constexpr std::size_t kMaxPcdPointBytes = 64 * 1024;
+inline constexpr std::size_t kMaxPcdLineBytes = 1024 * 1024;  // an ascii point's line
+// binary_compressed data is decompressed whole, so its size is bounded as a file's is.
+inline constexpr std::size_t kMaxPcdUncompressedBytes = 1024 * kMiB;
 
 // ---- messages
 // A value quoted in a message is cut to this many bytes, so no message repeats a huge input.
