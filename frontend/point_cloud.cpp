@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "frontend/pcd_reader.hpp"
 #include "io/input_limits.hpp"
 
 namespace omnitraj {
@@ -224,7 +225,9 @@ std::vector<Vec3> read_point_cloud(const std::string& path) {
     throw InputError(path, "", fmt::format("is {} bytes, more than the {} MiB a point cloud may have",
                                            bytes, kMaxCloudFileBytes / kMiB));
   const std::string ext = lower(path.size() >= 4 ? path.substr(path.size() - 4) : "");
-  std::vector<Vec3> pts = ext == ".ply" ? read_ply(path, in, bytes) : read_text_cloud(path, in);
+  std::vector<Vec3> pts = ext == ".ply"   ? read_ply(path, in, bytes)
+                          : ext == ".pcd" ? read_pcd(path, in, bytes)
+                                          : read_text_cloud(path, in);
   if (pts.empty()) throw InputError(path, "", "holds no points");
   return pts;
 }

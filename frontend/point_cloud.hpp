@@ -1,8 +1,9 @@
 // Maps from point clouds, so that a real scan can be planned in: points from a text file
 // ("x y z" per line; '#' comments, commas allowed, further columns ignored) or a PLY file
-// (ascii, binary_little_endian or binary_big_endian; the vertex element's x, y, z), turned into
-// occupied voxels, merged greedily into few boxes. Each point lies in some box, so a corridor
-// free of the boxes is free of the points.
+// (ascii, binary_little_endian or binary_big_endian; the vertex element's x, y, z) or a PCD
+// file (PCL's format, frontend/pcd_reader.hpp: ascii, binary or binary_compressed; x, y, z,
+// NaN points dropped), turned into occupied voxels, merged greedily into few boxes. Each point
+// lies in some box, so a corridor free of the boxes is free of the points.
 #pragma once
 
 #include <optional>
@@ -13,8 +14,8 @@
 
 namespace omnitraj {
 
-// By extension: ".ply" (any case) is PLY, anything else text. InputError(path, where, problem)
-// on unreadable or malformed input (and on an empty cloud).
+// By extension: ".ply" (any case) is PLY, ".pcd" (any case) PCD, anything else text.
+// InputError(path, where, problem) on unreadable or malformed input (and on an empty cloud).
 std::vector<Vec3> read_point_cloud(const std::string& path);
 
 struct CloudMapOptions {
