@@ -61,6 +61,12 @@ omnitraj_test(cache_line_test LIBS omnitraj_core)
 omnitraj_test(piece_pool_test LIBS omnitraj)
 omnitraj_test(piece_sampler_test LIBS omnitraj)
 omnitraj_test(ipopt_threads_test LIBS omnitraj)
+# The PCD point-cloud reader and its LZF decompressor, against the test's own writer. The
+# layers are OBJECT libraries, whose objects are not passed on to what links them, so the
+# front end's layers are listed (not the whole library: the test builds without the rest).
+omnitraj_test(pcd_reader_test LIBS omnitraj_frontend omnitraj_io omnitraj_planner
+              omnitraj_problem omnitraj_plugins omnitraj_solvers omnitraj_penalties
+              omnitraj_attitude omnitraj_state omnitraj_math omnitraj_core)
 
 # Studies (study/, `omnitraj study`): the statistics against hand-computed values, and the
 # command through the real program.
