@@ -7,8 +7,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <unordered_map>
@@ -535,6 +538,41 @@ TEST(PcdHostile, CorruptCompressedData) {
   expect_refused(head + le32(static_cast<std::uint32_t>(short_stream.size())) + le32(240) +
                      short_stream,
                  "binary_compressed data", "decompresses to 100 bytes, not the 240 declared");
+}
+
+// The seed files of fuzz/corpus/cloud_reader: seed-* are clouds of three valid points (one NaN
+// point dropped), hostile-* are refused at the place the table names.
+TEST(PcdCorpus, SeedsAreReadAndHostileFilesRefused) {
+  const char* source = std::getenv("OMNITRAJ_SOURCE_DIR");
+  const std::filesystem::path root =
+      source && *source ? std::filesystem::path(source)
+                        : std::filesystem::path(__FILE__).parent_path().parent_path();
+  const std::filesystem::path dir = root / "fuzz" / "corpus" / "cloud_reader";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  const std::map<std::string, std::string> refused_at = {
+      {"hostile-billion-points.pcd", "header"},
+      {"hostile-truncated-binary.pcd", "header"},
+      {"hostile-lzf-before-start.pcd", "binary_compressed data"},
+      {"hostile-size-mismatch.pcd", "SIZE"}};
+  int seeds = 0, hostile = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("seed-", 0) == 0) {
+      ++seeds;
+      EXPECT_EQ(read_point_cloud(entry.path().string()).size(), 3u) << name;
+    } else {
+      ++hostile;
+      ASSERT_TRUE(refused_at.count(name)) << "a corpus file this test does not know: " << name;
+      try {
+        read_point_cloud(entry.path().string());
+        ADD_FAILURE() << name << " was accepted";
+      } catch (const InputError& e) {
+        EXPECT_EQ(e.field(), refused_at.at(name)) << e.what();
+      }
+    }
+  }
+  EXPECT_EQ(seeds, 3);
+  EXPECT_EQ(hostile, static_cast<int>(refused_at.size()));
 }
 
 }  // namespace
