@@ -45,7 +45,8 @@ Run add_map_command(CLI::App& app) {
                   "m around start and goal kept free of obstacles")
       ->capture_default_str();
   cmd->add_option("--from-cloud", a->cloud,
-                  "build the map from a point cloud instead (.ply, or text with x y z per line)");
+                  "build the map from a point cloud instead (.ply, .pcd, or text with x y z per "
+                  "line)");
   cmd->add_option("--voxel", a->voxel, "voxel edge for --from-cloud, m")->capture_default_str();
   cmd->add_option("--bounds", a->bounds,
                   "x0,y0,z0,x1,y1,z1 for --from-cloud (default: the points' box + 1 m)");
