@@ -41,6 +41,7 @@ class GridRasteriser {
       while (hi + 1 < n && inner(hi + 1)) ++hi;
       first[a] = lo, last[a] = hi;
     }
+    free_first_ = first, free_last_ = last;
     // Everything (the border included) starts blocked (the constructor); clear the inner box.
     if (first[0] > last[0]) return;
     for (int k = first[2]; k <= last[2]; ++k)
@@ -125,32 +126,49 @@ class GridRasteriser {
   }
 
   // A mesh's triangle blocks the cells it overlaps when each cell is grown by the clearance on
-  // every side (triangle_box_overlap: exact). That box holds every point within `clearance` of
-  // the cell, so a free cell keeps the clearance as the other solids' cells do, with fewer
-  // cells blocked than the centre's reach would block. A triangle is convex, so in each
-  // column the cells it overlaps are one run; a column whose whole height misses it is skipped.
+  // every side. That box holds every point within `clearance` of the cell, so a free cell keeps
+  // the clearance as the other solids' cells do, with fewer cells blocked than the centre's
+  // reach would block. Exact, column by column: the triangle clipped to a column's (grown)
+  // x-y square is a convex polygon, and a cell of the column meets the triangle exactly when
+  // its z-range meets the polygon's; the clip to a row's y-slab is shared by its columns.
+  // (triangle_box_overlap, the separating-axis test, decides the same question one box at a
+  // time; the tests hold the two to each other.)
   void triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
     const double half = 0.5 * g_.h_ + g_.clearance_;
     const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
-    const auto p = clamped(g_.cell_of(lo - Vec3::Constant(g_.clearance_)));
-    const auto q = clamped(g_.cell_of(hi + Vec3::Constant(g_.clearance_)));
-    const double zc = 0.5 * (g_.center(0, 0, p[2]).z() + g_.center(0, 0, q[2]).z());
-    const double zh = 0.5 * (q[2] - p[2]) * g_.h_ + half;
+    // Only the cells the bounds left free can change: a triangle in the bounds' blocked
+    // margin (a floor or a ceiling at the bounds) adds nothing.
+    auto p = g_.cell_of(lo - Vec3::Constant(g_.clearance_));
+    auto q = g_.cell_of(hi + Vec3::Constant(g_.clearance_));
+    for (int k = 0; k < 3; ++k) {
+      p[k] = std::max(p[k], free_first_[k]), q[k] = std::min(q[k], free_last_[k]);
+      if (p[k] > q[k]) return;
+    }
+    const int k_first = free_first_[2], k_last = free_last_[2];
+    const double inv_h = 1.0 / g_.h_, oz = g_.origin_.z();
     const std::ptrdiff_t step = g_.offset(0, 0, 1);
-    for (int j = p[1]; j <= q[1]; ++j)
+    Polygon tri, row, col;
+    tri.n = 3, tri.v[0] = a, tri.v[1] = b, tri.v[2] = c;
+    for (int j = p[1]; j <= q[1]; ++j) {
+      const double cy = g_.center(0, j, 0).y();
+      clip(tri, 1, cy - half, +1, row);
+      clip(row, 1, cy + half, -1, row);
+      if (row.n == 0) continue;
       for (int i = p[0]; i <= q[0]; ++i) {
-        const Vec3 centre = g_.center(i, j, 0);
-        if (!triangle_box_overlap(a, b, c, Vec3(centre.x(), centre.y(), zc),
-                                  Vec3(half, half, zh)))
-          continue;
-        const auto in = [&](int k) {
-          return triangle_box_overlap(a, b, c, g_.center(i, j, k), Vec3::Constant(half));
-        };
-        int k0 = p[2], k1 = q[2];
-        if (!settle_run(k0, k1, p[2], q[2], in)) continue;
+        const double cx = g_.center(i, 0, 0).x();
+        clip(row, 0, cx - half, +1, col);
+        clip(col, 0, cx + half, -1, col);
+        if (col.n == 0) continue;
+        double z0 = col.v[0].z(), z1 = z0;
+        for (int k = 1; k < col.n; ++k) z0 = std::min(z0, col.v[k].z()), z1 = std::max(z1, col.v[k].z());
+        // Cells k with centre + half >= z0 and centre - half <= z1.
+        const int k0 = std::max(k_first, static_cast<int>(std::ceil((z0 - half - oz) * inv_h - 0.5)));
+        const int k1 = std::min(k_last, static_cast<int>(std::floor((z1 + half - oz) * inv_h - 0.5)));
+        if (k0 > k1) continue;
         std::uint8_t* cell = &g_.cells_[g_.index(i, j, k0)];
         for (int k = k0; k <= k1; ++k, cell += step) *cell = 1;
       }
+    }
   }
 
   void ring(const Ring& r) {
@@ -189,6 +207,29 @@ class GridRasteriser {
   }
 
  private:
+  // A convex polygon of at most 7 vertices: a triangle clipped by up to four planes.
+  struct Polygon {
+    Vec3 v[8];
+    int n = 0;
+  };
+  // The part of `in` with sign * (x[axis] - at) >= 0 (Sutherland-Hodgman against one plane);
+  // `out` may be `in`.
+  static void clip(const Polygon& in, int axis, double at, double sign, Polygon& out) {
+    Polygon r;
+    for (int k = 0; k < in.n; ++k) {
+      const Vec3& u = in.v[k];
+      const Vec3& w = in.v[(k + 1) % in.n];
+      const double du = sign * (u[axis] - at), dw = sign * (w[axis] - at);
+      if (du >= 0.0) r.v[r.n++] = u;
+      if ((du >= 0.0) != (dw >= 0.0)) {
+        Vec3 x = u + (w - u) * (du / (du - dw));
+        x[axis] = at;  // on the plane exactly, whatever the rounding
+        r.v[r.n++] = x;
+      }
+    }
+    out = r;
+  }
+
   std::array<int, 3> clamped(std::array<int, 3> c) const {
     for (int a = 0; a < 3; ++a) c[a] = std::clamp(c[a], 0, g_.dims_[a] - 1);
     return c;
@@ -255,6 +296,8 @@ class GridRasteriser {
 
   OccupancyGrid& g_;
   double reach_;
+  // The cells bounds() left free: [first, last] along each axis (empty when first > last).
+  std::array<int, 3> free_first_{0, 0, 0}, free_last_{-1, -1, -1};
 };
 
 OccupancyGrid::OccupancyGrid(const ObstacleMap& map, double resolution, double clearance)

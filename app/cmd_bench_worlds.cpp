@@ -1,0 +1,244 @@
+// omnitraj bench worlds: the project's mesh worlds (frontend/mesh_worlds.hpp) from start to
+// goal, each run in its own process: the world made, the grid, the path search, the corridor,
+// the plan, and the obstacle check of the result against the mesh itself (FCL), every stage
+// timed. Runs the pairs the generator labels passable by default.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/isolated_run.hpp"
+#include "app/name_list.hpp"
+#include "app/output_path.hpp"
+#include "core/error.hpp"
+#include "frontend/map_check.hpp"
+#include "frontend/mesh_worlds.hpp"
+#include "frontend/pipeline.hpp"
+#include "io/json_file.hpp"
+#include "planner/planner.hpp"
+#include "problem/scenarios.hpp"
+
+namespace omnitraj::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+double ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct WorldsArgs {
+  std::string kinds = "rooms,shaft,warehouse,thin_walls", labels = "passable", jsonl;
+  int seeds = 5, jobs = 1;
+  std::uint64_t seed = 1;
+  double timeout = 120.0;
+  FrontendOptions front;
+  bool quiet = false;
+};
+
+struct RunSpec {
+  std::string kind;
+  std::uint64_t seed;
+  int pair;
+};
+
+// One start/goal pair of one world, in the child: the row as JSON text.
+std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
+  json row = {{"kind", s.kind}, {"seed", s.seed}, {"pair", s.pair}, {"verified", false}};
+  auto t = Clock::now();
+  const MeshWorld world = make_world(s.kind, s.seed);
+  const WorldPair& pair = world.pairs[static_cast<std::size_t>(s.pair)];
+  row["label"] = passage_name(pair.label);
+  row["triangles"] = world.map.mesh.faces.size();
+  row["t_world_ms"] = ms(t, Clock::now());
+  const Vehicle vehicle = paper_vehicle();
+  FrontendResult fr;
+  try {
+    fr = run_frontend(world.map, pair.start, pair.goal, a.front, vehicle);
+  } catch (const PathNotFound& e) {
+    row["status"] = "no_path";
+    row["error"] = e.what();
+    return row.dump();
+  } catch (const CorridorError& e) {
+    row["status"] = "no_corridor";
+    row["error"] = e.what();
+    return row.dump();
+  }
+  row["t_grid_ms"] = fr.t_grid_ms;
+  row["t_search_ms"] = fr.t_search_ms;
+  row["t_corridor_ms"] = fr.t_corridor_ms;
+  row["t_frontend_ms"] = fr.frontend_ms() + fr.t_corridor_ms;
+  row["polytopes"] = fr.corridor.polytopes.size();
+  row["path_length"] = polyline_length(fr.path);
+  ProblemSpec spec = fr.problem;
+  spec.source = fmt::format("<bench worlds {} seed {} pair {}>", s.kind, s.seed, s.pair);
+  t = Clock::now();
+  Planner planner(spec);
+  PlanResult result = planner.plan();
+  row["t_opt_ms"] = ms(t, Clock::now());
+  t = Clock::now();
+  const MapChecker checker(world.map, spec.vehicle.shape, MapCheckOptions{});
+  const MapCheckReport report = checker.check(result.trajectory);
+  row["t_map_check_ms"] = ms(t, Clock::now());
+  row["status"] = to_string(result.summary.status);
+  row["pieces"] = result.trajectory.pieces();
+  row["iterations"] = result.summary.iterations;
+  row["duration"] = result.trajectory.duration();
+  row["limits_ok"] = result.usable();
+  row["collision_free"] = report.collision_free;
+  row["min_clearance_m"] = report.min_clearance;
+  row["nearest_obstacle"] = report.nearest;
+  row["verified"] = result.usable() && report.collision_free;
+  return row.dump();
+}
+
+}  // namespace
+
+Run add_bench_worlds_command(CLI::App& bench) {
+  auto* cmd = bench.add_subcommand(
+      "worlds", "The project's mesh worlds (rooms, shaft, warehouse, thin walls) from start to "
+                "goal: grid, path, corridor, plan and the FCL check against the mesh, timed");
+  auto a = std::make_shared<WorldsArgs>();
+  cmd->add_option("--kinds", a->kinds, "comma-separated world kinds")->capture_default_str();
+  cmd->add_option("--seeds", a->seeds, "worlds per kind (seeds seed, seed+1, ...)")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "first seed")->capture_default_str();
+  cmd->add_option("--labels", a->labels,
+                  "which pairs to run, comma-separated: passable, needs_turn, blocked")
+      ->capture_default_str();
+  cmd->add_option("--resolution", a->front.resolution, "grid cell edge, m")->capture_default_str();
+  cmd->add_option("--clearance", a->front.clearance, "m the path keeps from obstacles")
+      ->capture_default_str();
+  cmd->add_option("--jobs", a->jobs, "runs at once (each in its own process)")
+      ->capture_default_str();
+  cmd->add_option("--timeout", a->timeout, "s after which a run is killed and counted as hung")
+      ->capture_default_str();
+  cmd->add_option("--jsonl", a->jsonl, "write one JSON object per run to this file");
+  cmd->add_flag("-q,--quiet", a->quiet, "print only the summary");
+  return [a]() {
+    const std::vector<std::string> kinds = split(a->kinds, ',');
+    for (const std::string& k : kinds)
+      if (std::find(world_kinds().begin(), world_kinds().end(), k) == world_kinds().end())
+        throw InputError("", "--kinds", fmt::format("unknown world kind '{}' (known: {})", k,
+                                                    fmt::join(world_kinds(), ", ")));
+    const std::vector<std::string> labels = split(a->labels, ',');
+    for (const std::string& l : labels)
+      if (l != "passable" && l != "needs_turn" && l != "blocked")
+        throw InputError("", "--labels", fmt::format("unknown label '{}' (known: passable, "
+                                                     "needs_turn, blocked)", l));
+    if (a->seeds < 1) throw InputError("", "--seeds", "must be >= 1");
+    if (a->jobs < 1 || a->jobs > 64) throw InputError("", "--jobs", "must be in [1, 64]");
+    if (!(a->timeout > 0.0)) throw InputError("", "--timeout", "must be > 0");
+    if (!(a->front.resolution >= 0.02 && a->front.resolution <= 2.0))
+      throw InputError("", "--resolution", "must be in [0.02, 2] m");
+    if (!(a->front.clearance >= 0.0)) throw InputError("", "--clearance", "must be >= 0");
+    if (!a->jsonl.empty()) check_output_path(a->jsonl, "--jsonl");
+
+    // The pairs are listed here (the generator is deterministic and fast); each is one job.
+    std::vector<RunSpec> runs;
+    for (const std::string& k : kinds)
+      for (int i = 0; i < a->seeds; ++i) {
+        const std::uint64_t seed = a->seed + static_cast<std::uint64_t>(i);
+        const MeshWorld w = make_world(k, seed);
+        for (std::size_t p = 0; p < w.pairs.size(); ++p)
+          if (std::find(labels.begin(), labels.end(), passage_name(w.pairs[p].label)) != labels.end())
+            runs.push_back({k, seed, static_cast<int>(p)});
+      }
+    std::vector<std::function<std::string()>> jobs;
+    for (const RunSpec& r : runs) jobs.push_back([a, r]() { return run_pair(*a, r); });
+    std::cout << fmt::format("omnitraj bench worlds: {} runs ({} pairs; kinds {}; seeds {}..{}), "
+                             "{} at once\n",
+                             runs.size(), a->labels, a->kinds, a->seed, a->seed + a->seeds - 1,
+                             a->jobs);
+    std::vector<json> rows(runs.size());
+    const auto outcomes = run_isolated(jobs, a->jobs, a->timeout, [&](int i, const IsolatedOutcome& o) {
+      json row;
+      if (o.kind == IsolatedOutcome::Kind::finished) {
+        try {
+          row = json::parse(o.output);
+        } catch (const json::exception&) {
+          row = {{"status", "crash"}, {"error", "unreadable result"}};
+        }
+      } else {
+        row = {{"status", o.kind == IsolatedOutcome::Kind::hung ? "hang" : "crash"},
+               {"error", o.describe()}};
+      }
+      const RunSpec& r = runs[static_cast<std::size_t>(i)];
+      row["kind"] = r.kind, row["seed"] = r.seed, row["pair"] = r.pair;
+      if (!row.contains("verified")) row["verified"] = false;
+      row["wall_ms"] = 1e3 * o.wall_s;
+      rows[static_cast<std::size_t>(i)] = row;
+      if (a->quiet) return;
+      const bool planned = row.contains("t_opt_ms");
+      std::cout << fmt::format(
+          "  {:<10} seed {:<3} pair {:<2} {:<10} {}\n", r.kind, r.seed, r.pair,
+          row.value("label", ""),
+          planned ? fmt::format("front {:7.1f} ms  opt {:7.1f} ms  check {:6.1f} ms  {}  {}",
+                                row["t_frontend_ms"].get<double>(), row["t_opt_ms"].get<double>(),
+                                row["t_map_check_ms"].get<double>(),
+                                row["status"].get<std::string>(),
+                                row["verified"].get<bool>() ? "verified"
+                                : row["collision_free"].get<bool>() ? "LIMITS EXCEEDED"
+                                                                    : "COLLISION")
+                  : fmt::format("{}: {}", row["status"].get<std::string>(),
+                                row.value("error", std::string())));
+    });
+    (void)outcomes;
+    // Per kind and overall: verified share, false claims (none can be: verified is the FCL
+    // check's verdict), and the stages' medians.
+    std::map<std::string, std::pair<int, int>> per_kind;
+    std::vector<double> front, opt, check;
+    int verified = 0, statuses_failed = 0;
+    std::map<std::string, int> failures;
+    std::string text;
+    for (const json& row : rows) {
+      text += row.dump() + "\n";
+      auto& k = per_kind[row["kind"].get<std::string>()];
+      ++k.second;
+      const bool ok = row["verified"].get<bool>();
+      k.first += ok, verified += ok;
+      if (!ok) ++failures[row.value("status", std::string("?"))], ++statuses_failed;
+      if (row.contains("t_opt_ms")) {
+        front.push_back(row["t_frontend_ms"].get<double>());
+        opt.push_back(row["t_opt_ms"].get<double>());
+        check.push_back(row["t_map_check_ms"].get<double>());
+      }
+    }
+    std::string kinds_text, failure_text;
+    for (const auto& [k, c] : per_kind) kinds_text += fmt::format("  {} {}/{}", k, c.first, c.second);
+    for (const auto& [s, c] : failures) failure_text += fmt::format(" {} {}", c, s);
+    const int n = static_cast<int>(rows.size());
+    std::cout << fmt::format(
+        "summary: {} of {} runs verified ({:.1f} %): {}\n"
+        "  not verified:{}\n"
+        "  medians: front end (grid + search + corridor) {:.1f} ms, optimisation {:.1f} ms, "
+        "FCL check {:.1f} ms\n",
+        verified, n, n ? 100.0 * verified / n : 0.0, kinds_text,
+        failure_text.empty() ? " none" : failure_text, median(front), median(opt),
+        median(check));
+    if (!a->jsonl.empty()) {
+      write_file_atomically(a->jsonl, text);
+      std::cout << "  rows written to " << a->jsonl << "\n";
+    }
+    return n > 0 && verified * 100 >= 95 * n ? 0 : 1;
+  };
+}
+
+OMNITRAJ_SUBCOMMAND("bench", 15, add_bench_worlds_command);
+
+}  // namespace omnitraj::cli
