@@ -44,6 +44,13 @@ inline constexpr std::size_t kMaxMeshFaces = 5'000'000;
 inline constexpr std::size_t kMaxMeshFileBytes = 2048 * kMiB;
 // An OctoMap's occupied leaves, each a box of the map.
 inline constexpr std::size_t kMaxOctreeLeaves = 5'000'000;
+// An OctoMap's nodes of any kind (inner, free, occupied): liboctomap holds each in 16 to ~100
+// bytes, so this bounds its tree at about 1.5 GB; the largest public maps have a few million.
+inline constexpr std::size_t kMaxOctreeNodes = 16'000'000;
+// The most those nodes take in a file (8 bytes each in a ColorOcTree .ot), with room to spare;
+// the file is read whole before it is checked.
+inline constexpr std::size_t kMaxOctreeFileBytes = 256 * kMiB;
+inline constexpr std::size_t kMaxOctreeHeaderBytes = 64 * 1024;  // the text before `data`
 inline constexpr std::size_t kMaxCloudFileBytes = 1024 * kMiB;
 inline constexpr std::size_t kMaxCloudPoints = 10'000'000;
 inline constexpr std::size_t kMaxCloudLineBytes = 4096;     // a text cloud's line
