@@ -58,6 +58,11 @@ endforeach()
 omnitraj_test(solver_conformance_test LIBS omnitraj_solvers)
 omnitraj_test(objective_alloc_test LIBS omnitraj)
 omnitraj_test(cache_line_test LIBS omnitraj_core)
+# An object layer brings its own objects only: the frontend's, and those of every layer below it
+# that they call.
+omnitraj_test(octomap_test LIBS omnitraj_frontend omnitraj_io omnitraj_planner omnitraj_problem
+              omnitraj_plugins omnitraj_solvers omnitraj_penalties omnitraj_attitude
+              omnitraj_state omnitraj_math omnitraj_core)
 omnitraj_test(piece_pool_test LIBS omnitraj)
 omnitraj_test(piece_sampler_test LIBS omnitraj)
 omnitraj_test(ipopt_threads_test LIBS omnitraj)
