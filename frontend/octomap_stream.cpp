@@ -64,12 +64,12 @@ Header read_header(const std::string& bytes, OctomapFormat format, const std::st
                              "the file .ot"
                            : "is the header of a binary .bt file, not of a full .ot file: name "
                              "the file .bt");
-    // Before liboctomap 1.4 a .bt file began with the tree type as a binary int (3), with no
-    // text header; liboctomap's own tools convert it.
+    // An old liboctomap's .bt began with the tree type as a binary int (3), with no text
+    // header; liboctomap's own tools convert it.
     if (format == OctomapFormat::kBinary && all.size() >= 4 && all.substr(0, 4) == std::string_view("\x03\0\0\0", 4))
       throw InputError(path, "header",
-                       "is the binary format of liboctomap before 1.4, which is not read: "
-                       "convert it with octomap's `convert_octree old.bt new.bt`");
+                       "is in the binary format of an old liboctomap (no text header), which is "
+                       "not read: convert it with octomap's `convert_octree old.bt new.bt`");
     throw InputError(path, "header",
                      fmt::format("does not start with \"{}\" (not an OctoMap {} file)", magic,
                                  format == OctomapFormat::kBinary ? ".bt" : ".ot"));
@@ -257,8 +257,9 @@ class Walker {
   void need(std::size_t n) {
     if (b_.size() - pos_ < n)
       throw InputError(path_, "data",
-                       fmt::format("ends inside node {} at byte {} (the file is truncated)",
-                                   walk_.nodes, pos_));
+                       fmt::format("ends at byte {}, inside a node's data (the file is "
+                                   "truncated)",
+                                   b_.size()));
   }
   // A node at depth 16 is a leaf: children below it claim a level the tree does not have.
   [[noreturn]] void too_deep(std::size_t at, int depth) {
@@ -282,8 +283,9 @@ class Walker {
   Walk finish() {
     if (pos_ != b_.size())
       throw InputError(path_, "data",
-                       fmt::format("{} bytes follow the tree's last node (byte {})",
-                                   b_.size() - pos_, pos_));
+                       fmt::format("{} {} follow the tree's last node (which ends at byte {})",
+                                   b_.size() - pos_, b_.size() - pos_ == 1 ? "byte" : "bytes",
+                                   pos_));
     if (walk_.nodes != size_)
       throw InputError(path_, "data",
                        fmt::format("holds {} nodes, but its header's `size` says {}",
