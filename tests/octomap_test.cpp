@@ -302,6 +302,7 @@ std::string header(const std::string& magic, const std::string& id, const std::s
   return magic + "\n# a comment\n#\nid " + id + "\nsize " + size + "\nres " + res + "\ndata\n";
 }
 const std::string kBt = "# Octomap OcTree binary file", kOt = "# Octomap OcTree file";
+constexpr int kOctreeDepthForTest = 16;  // liboctomap's trees
 
 struct ValidFiles {
   std::string bt, ot;
@@ -356,6 +357,43 @@ TEST(OctomapHostile, EndlessChildBitsClaimADepthTheTreeDoesNotHave) {
   // Only 0xFF bytes: the log-odds is a NaN.
   write_all(ot, header(kOt, "OcTree", "1000000", "0.1") + std::string(200 * 1024, '\xff'));
   expect_refused(ot, "not finite");
+}
+
+// A chain of nodes, each child 0 of the one before, down to one occupied leaf at `leaf_depth`.
+std::string chain_bt(int leaf_depth) {
+  std::string s;
+  for (int d = 0; d + 1 < leaf_depth; ++d) s += std::string("\x03\0", 2);  // child 0 inner
+  return s + std::string("\x02\0", 2);                                    // child 0 occupied
+}
+std::string chain_ot(int leaf_depth) {
+  std::string node(5, '\0');
+  const float one = 1.0f;
+  std::memcpy(node.data(), &one, 4);
+  std::string s;
+  for (int d = 0; d < leaf_depth; ++d) s += node.substr(0, 4) + "\x01";  // child 0 only
+  return s + node;                                                     // the leaf
+}
+
+TEST(OctomapHostile, SixteenLevelsAreReadSeventeenAreNot) {
+  TempDir dir;
+  const std::string bt = dir.file("chain.bt"), ot = dir.file("chain.ot");
+  const std::string nodes = std::to_string(kOctreeDepthForTest + 1);
+  write_all(bt, header(kBt, "OcTree", nodes, "0.1") + chain_bt(kOctreeDepthForTest));
+  write_all(ot, header(kOt, "OcTree", nodes, "0.1") + chain_ot(kOctreeDepthForTest));
+  for (const std::string& path : {bt, ot}) {
+    SCOPED_TRACE(path);
+    const ObstacleMap map = map_from_octomap(path, {});
+    // Child 0 at every level: the cell of key 0 on each axis, 32768 cells below the origin.
+    const auto keys = box_keys(map.boxes);
+    ASSERT_EQ(keys.size(), 1u);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(keys[0][a], -3276.75, 1e-9);
+    EXPECT_NEAR(keys[0][3], 0.1, 1e-12);
+  }
+  const std::string more = std::to_string(kOctreeDepthForTest + 2);
+  write_all(bt, header(kBt, "OcTree", more, "0.1") + chain_bt(kOctreeDepthForTest + 1));
+  expect_refused(bt, "claims a depth it does not have");
+  write_all(ot, header(kOt, "OcTree", more, "0.1") + chain_ot(kOctreeDepthForTest + 1));
+  expect_refused(ot, "claims a depth it does not have");
 }
 
 TEST(OctomapHostile, BadHeadersAreRefused) {
