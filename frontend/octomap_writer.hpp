@@ -11,9 +11,10 @@ namespace omnitraj {
 
 // Writes `map`'s obstacles to `path` as .bt (binary) or .ot (full OcTree) by its extension,
 // atomically (io/json_file.hpp, write_file_atomically). A cell (edge `resolution`, aligned to
-// the octree's origin) is occupied when it overlaps a mesh triangle or a box (closed sets:
-// touching counts), or when its centre lies within half its diagonal of a cylinder or ring
-// (the occupancy grid's test). The bounds are not written (an octree has none). InputError on
+// the octree's origin) is occupied when it touches a mesh triangle (closed sets, exact), when
+// it shares volume with a box (a flat box: the cells on one side of its plane), or when its
+// centre lies within half its diagonal of a cylinder or ring (the occupancy grid's test).
+// The occupied cells hold every point of every obstacle. The bounds are not written (an octree has none). InputError on
 // another extension, a resolution that is not finite and > 0, a map without obstacles, an
 // obstacle beyond the octree's reach (+-32768 cells from the origin) or more than
 // kMaxOctreeNodes cells to visit.
