@@ -101,7 +101,8 @@ bool is_octomap_file(const std::string& path) { return octomap_format(path).has_
 
 ObstacleMap map_from_octomap(const std::string& path, const CloudMapOptions& options) {
   const auto format = octomap_format(path);
-  if (!format) throw InputError(path, "", "is not an OctoMap file (the name must end in .bt or .ot)");
+  if (!format)
+    throw InputError(path, "", "is not an OctoMap file (the name must end in .bt or .ot)");
   CheckedOctomap checked = check_octomap(read_bytes(path), *format, path);
   if (checked.occupied_leaves == 0) throw InputError(path, "", "has no occupied leaf");
 

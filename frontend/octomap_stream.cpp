@@ -66,7 +66,8 @@ Header read_header(const std::string& bytes, OctomapFormat format, const std::st
                              "the file .bt");
     // An old liboctomap's .bt began with the tree type as a binary int (3), with no text
     // header; liboctomap's own tools convert it.
-    if (format == OctomapFormat::kBinary && all.size() >= 4 && all.substr(0, 4) == std::string_view("\x03\0\0\0", 4))
+    const std::string_view legacy_type("\x03\0\0\0", 4);
+    if (format == OctomapFormat::kBinary && all.substr(0, 4) == legacy_type)
       throw InputError(path, "header",
                        "is in the binary format of an old liboctomap (no text header), which is "
                        "not read: convert it with octomap's `convert_octree old.bt new.bt`");

@@ -14,10 +14,10 @@ namespace omnitraj {
 // the octree's origin) is occupied when it touches a mesh triangle (closed sets, exact), when
 // it shares volume with a box (a flat box: the cells on one side of its plane), or when its
 // centre lies within half its diagonal of a cylinder or ring (the occupancy grid's test).
-// The occupied cells hold every point of every obstacle. The bounds are not written (an octree has none). InputError on
-// another extension, a resolution that is not finite and > 0, a map without obstacles, an
-// obstacle beyond the octree's reach (+-32768 cells from the origin) or more than
-// kMaxOctreeNodes cells to visit.
+// The occupied cells hold every point of every obstacle. The bounds are not written (an
+// octree has none). InputError on another extension, a resolution that is not finite and > 0,
+// a map without obstacles, an obstacle beyond the octree's reach (+-32768 cells from the
+// origin) or more than kMaxOctreeNodes cells to visit.
 void write_octomap(const std::string& path, const ObstacleMap& map, double resolution);
 
 }  // namespace omnitraj
