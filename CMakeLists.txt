@@ -90,7 +90,8 @@ target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 # The backends' libraries are the shared library's own business: the installed package
 # (cmake/omnitrajInstall.cmake) exports only what its headers need.
 target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-  $<BUILD_INTERFACE:omnitraj_solver_deps> $<BUILD_INTERFACE:omnitraj_frontend_deps>
+  $<BUILD_INTERFACE:omnitraj_solver_deps> $<BUILD_INTERFACE:omnitraj_math_deps>
+  $<BUILD_INTERFACE:omnitraj_io_deps> $<BUILD_INTERFACE:omnitraj_frontend_deps>
   ${CMAKE_DL_LIBS})
 target_link_libraries(omnitraj PRIVATE SQLite::SQLite3)
 

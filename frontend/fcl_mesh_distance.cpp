@@ -4,7 +4,7 @@
 
 #include <fcl/fcl.h>
 
-#include "frontend/convex_hull.hpp"
+#include "math/convex_hull.hpp"
 
 namespace omnitraj {
 

@@ -2,7 +2,7 @@
 // element) and COLLADA 1.4.1 (.dae), chosen by the file's extension and written atomically.
 //
 // They are written by hand, not through assimp's exporter, on purpose: the mesh worlds' tests
-// read these files back through frontend/mesh_reader.hpp (assimp), so that a writer and a
+// read these files back through io/mesh_reader.hpp (assimp), so that a writer and a
 // reader that are two independent implementations must agree on every cell of the world.
 #pragma once
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/types.hpp"
+#include "math/triangle_mesh.hpp"
 
 namespace omnitraj {
 
@@ -37,16 +38,6 @@ struct Ring {
 
 struct Box {
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();
-};
-
-// A triangle soup as read from a mesh file (frontend/mesh_reader.hpp): each face is the
-// closed triangle of its three vertices. A mesh is a surface, not a solid: the inside of a
-// closed mesh is not an obstacle, and a path cannot reach it from outside without crossing
-// the surface.
-struct TriangleMesh {
-  std::vector<Vec3> vertices;
-  std::vector<std::array<int, 3>> faces;  // indices into vertices
-  bool empty() const { return faces.empty(); }
 };
 
 struct ObstacleMap {

@@ -23,7 +23,7 @@ struct CloudMapOptions {
   double voxel = 0.1;         // m
   std::optional<Vec3> lo, hi; // bounds; default: the points' bounding box grown by `padding`
   double padding = 1.0;       // m
-  double scale = 1.0;             // meshes: multiplies every coordinate (frontend/mesh_reader.hpp)
+  double scale = 1.0;             // meshes: multiplies every coordinate (io/mesh_reader.hpp)
   std::string up_axis = "auto";   // meshes: the file's up axis, turned to z
 };
 

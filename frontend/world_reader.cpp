@@ -8,7 +8,8 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
-#include "frontend/mesh_reader.hpp"
+#include "frontend/octomap_reader.hpp"
+#include "io/mesh_reader.hpp"
 #include "io/input_limits.hpp"
 
 namespace omnitraj {
@@ -43,6 +44,7 @@ bool ply_has_faces(const std::string& path) {
 std::string world_kind(const std::string& path) {
   const std::string ext = extension(path);
   if (ext == ".json") return "map";
+  if (is_octomap_file(path)) return "octomap";
   if (ext == ".pcd" || ext == ".txt" || ext == ".xyz" || ext == ".csv" || ext == ".pts")
     return "cloud";
   if (ext == ".ply") return ply_has_faces(path) ? "mesh" : "cloud";
@@ -88,6 +90,7 @@ ObstacleMap map_from_mesh(TriangleMesh mesh, const CloudMapOptions& o, const std
 ObstacleMap load_world(const std::string& path, const CloudMapOptions& options) {
   const std::string kind = world_kind(path);
   if (kind == "map") return read_map_file(path);
+  if (kind == "octomap") return map_from_octomap(path, options);
   if (kind == "mesh") {
     MeshReadOptions m;
     m.scale = options.scale;

@@ -17,6 +17,8 @@
 #include "io/actuators_json.hpp"
 #include "io/input_limits.hpp"
 #include "io/json_file.hpp"
+#include "io/mesh_reader.hpp"
+#include "math/convex_hull.hpp"
 #include "penalties/penalty.hpp"
 #include "solvers/solver.hpp"
 
@@ -235,7 +237,50 @@ std::vector<Vec3> read_shape(const Reader& r, const json& v, const std::string& 
   return shape;
 }
 
-Vehicle read_vehicle(const Reader& r, const json& doc) {
+json vertices_json(const std::vector<Vec3>& vertices) {
+  json a = json::array();
+  for (const Vec3& v : vertices) a.push_back({v.x(), v.y(), v.z()});
+  return a;
+}
+
+// "shape": "body.obj" or {"mesh": "body.obj", "scale": 0.001, "up_axis": "y"}: the mesh read
+// through assimp (relative paths from the problem file's folder), its convex hull's vertices
+// the shape.
+std::vector<Vec3> read_shape_mesh(const Reader& r, const json& v, const std::string& f,
+                                  const std::string& base_dir, Vehicle::ShapeMesh& mesh) {
+  namespace fs = std::filesystem;
+  std::string file;
+  if (v.is_string()) {
+    file = r.text(v, f);
+  } else {
+    r.only_known_keys(v, f, {"mesh", "scale", "up_axis"});
+    file = r.text(r.required(v, f, "mesh"), join(f, "mesh"));
+    if (const json* s = Reader::find(v, "scale")) mesh.scale = r.positive(*s, join(f, "scale"));
+    if (const json* u = Reader::find(v, "up_axis")) mesh.up_axis = r.text(*u, join(f, "up_axis"));
+  }
+  const fs::path p(file);
+  mesh.file = p.is_relative() && !base_dir.empty() ? (fs::path(base_dir) / p).lexically_normal().string()
+                                                   : p.string();
+  std::vector<Vec3> shape;
+  try {
+    MeshReadOptions o;
+    o.scale = mesh.scale;
+    o.up_axis = mesh.up_axis;
+    const TriangleMesh m = read_mesh_file(mesh.file, o);
+    shape = convex_hull(m.vertices, mesh.file).vertices;
+  } catch (const InputError& e) {
+    r.fail(f, e.what());
+  } catch (const std::invalid_argument& e) {
+    r.fail(f, e.what());
+  }
+  if (shape.size() > kMaxShapeVertices)
+    r.fail(f, "the mesh's convex hull has " + std::to_string(shape.size()) +
+                  " vertices, more than the " + std::to_string(kMaxShapeVertices) +
+                  " a shape may have (simplify the mesh)");
+  return shape;
+}
+
+Vehicle read_vehicle(const Reader& r, const json& doc, const std::string& base_dir) {
   const std::string f = "vehicle";
   const json& v = r.required(doc, "", f);
   r.expect_object(v, f);
@@ -243,7 +288,15 @@ Vehicle read_vehicle(const Reader& r, const json& doc) {
   Vehicle vehicle;
   vehicle.mass = r.positive(r.required(v, f, "mass"), join(f, "mass"));
   if (const json* J = Reader::find(v, "inertia")) vehicle.inertia = read_inertia(r, *J, join(f, "inertia"));
-  vehicle.shape = read_shape(r, r.required(v, f, "shape"), join(f, "shape"));
+  const json& shape = r.required(v, f, "shape");
+  if (shape.is_string() || shape.is_object()) {
+    Vehicle::ShapeMesh mesh;
+    const std::vector<Vec3> hull = read_shape_mesh(r, shape, join(f, "shape"), base_dir, mesh);
+    vehicle.shape = read_shape(r, vertices_json(hull), join(f, "shape"));
+    vehicle.shape_mesh = mesh;
+  } else {
+    vehicle.shape = read_shape(r, shape, join(f, "shape"));
+  }
   if (const json* a = Reader::find(v, "actuators"))
     vehicle.actuators = actuators_from_json(*a, r.file(), join(f, "actuators"));
   return vehicle;
@@ -526,7 +579,7 @@ ProblemSpec parse_problem(const json& doc, const std::string& source_name,
 
   ProblemSpec spec;
   spec.source = source_name;
-  spec.vehicle = read_vehicle(r, doc);
+  spec.vehicle = read_vehicle(r, doc, base_dir);
   if (const json* g = Reader::find(doc, "gravity")) spec.gravity = r.non_negative(*g, "gravity");
   spec.start = read_boundary(r, doc, "start");
   spec.goal = read_boundary(r, doc, "goal");

@@ -1,5 +1,7 @@
 #include "io/problem_writer.hpp"
 
+#include <filesystem>
+
 #include "core/error.hpp"
 #include "io/actuators_json.hpp"
 #include "io/json_file.hpp"
@@ -26,6 +28,13 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
   for (const Vec3& v : spec.vehicle.shape) shape.push_back(vec(v));
   nlohmann::json inertia = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) inertia.push_back(vec(spec.vehicle.inertia.row(r).transpose()));
+  // A shape read from a mesh is written as that mesh (an absolute path, so that the problem
+  // reads the same from any folder): reading it makes the same hull again.
+  if (const auto& m = spec.vehicle.shape_mesh) {
+    shape = {{"mesh", std::filesystem::absolute(m->file).lexically_normal().string()},
+             {"scale", m->scale},
+             {"up_axis", m->up_axis}};
+  }
   j["vehicle"] = {{"mass", spec.vehicle.mass}, {"inertia", inertia}, {"shape", shape}};
   if (spec.vehicle.has_actuators()) j["vehicle"]["actuators"] = actuators_to_json(spec.vehicle.actuators);
   j["gravity"] = spec.gravity;

@@ -9,7 +9,7 @@
 #include <fcl/fcl.h>
 #include <gtest/gtest.h>
 
-#include "frontend/convex_hull.hpp"
+#include "math/convex_hull.hpp"
 #include "frontend/convex_obstacles.hpp"
 #include "frontend/fcl_mesh_distance.hpp"
 #include "frontend/gjk.hpp"

@@ -15,7 +15,7 @@
 #include "core/error.hpp"
 #include "frontend/convex_obstacles.hpp"
 #include "frontend/gjk.hpp"
-#include "frontend/mesh_reader.hpp"
+#include "io/mesh_reader.hpp"
 #include "frontend/obstacle_map.hpp"
 #include "frontend/occupancy_grid.hpp"
 #include "support/temp_dir.hpp"

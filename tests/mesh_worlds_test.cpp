@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "frontend/mesh_reader.hpp"
+#include "io/mesh_reader.hpp"
 #include "frontend/mesh_worlds.hpp"
 #include "frontend/mesh_writer.hpp"
 #include "frontend/occupancy_grid.hpp"

@@ -23,6 +23,7 @@
 #include "core/error.hpp"
 #include "io/json_file.hpp"
 #include "io/problem_reader.hpp"
+#include "io/problem_writer.hpp"
 #include "penalties/penalty.hpp"
 #include "solvers/solver.hpp"
 #include "support/temp_dir.hpp"
@@ -353,6 +354,59 @@ TEST(ProblemReader, PluginsAreResolvedAgainstTheFilesDirectory) {
   }
 }
 
+// A shape may name a mesh file: its convex hull's vertices become the shape, the file is
+// resolved against the problem's folder, kept, and written back as the mesh (absolute).
+TEST(ProblemReader, AShapeMayBeAMeshFileWhoseHullIsTheShape) {
+  TempDir dir;
+  std::filesystem::create_directory(dir.path() / "meshes");
+  // A box of 1 x 0.8 x 0.3 m with a vertex inside it and one at a face's centre: the hull
+  // keeps the eight corners only.
+  std::string obj;
+  for (int i = 0; i < 8; ++i)
+    obj += "v " + std::to_string(i & 1 ? 0.5 : -0.5) + " " + std::to_string(i & 2 ? 0.4 : -0.4) +
+           " " + std::to_string(i & 4 ? 0.15 : -0.15) + "\n";
+  obj += "v 0 0 0\nv 0.5 0 0\n";
+  obj += "f 1 2 4\nf 1 4 3\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\nf 3 4 8\nf 3 8 7\n"
+         "f 1 3 7\nf 1 7 5\nf 2 4 8\nf 2 8 6\nf 9 10 1\n";
+  put(dir.file("meshes/body.obj"), obj);
+  json j = minimal_problem();
+  j["vehicle"]["shape"] = "meshes/body.obj";
+  put(dir.file("p.json"), j.dump());
+  const ProblemSpec s = read_problem_file(dir.file("p.json"));
+  ASSERT_EQ(s.vehicle.shape.size(), 8u);
+  for (const Vec3& v : s.vehicle.shape)
+    EXPECT_NEAR(v.cwiseAbs().cwiseQuotient(Vec3(0.5, 0.4, 0.15)).minCoeff(), 1.0, 1e-12);
+  ASSERT_TRUE(s.vehicle.shape_mesh.has_value());
+  EXPECT_EQ(s.vehicle.shape_mesh->file, (dir.path() / "meshes/body.obj").string());
+  // Written back as the mesh, read again to the same hull.
+  std::filesystem::create_directory(dir.path() / "elsewhere");
+  write_problem(dir.file("elsewhere/w.json"), s);
+  const ProblemSpec back = read_problem_file(dir.file("elsewhere/w.json"));
+  EXPECT_EQ(back.vehicle.shape, s.vehicle.shape);
+  ASSERT_TRUE(back.vehicle.shape_mesh.has_value());
+  EXPECT_EQ(back.vehicle.shape_mesh->file, s.vehicle.shape_mesh->file);
+  // Scale and up axis: y up turns the 0.8 m side into z.
+  j["vehicle"]["shape"] = {{"mesh", "meshes/body.obj"}, {"scale", 2.0}, {"up_axis", "y"}};
+  put(dir.file("q.json"), j.dump());
+  const ProblemSpec q = read_problem_file(dir.file("q.json"));
+  double top = 0.0;
+  for (const Vec3& v : q.vehicle.shape) top = std::max(top, v.z());
+  EXPECT_NEAR(top, 0.8, 1e-6);  // assimp keeps coordinates as floats
+  // A missing mesh names the field and the file.
+  j["vehicle"]["shape"] = "meshes/none.obj";
+  try {
+    parse_problem(j, "p.json", dir.path().string());
+    FAIL() << "no error for a missing mesh";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "vehicle.shape");
+    EXPECT_NE(e.problem().find("none.obj"), std::string::npos) << e.what();
+  }
+  // A flat mesh has no hull.
+  put(dir.file("meshes/flat.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
+  j["vehicle"]["shape"] = "meshes/flat.obj";
+  EXPECT_THROW(parse_problem(j, "p.json", dir.path().string()), InputError);
+}
+
 // ----------------------------------------------------------------------------------------
 // Bad inputs: each is one InputError with the expected file, field and problem.
 
@@ -429,8 +483,10 @@ std::vector<BadInput> bad_inputs() {
        "vehicle.inertia", "is not positive definite (smallest eigenvalue ", true},
       {"shape missing", [](json& j) { j["vehicle"].erase("shape"); }, "vehicle.shape",
        "is required"},
-      {"shape an object", [](json& j) { j["vehicle"]["shape"] = json::object(); },
-       "vehicle.shape", "must be an array of vertices [x, y, z] (got object)"},
+      {"shape an object without a mesh", [](json& j) { j["vehicle"]["shape"] = json::object(); },
+       "vehicle.shape.mesh", "is required"},
+      {"shape a number", [](json& j) { j["vehicle"]["shape"] = 3; },
+       "vehicle.shape", "must be an array of vertices [x, y, z] (got number)"},
       {"vertex of 2 numbers", [](json& j) { j["vehicle"]["shape"][3] = {0.5, 0.5}; },
        "vehicle.shape[3]", "must be an array of 3 numbers (got 2)"},
       {"vertex coordinate a string", [](json& j) { j["vehicle"]["shape"][2][1] = "x"; },

@@ -10,7 +10,7 @@
 #include <benchmark/benchmark.h>
 #include <fcl/fcl.h>
 
-#include "frontend/convex_hull.hpp"
+#include "math/convex_hull.hpp"
 #include "frontend/convex_obstacles.hpp"
 #include "frontend/gjk.hpp"
 

@@ -1,4 +1,4 @@
-#include "frontend/mesh_reader.hpp"
+#include "io/mesh_reader.hpp"
 
 #include <algorithm>
 #include <cctype>

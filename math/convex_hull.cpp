@@ -1,4 +1,4 @@
-#include "frontend/convex_hull.hpp"
+#include "math/convex_hull.hpp"
 
 #include <stdexcept>
 #include <unordered_map>

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "frontend/obstacle_map.hpp"
+#include "math/triangle_mesh.hpp"
 
 namespace omnitraj {
 
