@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/body_options.hpp"
 #include "app/commands.hpp"
 #include "problem/piece_pool.hpp"
 #include "app/output_path.hpp"
@@ -60,6 +61,8 @@ struct BenchArgs {
   std::string jsonl, solver, attitude_map;
   RandomMapOptions random;
   FrontendOptions front;
+  BodyOptions body_files;
+  Body body;
   bool quiet = false;
 };
 
@@ -78,7 +81,7 @@ nlohmann::json run_one(const BenchArgs& a, std::uint64_t seed) {
   row["pieces"] = 0;
   FrontendResult fr;
   try {
-    fr = run_frontend(map, *map.start, *map.goal, a.front, paper_vehicle());
+    fr = run_frontend(map, *map.start, *map.goal, a.front, a.body.vehicle);
   } catch (const PathNotFound& e) {
     row["status"] = "no_path";
     row["error"] = e.what();
@@ -97,6 +100,7 @@ nlohmann::json run_one(const BenchArgs& a, std::uint64_t seed) {
   row["cells_expanded"] = fr.grid_path.expanded;
 
   ProblemSpec spec = fr.problem;
+  finish_problem(a.body, spec);
   spec.source = fmt::format("<bench paper seed {}>", seed);
   if (!a.solver.empty()) spec.settings.solver = a.solver;
   if (!a.attitude_map.empty()) spec.settings.attitude_map = a.attitude_map;
@@ -176,9 +180,19 @@ Run add_bench_paper_command(CLI::App& bench) {
       ->capture_default_str();
   cmd->add_option("--solver", a->solver, "solver backend (default: the problem's, lbfgs)");
   cmd->add_option("--attitude-map", a->attitude_map, "attitude map (default: stereographic)");
+  add_body_options(cmd, a->body_files);
   cmd->add_flag("-q,--quiet", a->quiet, "print only the summary");
   return [a]() {
     if (a->maps < 1) throw InputError("", "--maps", "must be >= 1");
+    a->body = resolve_body(a->body_files);
+    if (a->body.templ) {
+      // The template's settings, with this command's options on top (as they were parsed).
+      const Settings given = a->front.settings;
+      apply_body(a->body, a->front);
+      a->front.settings.function_tolerance = given.function_tolerance;
+      a->front.settings.threads = given.threads;
+      a->front.settings.inner_waypoints = given.inner_waypoints;
+    }
     if (!(a->front.resolution >= 0.05 && a->front.resolution <= 2.0))
       throw InputError("", "--resolution", "must be in [0.05, 2] m");
     if (!(a->front.clearance >= 0.0)) throw InputError("", "--clearance", "must be >= 0");

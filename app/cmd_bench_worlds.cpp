@@ -13,6 +13,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "app/body_options.hpp"
 #include "app/commands.hpp"
 #include "app/isolated_run.hpp"
 #include "app/name_list.hpp"
@@ -23,7 +24,6 @@
 #include "frontend/pipeline.hpp"
 #include "io/json_file.hpp"
 #include "planner/planner.hpp"
-#include "problem/scenarios.hpp"
 
 namespace omnitraj::cli {
 namespace {
@@ -48,6 +48,8 @@ struct WorldsArgs {
   std::uint64_t seed = 1;
   double timeout = 120.0;
   FrontendOptions front;
+  BodyOptions body_files;
+  Body body;  // resolved in the parent, before the children are forked
   bool quiet = false;
 };
 
@@ -61,15 +63,14 @@ struct RunSpec {
 std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   json row = {{"kind", s.kind}, {"seed", s.seed}, {"pair", s.pair}, {"verified", false}};
   auto t = Clock::now();
-  const MeshWorld world = make_world(s.kind, s.seed);
+  const MeshWorld world = make_world(s.kind, s.seed, world_body_of(a.body.vehicle.shape));
   const WorldPair& pair = world.pairs[static_cast<std::size_t>(s.pair)];
   row["label"] = passage_name(pair.label);
   row["triangles"] = world.map.mesh.faces.size();
   row["t_world_ms"] = ms(t, Clock::now());
-  const Vehicle vehicle = paper_vehicle();
   FrontendResult fr;
   try {
-    fr = run_frontend(world.map, pair.start, pair.goal, a.front, vehicle);
+    fr = run_frontend(world.map, pair.start, pair.goal, a.front, a.body.vehicle);
   } catch (const PathNotFound& e) {
     row["status"] = "no_path";
     row["error"] = e.what();
@@ -86,6 +87,7 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   row["polytopes"] = fr.corridor.polytopes.size();
   row["path_length"] = polyline_length(fr.path);
   ProblemSpec spec = fr.problem;
+  finish_problem(a.body, spec);
   spec.source = fmt::format("<bench worlds {} seed {} pair {}>", s.kind, s.seed, s.pair);
   t = Clock::now();
   Planner planner(spec);
@@ -129,8 +131,11 @@ Run add_bench_worlds_command(CLI::App& bench) {
   cmd->add_option("--timeout", a->timeout, "s after which a run is killed and counted as hung")
       ->capture_default_str();
   cmd->add_option("--jsonl", a->jsonl, "write one JSON object per run to this file");
+  add_body_options(cmd, a->body_files);
   cmd->add_flag("-q,--quiet", a->quiet, "print only the summary");
   return [a]() {
+    a->body = resolve_body(a->body_files);
+    apply_body(a->body, a->front);
     const std::vector<std::string> kinds = split(a->kinds, ',');
     for (const std::string& k : kinds)
       if (std::find(world_kinds().begin(), world_kinds().end(), k) == world_kinds().end())
@@ -154,7 +159,7 @@ Run add_bench_worlds_command(CLI::App& bench) {
     for (const std::string& k : kinds)
       for (int i = 0; i < a->seeds; ++i) {
         const std::uint64_t seed = a->seed + static_cast<std::uint64_t>(i);
-        const MeshWorld w = make_world(k, seed);
+        const MeshWorld w = make_world(k, seed, world_body_of(a->body.vehicle.shape));
         for (std::size_t p = 0; p < w.pairs.size(); ++p)
           if (std::find(labels.begin(), labels.end(), passage_name(w.pairs[p].label)) != labels.end())
             runs.push_back({k, seed, static_cast<int>(p)});
@@ -162,9 +167,9 @@ Run add_bench_worlds_command(CLI::App& bench) {
     std::vector<std::function<std::string()>> jobs;
     for (const RunSpec& r : runs) jobs.push_back([a, r]() { return run_pair(*a, r); });
     std::cout << fmt::format("omnitraj bench worlds: {} runs ({} pairs; kinds {}; seeds {}..{}), "
-                             "{} at once\n",
+                             "{} at once; {}\n",
                              runs.size(), a->labels, a->kinds, a->seed, a->seed + a->seeds - 1,
-                             a->jobs);
+                             a->jobs, a->body.describe());
     std::vector<json> rows(runs.size());
     const auto outcomes = run_isolated(jobs, a->jobs, a->timeout, [&](int i, const IsolatedOutcome& o) {
       json row;

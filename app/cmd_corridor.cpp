@@ -4,12 +4,13 @@
 
 #include <fmt/format.h>
 
+#include "app/body_options.hpp"
 #include "app/commands.hpp"
 #include "app/output_path.hpp"
 #include "core/error.hpp"
 #include "problem/scenarios.hpp"
 #include "frontend/pipeline.hpp"
-#include "frontend/point_cloud.hpp"
+#include "frontend/world_reader.hpp"
 #include "frontend/vector_text.hpp"
 #include "io/problem_writer.hpp"
 
@@ -31,7 +32,8 @@ Run add_corridor_command(CLI::App& app) {
   struct Args {
     std::string map, output, start, goal;
     FrontendOptions front;
-    double voxel = 0.1;
+    BodyOptions body;
+    CloudMapOptions world;
     bool quiet = false;
   };
   auto a = std::make_shared<Args>();
@@ -51,13 +53,35 @@ Run add_corridor_command(CLI::App& app) {
   cmd->add_option("--box-margin", a->front.corridor.box_margin,
                   "m a polytope may reach sideways from its path segment (1 m beyond its ends)")
       ->capture_default_str();
-  cmd->add_option("--function-tolerance", a->front.settings.function_tolerance,
-                  "settings.function_tolerance written into the problem")
+  auto* tolerance = cmd->add_option("--function-tolerance", a->front.settings.function_tolerance,
+                                    "settings.function_tolerance written into the problem")
+                        ->capture_default_str();
+  auto* margin = cmd->add_option("--safety-margin", a->front.settings.safety_margin,
+                                 "settings.safety_margin written into the problem: m the body "
+                                 "keeps inside each polytope (down to what a passage leaves)")
+                     ->capture_default_str();
+  cmd->add_option("--joint-margin", a->front.corridor.joint_margin,
+                  "m to spare around the body in every overlap and at start and goal (raised "
+                  "to the safety margin + 0.02 m)")
       ->capture_default_str();
-  cmd->add_option("--voxel", a->voxel, "voxel edge for point clouds, m")->capture_default_str();
+  cmd->add_option("--voxel", a->world.voxel, "voxel edge for point clouds, m")
+      ->capture_default_str();
+  cmd->add_option("--scale", a->world.scale, "meshes: multiply every coordinate by this")
+      ->capture_default_str();
+  cmd->add_option("--up-axis", a->world.up_axis, "meshes: the file's up axis (auto, x, y, z)")
+      ->capture_default_str();
+  add_body_options(cmd, a->body);
   cmd->add_flag("-q,--quiet", a->quiet, "print nothing but errors");
-  return [a]() {
+  return [a, tolerance, margin]() {
     check_output_path(a->output);
+    const Body body = resolve_body(a->body);
+    {
+      // A template's settings, with the options given here on top.
+      const Settings given = a->front.settings;
+      apply_body(body, a->front);
+      if (tolerance->count()) a->front.settings.function_tolerance = given.function_tolerance;
+      if (margin->count()) a->front.settings.safety_margin = given.safety_margin;
+    }
     if (!(a->front.resolution >= 0.01 && a->front.resolution <= 5.0))
       throw InputError("", "--resolution", "must be in [0.01, 5] m");
     if (!(a->front.clearance >= 0.0)) throw InputError("", "--clearance", "must be >= 0");
@@ -67,9 +91,12 @@ Run add_corridor_command(CLI::App& app) {
       throw InputError("", "--box-margin", "must be > 0");
     if (!(a->front.settings.function_tolerance >= 0.0))
       throw InputError("", "--function-tolerance", "must be >= 0");
-    CloudMapOptions cloud;
-    cloud.voxel = a->voxel;
-    const ObstacleMap map = load_map_or_cloud(a->map, cloud);
+    if (!(a->front.settings.safety_margin >= 0.0))
+      throw InputError("", "--safety-margin", "must be >= 0");
+    if (!(a->front.corridor.joint_margin >= 0.0))
+      throw InputError("", "--joint-margin", "must be >= 0");
+    if (!(a->world.voxel > 0.0)) throw InputError("", "--voxel", "must be > 0");
+    const ObstacleMap map = load_world(a->map, a->world);
     if (a->start.empty() && !map.start)
       throw InputError(a->map, "--start", "is required (the map suggests no start)");
     if (a->goal.empty() && !map.goal)
@@ -78,7 +105,7 @@ Run add_corridor_command(CLI::App& app) {
     const Vec3 goal = a->goal.empty() ? *map.goal : vec3_option(a->goal, "--goal");
     FrontendResult r;
     try {
-      r = run_frontend(map, start, goal, a->front, paper_vehicle());
+      r = run_frontend(map, start, goal, a->front, body.vehicle);
     } catch (const PathNotFound& e) {
       std::cerr << "omnitraj corridor: no path: " << e.what() << "\n";
       return 1;
@@ -86,6 +113,7 @@ Run add_corridor_command(CLI::App& app) {
       std::cerr << "omnitraj corridor: no corridor: " << e.what() << "\n";
       return 1;
     }
+    finish_problem(body, r.problem);
     r.problem.source = a->output;
     write_problem(a->output, r.problem);
     if (!a->quiet) {
@@ -93,12 +121,12 @@ Run add_corridor_command(CLI::App& app) {
           "omnitraj corridor: {} ({} obstacles)\n"
           "  path      {:8.1f} ms  jump point search on {} x {} x {} cells of {:g} m, clearance {:g} "
           "m: {} jump points expanded, {:.1f} m, {} segments\n"
-          "  corridor  {:8.1f} ms  {} polytopes, every overlap holds the body\n"
+          "  corridor  {:8.1f} ms  {} polytopes, every overlap holds the body ({})\n"
           "  wrote {}\n",
           a->map, map.obstacle_count(), r.frontend_ms(), r.grid_dims[0], r.grid_dims[1],
           r.grid_dims[2], a->front.resolution, a->front.clearance, r.grid_path.expanded,
           polyline_length(r.path), r.path.size() - 1, r.t_corridor_ms,
-          r.corridor.polytopes.size(), a->output);
+          r.corridor.polytopes.size(), body.describe(), a->output);
     }
     return 0;
   };

@@ -5,11 +5,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 
 #include <fmt/format.h>
 
+#include "app/body_options.hpp"
 #include "app/commands.hpp"
+#include "io/mesh_reader.hpp"
 #include "app/python_tools.hpp"
 #include "app/summary.hpp"
 #include "problem/constraint_problem.hpp"
@@ -38,6 +41,8 @@ struct DemoArgs {
   std::string out = "omnitraj-demo", scenario;
   std::uint64_t seed = 1;
   bool figures = true;
+  BodyOptions body_files;
+  Body body;
 };
 
 // Stage 6: figures (Python, when available) and the swept body (always).
@@ -45,7 +50,18 @@ void make_figures(const DemoArgs& a, const fs::path& dir, const Trajectory& traj
                   const Vehicle& vehicle, bool with_map, int stage, int stages) {
   auto t0 = Clock::now();
   const fs::path mesh = dir / "swept_body.obj";
-  const SweptMeshInfo info = write_swept_body_obj(mesh.string(), traj, vehicle.shape, 0.1);
+  // The vehicle's own mesh when its shape came from one (and the file stays small: at most
+  // about two million faces in all), else the hull of its shape.
+  SweptMeshInfo info;
+  std::optional<TriangleMesh> body_mesh;
+  if (vehicle.shape_mesh) {
+    MeshReadOptions o;
+    o.scale = vehicle.shape_mesh->scale, o.up_axis = vehicle.shape_mesh->up_axis;
+    body_mesh = read_mesh_file(vehicle.shape_mesh->file, o);
+    if (body_mesh->faces.size() * (traj.duration() / 0.1 + 2) > 2e6) body_mesh.reset();
+  }
+  info = body_mesh ? write_swept_body_obj(mesh.string(), traj, *body_mesh, 0.1)
+                   : write_swept_body_obj(mesh.string(), traj, vehicle.shape, 0.1);
   std::string figures = "skipped (--no-figures)";
   bool ok = true;
   if (a.figures) {
@@ -117,10 +133,11 @@ int run_pipeline(const DemoArgs& a) {
   std::cout << fmt::format("  [1/{}] map      {:8.1f} ms  {} obstacles -> {}\n", N, ms_since(t0),
                            map.obstacle_count(), (dir / "map.json").string());
 
-  const FrontendOptions options;
+  FrontendOptions options;
+  apply_body(a.body, options);
   FrontendResult fr;
   try {
-    fr = run_frontend(map, *map.start, *map.goal, options, paper_vehicle());
+    fr = run_frontend(map, *map.start, *map.goal, options, a.body.vehicle);
   } catch (const PathNotFound& e) {
     std::cerr << "omnitraj demo: no path: " << e.what() << "\n";
     return 1;
@@ -145,11 +162,12 @@ int run_pipeline(const DemoArgs& a) {
       (dir / "path.json").string());
 
   ProblemSpec spec = fr.problem;
+  finish_problem(a.body, spec);
   spec.source = (dir / "problem.json").string();
   write_problem(spec.source, spec);
   std::cout << fmt::format(
-      "  [3/{}] corridor {:8.1f} ms  {} polytopes, every overlap holds the body -> {}\n", N,
-      fr.t_corridor_ms, fr.corridor.polytopes.size(), spec.source);
+      "  [3/{}] corridor {:8.1f} ms  {} polytopes, every overlap holds {} -> {}\n", N,
+      fr.t_corridor_ms, fr.corridor.polytopes.size(), a.body.describe(), spec.source);
 
   t0 = Clock::now();
   Planner planner(spec);
@@ -192,8 +210,13 @@ Run add_demo_command(CLI::App& app) {
                   "plan a built-in problem instead: slot, tilted_slot, open_space or pitch_up");
   cmd->add_flag("--no-figures", [a](std::int64_t) { a->figures = false; },
                 "skip the matplotlib figures (the swept body mesh is still written)");
+  add_body_options(cmd, a->body_files);
   return [a]() {
     // Bad input is refused before anything is written.
+    a->body = resolve_body(a->body_files);
+    if (!a->scenario.empty() && (!a->body_files.vehicle_file.empty() || !a->body_files.template_file.empty()))
+      throw InputError("", "--scenario", "a built-in scenario has its own vehicle: give --scenario "
+                                         "or --vehicle / --template, not both");
     ProblemSpec spec;
     if (!a->scenario.empty()) spec = scenario_named(a->scenario);
     std::error_code ec;

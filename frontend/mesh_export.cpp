@@ -54,10 +54,13 @@ std::vector<std::vector<int>> hull_faces(const std::vector<Vec3>& pts) {
   return faces;
 }
 
-SweptMeshInfo write_swept_body_obj(const std::string& path, const Trajectory& trajectory,
-                                   const std::vector<Vec3>& shape, double dt) {
+namespace {
+
+// One instance of the body (`vertices`, `faces` of them) at each sample.
+SweptMeshInfo write_instances(const std::string& path, const Trajectory& trajectory,
+                              const std::vector<Vec3>& shape,
+                              const std::vector<std::vector<int>>& faces, double dt) {
   if (!(dt > 0.0)) throw std::invalid_argument("write_swept_body_obj: dt must be > 0");
-  const auto faces = hull_faces(shape);
   SweptMeshInfo info;
   std::string text = fmt::format(
       "# omnitraj: the body swept along the trajectory, one hull every {} s\n", dt);
@@ -86,6 +89,21 @@ SweptMeshInfo write_swept_body_obj(const std::string& path, const Trajectory& tr
   }
   write_file_atomically(path, text);
   return info;
+}
+
+}  // namespace
+
+SweptMeshInfo write_swept_body_obj(const std::string& path, const Trajectory& trajectory,
+                                   const std::vector<Vec3>& shape, double dt) {
+  return write_instances(path, trajectory, shape, hull_faces(shape), dt);
+}
+
+SweptMeshInfo write_swept_body_obj(const std::string& path, const Trajectory& trajectory,
+                                   const TriangleMesh& body, double dt) {
+  std::vector<std::vector<int>> faces;
+  faces.reserve(body.faces.size());
+  for (const auto& f : body.faces) faces.push_back({f[0], f[1], f[2]});
+  return write_instances(path, trajectory, body.vertices, faces, dt);
 }
 
 }  // namespace omnitraj

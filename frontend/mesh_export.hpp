@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "math/triangle_mesh.hpp"
 #include "problem/trajectory.hpp"
 
 namespace omnitraj {
@@ -22,5 +23,9 @@ struct SweptMeshInfo {
 // Written atomically. `dt` > 0 between instances; both end points included.
 SweptMeshInfo write_swept_body_obj(const std::string& path, const Trajectory& trajectory,
                                    const std::vector<Vec3>& shape, double dt);
+// The same with the body's own mesh (a vehicle whose shape came from a mesh file) placed at
+// each instance instead of its hull.
+SweptMeshInfo write_swept_body_obj(const std::string& path, const Trajectory& trajectory,
+                                   const TriangleMesh& body, double dt);
 
 }  // namespace omnitraj

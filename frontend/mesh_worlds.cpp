@@ -664,25 +664,37 @@ const std::vector<std::string>& world_kinds() {
   return kinds;
 }
 
+WorldBody world_body_of(const std::vector<Vec3>& shape, double margin) {
+  WorldBody b;
+  b.half = Vec3::Zero();
+  for (const Vec3& v : shape) b.half = b.half.cwiseMax(v.cwiseAbs());
+  b.margin = margin;
+  return b;
+}
+
 MeshWorld make_world(const std::string& kind, std::uint64_t seed) {
+  return make_world(kind, seed, WorldBody{});
+}
+
+MeshWorld make_world(const std::string& kind, std::uint64_t seed, const WorldBody& body) {
   if (kind == "rooms") {
     RoomsOptions o;
-    o.seed = seed;
+    o.seed = seed, o.body = body;
     return rooms_world(o);
   }
   if (kind == "shaft") {
     ShaftOptions o;
-    o.seed = seed;
+    o.seed = seed, o.body = body;
     return shaft_world(o);
   }
   if (kind == "warehouse") {
     WarehouseOptions o;
-    o.seed = seed;
+    o.seed = seed, o.body = body;
     return warehouse_world(o);
   }
   if (kind == "thin_walls") {
     ThinWallsOptions o;
-    o.seed = seed;
+    o.seed = seed, o.body = body;
     return thin_walls_world(o);
   }
   throw std::invalid_argument(fmt::format(

@@ -161,6 +161,10 @@ const std::vector<std::string>& world_kinds();
 // The kind's world with its default options and `seed`; std::invalid_argument for an
 // unknown kind.
 MeshWorld make_world(const std::string& kind, std::uint64_t seed);
+// The same for another body (its labels computed for it; the box that holds a vehicle's shape
+// is a body that is never labelled more passable than the vehicle is).
+MeshWorld make_world(const std::string& kind, std::uint64_t seed, const WorldBody& body);
+WorldBody world_body_of(const std::vector<Vec3>& shape, double margin = 0.05);
 
 // {"format": "omnitraj-world-pairs/1", "kind", "seed", "body", "pairs": [{"start", "goal",
 // "label", "start_room", "goal_room", "route": [opening names]}]}.

@@ -43,10 +43,13 @@ FrontendResult run_frontend(const ObstacleMap& map, const Vec3& start, const Vec
   t0 = std::chrono::steady_clock::now();
   CorridorOptions co = options.corridor;
   co.joint_margin = std::max(co.joint_margin, options.settings.safety_margin + 0.02);
-  r.corridor = generate_corridor(map, r.path, vehicle.shape, co);
+  r.corridor = generate_corridor(map, r.path, vehicle.shape, co, options.start_attitude,
+                                 options.goal_attitude);
   r.problem.vehicle = vehicle;
   r.problem.start.position = start;
+  r.problem.start.attitude = options.start_attitude;
   r.problem.goal.position = goal;
+  r.problem.goal.attitude = options.goal_attitude;
   r.problem.corridor = corridor_specs(r.corridor);
   r.problem.penalties = default_penalties();
   r.problem.settings = options.settings;

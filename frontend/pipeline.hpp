@@ -31,6 +31,9 @@ struct FrontendOptions {
   PathSearchOptions search;
   CorridorOptions corridor;  // joint_margin is raised to settings.safety_margin + 0.02 if less
   Settings settings = corridor_problem_settings();  // go into the problem as they are
+  // The body's attitudes at start and goal ([w, x, y, z]): the corridor must hold the body
+  // there at them, and the problem starts and ends at them.
+  Vec4 start_attitude = Vec4(1, 0, 0, 0), goal_attitude = Vec4(1, 0, 0, 0);
 };
 
 struct FrontendResult {
@@ -44,7 +47,7 @@ struct FrontendResult {
 };
 
 // Throws PathNotFound or CorridorError (messages say what and where). `vehicle` gives the
-// body. Start and goal attitudes are identity.
+// body, options.start_attitude and goal_attitude its attitudes at the ends.
 FrontendResult run_frontend(const ObstacleMap& map, const Vec3& start, const Vec3& goal,
                             const FrontendOptions& options, const Vehicle& vehicle);
 // The same with `settings` in place of options.settings.

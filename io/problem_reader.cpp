@@ -489,6 +489,11 @@ Settings read_settings(const Reader& r, const json& doc);
 
 }  // namespace
 
+Vehicle parse_vehicle(const json& vehicle, const std::string& source_name,
+                      const std::string& base_dir) {
+  return read_vehicle(Reader(source_name), json{{"vehicle", vehicle}}, base_dir);
+}
+
 Settings parse_settings(const json& settings, const std::string& source_name) {
   return read_settings(Reader(source_name), json{{"settings", settings}});
 }

@@ -46,6 +46,9 @@ ProblemSpec parse_problem(const nlohmann::json& document, const std::string& sou
 // A "settings" object alone, by the rules a problem file's obeys (InputError(source_name,
 // "settings.<key>", ...)); absent keys keep their defaults.
 Settings parse_settings(const nlohmann::json& settings, const std::string& source_name);
+// A "vehicle" object alone (as in a problem file; a shape's mesh relative to base_dir).
+Vehicle parse_vehicle(const nlohmann::json& vehicle, const std::string& source_name,
+                      const std::string& base_dir);
 
 // The keys "settings" may hold (docs/method.md lists them with their defaults).
 const std::vector<std::string>& setting_keys();

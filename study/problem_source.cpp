@@ -6,6 +6,7 @@
 #include "frontend/corridor_generator.hpp"
 #include "frontend/path_search.hpp"
 #include "frontend/pipeline.hpp"
+#include "io/vehicle_file.hpp"
 #include "frontend/random_map.hpp"
 #include "io/problem_reader.hpp"
 #include "io/problem_writer.hpp"
@@ -47,7 +48,8 @@ BuiltProblem build_problem(const StudyProblem& source) {
       b.description = fmt::format("random map seed {}: {} cylinders, {} rings, corner to corner",
                                   source.seed, source.map.cylinders, source.map.rings);
       try {
-        FrontendResult fr = run_frontend(*map, *map->start, *map->goal, FrontendOptions{}, paper_vehicle());
+        const Vehicle vehicle = source.vehicle.empty() ? paper_vehicle() : read_vehicle_file(source.vehicle);
+        FrontendResult fr = run_frontend(*map, *map->start, *map->goal, FrontendOptions{}, vehicle);
         b.spec = std::move(fr.problem);
         b.spec.source = fmt::format("<study map seed {}>", source.seed);
         b.map = std::move(map);

@@ -173,7 +173,17 @@ void read_problem_source(std::vector<StudyProblem>& out, const json& j, const Re
     return;
   }
   if (j.contains("maps")) {
-    r.only_keys(j, field, {"maps", "seed", "cylinders", "rings"});
+    r.only_keys(j, field, {"maps", "seed", "cylinders", "rings", "vehicle"});
+    // The body the maps' corridors are made for (a vehicle file, relative to the study's
+    // folder): part of the problems' identity through its bytes.
+    std::string vehicle, vehicle_hash;
+    if (j.contains("vehicle")) {
+      if (!j["vehicle"].is_string()) r.fail(field + ".vehicle", "must be a vehicle file's path");
+      vehicle = fs::path(r.path(j["vehicle"].get<std::string>())).lexically_normal().string();
+      std::error_code ec;
+      if (!fs::is_regular_file(vehicle, ec)) r.fail(field + ".vehicle", "no such file: " + vehicle);
+      vehicle_hash = stable_hash(file_bytes(vehicle));
+    }
     const int count = static_cast<int>(r.integer(j["maps"], field + ".maps", 1, 100000));
     const auto seed = static_cast<std::uint64_t>(
         j.contains("seed") ? r.integer(j["seed"], field + ".seed", 0, 1LL << 52) : 1);
@@ -187,6 +197,8 @@ void read_problem_source(std::vector<StudyProblem>& out, const json& j, const Re
       p.seed = seed + static_cast<std::uint64_t>(i);
       p.map = o;
       p.map.seed = p.seed;
+      p.vehicle = vehicle;
+      p.content_hash = vehicle_hash;
       const bool paper = o.cylinders == RandomMapOptions{}.cylinders && o.rings == RandomMapOptions{}.rings;
       p.name = paper ? fmt::format("map-s{}", p.seed)
                      : fmt::format("map-c{}-r{}-s{}", o.cylinders, o.rings, p.seed);
@@ -377,6 +389,7 @@ StudySpec parse_study(const json& doc, const std::string& file, const std::strin
   for (const StudyProblem& p : s.problems) {
     json q = {{"name", p.name}, {"family", p.family}, {"seed", p.seed}, {"index", p.index}};
     if (p.kind == StudyProblem::Kind::file) q["content"] = p.content_hash;
+    if (!p.vehicle.empty()) q["vehicle"] = p.content_hash;
     if (p.kind == StudyProblem::Kind::map) q["cylinders"] = p.map.cylinders, q["rings"] = p.map.rings;
     problems_id.push_back(q);
   }

@@ -31,8 +31,9 @@ struct StudyProblem {
   std::uint64_t seed = 0;  // the generator's seed (suite, map); 0 for files
   int index = 0;           // within its suite family
   std::string path;        // file: as resolved against the study file's folder
-  std::string content_hash;  // file: of its bytes (part of the study's identity)
+  std::string content_hash;  // file: of its bytes; map with a vehicle: of the vehicle file's
   RandomMapOptions map;      // map
+  std::string vehicle;       // map: the vehicle file (resolved), "" for the paper's vehicle
 };
 
 struct StudyVariant {

@@ -129,3 +129,5 @@ endif()
 omnitraj_test(independent_check_test LIBS omnitraj_verify)
 # GJK against FCL: the test needs FCL's own headers and library.
 omnitraj_test(fcl_agreement_test LIBS omnitraj fcl)
+omnitraj_test(worlds_cli_test LIBS omnitraj)
+add_dependencies(worlds_cli_test omnitraj_cli)  # it runs the program
