@@ -21,6 +21,7 @@ omnitraj_fuzzer(fuzz_plan)
 # The map reader belongs to the front end (frontend/obstacle_map.hpp).
 if(TARGET omnitraj_frontend AND EXISTS ${PROJECT_SOURCE_DIR}/frontend/obstacle_map.hpp)
   omnitraj_fuzzer(fuzz_map_reader)
+  omnitraj_fuzzer(fuzz_world_reader)
 endif()
 
 # Every input of every seed corpus, including each input a fuzzer once failed on (kept as
@@ -28,7 +29,8 @@ endif()
 # regression tests, under the same sanitizers.
 if(OMNITRAJ_BUILD_TESTS)
   enable_testing()
-  foreach(target fuzz_problem_reader fuzz_trajectory_reader fuzz_plan fuzz_map_reader)
+  foreach(target fuzz_problem_reader fuzz_trajectory_reader fuzz_plan fuzz_map_reader
+                 fuzz_world_reader)
     if(TARGET ${target})
       add_test(NAME ${target}_corpus
                COMMAND ${target} -runs=0 -timeout=120 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})

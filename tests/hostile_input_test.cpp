@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -329,6 +331,42 @@ TEST(HostileCloud, HugeDeclaredCountsAndLongLinesAreRefused) {
                      "header: declares 1000000 vertices, but the 0 bytes");
   expect_map_refused("cloud: a 1 MB line", "c.xyz", std::string(1 << 20, '1') + "\n",
                      "line 1: is longer than 4096 bytes");
+}
+
+// World files (meshes, OctoMaps, PCD): what their headers claim is checked against the limits
+// and against the file before anything is reserved, and their contents before they are used.
+TEST(HostileWorld, ClaimsTruncationNaNAndDepthAreRefused) {
+  // A PLY mesh declaring 10^8 triangles in a few hundred bytes.
+  expect_map_refused("mesh: 10^8 faces declared", "w.ply",
+                     "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                     "property float y\nproperty float z\nelement face 100000000\n"
+                     "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+                     "header: declares 100000000 triangles, more than the 5000000");
+  // A binary STL whose count says 10^8 triangles (5 GB) in 134 bytes.
+  std::string stl(84, '\0');
+  const std::uint32_t n = 100'000'000;
+  std::memcpy(&stl[80], &n, 4);
+  expect_map_refused("mesh: binary STL of 10^8 triangles", "w.stl", stl + std::string(50, '\0'),
+                     "header: declares 100000000 triangles, more than the 5000000");
+  expect_map_refused("mesh: NaN vertex", "w.obj", "v 0 nan 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+                     "coordinates must be finite");
+  expect_map_refused("mesh: a COLLADA cut in half", "w.dae",
+                     "<?xml version=\"1.0\"?>\n<COLLADA xmlns=\"http://www.collada.org/2005/11/"
+                     "COLLADASchema\" version=\"1.4.1\">\n<library_geometries><geometry id=\"g\">"
+                     "<mesh><source id=\"p\"><float_array id=\"pa\" count=\"9\">0 0",
+                     "w.dae");
+  expect_map_refused("mesh: not a mesh at all", "w.stl", "solid x\nthis is not STL\n", "w.stl");
+  // An OctoMap whose child bits claim inner nodes without end (deeper than its 16 levels).
+  expect_map_refused("octomap: a tree deeper than it can be", "w.bt",
+                     "# Octomap OcTree binary file\nid OcTree\nsize 100000\nres 0.1\ndata\n" +
+                         std::string(200'000, '\xff'),
+                     "w.bt");
+  expect_map_refused("octomap: truncated", "w.ot",
+                     "# Octomap OcTree file\nid OcTree\nsize 9\nres 0.1\ndata\n\x01\x02", "w.ot");
+  expect_map_refused("pcd: 10^9 points declared", "w.pcd",
+                     "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                     "WIDTH 1000000000\nHEIGHT 1\nPOINTS 1000000000\nDATA binary\n",
+                     "w.pcd");
 }
 
 // ---------------------------------------------------------------- writes that fail
