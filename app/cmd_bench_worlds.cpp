@@ -1,10 +1,14 @@
 // omnitraj bench worlds: the project's mesh worlds (frontend/mesh_worlds.hpp) from start to
-// goal, each run in its own process: the world made, the grid, the path search, the corridor,
-// the plan, and the obstacle check of the result against the mesh itself (FCL), every stage
-// timed. Runs the pairs the generator labels passable by default.
+// goal, each run in its own process: the world made and written as a mesh file, then read back
+// (assimp), the grid, the path search, the corridor, the plan, and the obstacle check of the
+// result against the mesh itself (FCL), every stage timed. Runs the pairs the generator labels
+// passable by default.
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -21,8 +25,10 @@
 #include "core/error.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/mesh_worlds.hpp"
+#include "frontend/mesh_writer.hpp"
 #include "frontend/pipeline.hpp"
 #include "io/json_file.hpp"
+#include "io/mesh_reader.hpp"
 #include "planner/planner.hpp"
 
 namespace omnitraj::cli {
@@ -59,7 +65,28 @@ struct RunSpec {
   int pair;
 };
 
-// One start/goal pair of one world, in the child: the row as JSON text.
+// The front end's stages on one pair: the mesh read back from the file the world was written
+// to (assimp), the grid, the path search, the corridor.
+struct FrontStages {
+  double read_ms = 0.0;
+  FrontendResult fr;
+};
+
+FrontStages front_end(const WorldsArgs& a, const MeshWorld& world, const WorldPair& pair,
+                      const std::string& mesh_file) {
+  FrontStages s;
+  auto t = Clock::now();
+  ObstacleMap map = world.map;
+  map.mesh = read_mesh_file(mesh_file);
+  s.read_ms = ms(t, Clock::now());
+  s.fr = run_frontend(map, pair.start, pair.goal, a.front, a.body.vehicle);
+  return s;
+}
+
+// One start/goal pair of one world, in the child: the row as JSON text. The stages run twice
+// in the same process: the first run's times are a fresh process's (page faults, cold
+// caches), the second's ("_warm") what a planner that keeps running sees; the verdict is the
+// first run's.
 std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   json row = {{"kind", s.kind}, {"seed", s.seed}, {"pair", s.pair}, {"verified", false}};
   auto t = Clock::now();
@@ -68,31 +95,51 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   row["label"] = passage_name(pair.label);
   row["triangles"] = world.map.mesh.faces.size();
   row["t_world_ms"] = ms(t, Clock::now());
-  FrontendResult fr;
-  try {
-    fr = run_frontend(world.map, pair.start, pair.goal, a.front, a.body.vehicle);
-  } catch (const PathNotFound& e) {
-    row["status"] = "no_path";
-    row["error"] = e.what();
-    return row.dump();
-  } catch (const CorridorError& e) {
-    row["status"] = "no_corridor";
-    row["error"] = e.what();
-    return row.dump();
+  const std::string mesh_file = (std::filesystem::temp_directory_path() /
+                                 fmt::format("omnitraj_bench_worlds_{}.stl", ::getpid()))
+                                    .string();
+  write_mesh_file(mesh_file, world.map.mesh);
+  std::vector<FrontStages> runs;
+  std::vector<double> opt_ms;
+  PlanResult result;
+  ProblemSpec spec;
+  for (int run = 0; run < 2; ++run) {
+    try {
+      runs.push_back(front_end(a, world, pair, mesh_file));
+    } catch (const PathNotFound& e) {
+      row["status"] = "no_path";
+      row["error"] = e.what();
+      break;
+    } catch (const CorridorError& e) {
+      row["status"] = "no_corridor";
+      row["error"] = e.what();
+      break;
+    }
+    spec = runs.back().fr.problem;
+    finish_problem(a.body, spec);
+    spec.source = fmt::format("<bench worlds {} seed {} pair {}>", s.kind, s.seed, s.pair);
+    t = Clock::now();
+    Planner planner(spec);
+    PlanResult r = planner.plan();
+    opt_ms.push_back(ms(t, Clock::now()));
+    if (run == 0) result = std::move(r);
   }
-  row["t_grid_ms"] = fr.t_grid_ms;
-  row["t_search_ms"] = fr.t_search_ms;
-  row["t_corridor_ms"] = fr.t_corridor_ms;
-  row["t_frontend_ms"] = fr.frontend_ms() + fr.t_corridor_ms;
+  std::error_code ec;
+  std::filesystem::remove(mesh_file, ec);
+  if (runs.size() < 2) return row.dump();
+  for (int run = 0; run < 2; ++run) {
+    const FrontStages& f = runs[static_cast<std::size_t>(run)];
+    const std::string suffix = run == 0 ? "" : "_warm";
+    row["t_read_ms" + suffix] = f.read_ms;
+    row["t_grid_ms" + suffix] = f.fr.t_grid_ms;
+    row["t_search_ms" + suffix] = f.fr.t_search_ms;
+    row["t_corridor_ms" + suffix] = f.fr.t_corridor_ms;
+    row["t_frontend_ms" + suffix] = f.read_ms + f.fr.frontend_ms() + f.fr.t_corridor_ms;
+    row["t_opt_ms" + suffix] = opt_ms[static_cast<std::size_t>(run)];
+  }
+  const FrontendResult& fr = runs[0].fr;
   row["polytopes"] = fr.corridor.polytopes.size();
   row["path_length"] = polyline_length(fr.path);
-  ProblemSpec spec = fr.problem;
-  finish_problem(a.body, spec);
-  spec.source = fmt::format("<bench worlds {} seed {} pair {}>", s.kind, s.seed, s.pair);
-  t = Clock::now();
-  Planner planner(spec);
-  PlanResult result = planner.plan();
-  row["t_opt_ms"] = ms(t, Clock::now());
   t = Clock::now();
   const MapChecker checker(world.map, spec.vehicle.shape, MapCheckOptions{});
   const MapCheckReport report = checker.check(result.trajectory);
@@ -207,7 +254,7 @@ Run add_bench_worlds_command(CLI::App& bench) {
     // Per kind and overall: verified share, false claims (none can be: verified is the FCL
     // check's verdict), and the stages' medians.
     std::map<std::string, std::pair<int, int>> per_kind;
-    std::vector<double> front, opt, check;
+    std::vector<double> front, opt, check, front_warm, opt_warm;
     int verified = 0, statuses_failed = 0;
     std::map<std::string, int> failures;
     std::string text;
@@ -222,6 +269,8 @@ Run add_bench_worlds_command(CLI::App& bench) {
         front.push_back(row["t_frontend_ms"].get<double>());
         opt.push_back(row["t_opt_ms"].get<double>());
         check.push_back(row["t_map_check_ms"].get<double>());
+        front_warm.push_back(row["t_frontend_ms_warm"].get<double>());
+        opt_warm.push_back(row["t_opt_ms_warm"].get<double>());
       }
     }
     std::string kinds_text, failure_text;
@@ -231,11 +280,13 @@ Run add_bench_worlds_command(CLI::App& bench) {
     std::cout << fmt::format(
         "summary: {} of {} runs verified ({:.1f} %): {}\n"
         "  not verified:{}\n"
-        "  medians: front end (grid + search + corridor) {:.1f} ms, optimisation {:.1f} ms, "
-        "FCL check {:.1f} ms\n",
+        "  medians: front end (read + grid + search + corridor) {:.1f} ms, optimisation {:.1f} "
+        "ms, FCL check {:.1f} ms (a fresh process)\n"
+        "           front end {:.1f} ms, optimisation {:.1f} ms (the same again in that "
+        "process)\n",
         verified, n, n ? 100.0 * verified / n : 0.0, kinds_text,
         failure_text.empty() ? " none" : failure_text, median(front), median(opt),
-        median(check));
+        median(check), median(front_warm), median(opt_warm));
     if (!a->jsonl.empty()) {
       write_file_atomically(a->jsonl, text);
       std::cout << "  rows written to " << a->jsonl << "\n";

@@ -147,17 +147,23 @@ class GridRasteriser {
     const int k_first = free_first_[2], k_last = free_last_[2];
     const double inv_h = 1.0 / g_.h_, oz = g_.origin_.z();
     const std::ptrdiff_t step = g_.offset(0, 0, 1);
-    Polygon tri, row, col;
+    Polygon tri, low, row, left, col;
     tri.n = 3, tri.v[0] = a, tri.v[1] = b, tri.v[2] = c;
+    const double ox = g_.origin_.x();
     for (int j = p[1]; j <= q[1]; ++j) {
       const double cy = g_.center(0, j, 0).y();
-      clip(tri, 1, cy - half, +1, row);
-      clip(row, 1, cy + half, -1, row);
+      clip(tri, 1, cy - half, +1, low);
+      clip(low, 1, cy + half, -1, row);
       if (row.n == 0) continue;
-      for (int i = p[0]; i <= q[0]; ++i) {
+      // Only the columns whose grown square meets the row's x-range can meet the triangle.
+      double x0 = row.v[0].x(), x1 = x0;
+      for (int k = 1; k < row.n; ++k) x0 = std::min(x0, row.v[k].x()), x1 = std::max(x1, row.v[k].x());
+      const int i0 = std::max(p[0], static_cast<int>(std::ceil((x0 - half - ox) * inv_h - 0.5)));
+      const int i1 = std::min(q[0], static_cast<int>(std::floor((x1 + half - ox) * inv_h - 0.5)));
+      for (int i = i0; i <= i1; ++i) {
         const double cx = g_.center(i, 0, 0).x();
-        clip(row, 0, cx - half, +1, col);
-        clip(col, 0, cx + half, -1, col);
+        clip(row, 0, cx - half, +1, left);
+        clip(left, 0, cx + half, -1, col);
         if (col.n == 0) continue;
         double z0 = col.v[0].z(), z1 = z0;
         for (int k = 1; k < col.n; ++k) z0 = std::min(z0, col.v[k].z()), z1 = std::max(z1, col.v[k].z());
@@ -212,22 +218,21 @@ class GridRasteriser {
     Vec3 v[8];
     int n = 0;
   };
-  // The part of `in` with sign * (x[axis] - at) >= 0 (Sutherland-Hodgman against one plane);
-  // `out` may be `in`.
+  // The part of `in` with sign * (x[axis] - at) >= 0 (Sutherland-Hodgman against one plane),
+  // into `out` (not `in`).
   static void clip(const Polygon& in, int axis, double at, double sign, Polygon& out) {
-    Polygon r;
+    out.n = 0;
     for (int k = 0; k < in.n; ++k) {
       const Vec3& u = in.v[k];
-      const Vec3& w = in.v[(k + 1) % in.n];
+      const Vec3& w = in.v[k + 1 < in.n ? k + 1 : 0];
       const double du = sign * (u[axis] - at), dw = sign * (w[axis] - at);
-      if (du >= 0.0) r.v[r.n++] = u;
+      if (du >= 0.0) out.v[out.n++] = u;
       if ((du >= 0.0) != (dw >= 0.0)) {
         Vec3 x = u + (w - u) * (du / (du - dw));
         x[axis] = at;  // on the plane exactly, whatever the rounding
-        r.v[r.n++] = x;
+        out.v[out.n++] = x;
       }
     }
-    out = r;
   }
 
   std::array<int, 3> clamped(std::array<int, 3> c) const {
