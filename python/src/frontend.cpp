@@ -17,6 +17,8 @@
 #include "frontend/path_search.hpp"
 #include "frontend/pipeline.hpp"
 #include "frontend/point_cloud.hpp"
+#include "frontend/world_reader.hpp"
+#include "io/vehicle_file.hpp"
 #include "frontend/random_map.hpp"
 #include "problem/scenarios.hpp"
 
@@ -39,8 +41,30 @@ void add_frontend(py::module_& m) {
   py::register_exception<PathNotFound>(m, "PathNotFound", PyExc_RuntimeError);
   py::register_exception<CorridorError>(m, "CorridorError", PyExc_RuntimeError);
 
-  py::class_<ObstacleMap>(m, "Map", "An obstacle map (omnitraj-map/1): cylinders, rings, boxes")
+  py::class_<ObstacleMap>(m, "Map",
+                          "An obstacle map (omnitraj-map/1): cylinders, rings, boxes, a mesh")
       .def_static("from_file", &read_map_file, py::arg("path"), "Reads an omnitraj-map/1 file")
+      .def_static(
+          "from_world",
+          [](const std::string& path, double voxel, double padding, double scale,
+             const std::string& up_axis, std::optional<Vec3> lo, std::optional<Vec3> hi) {
+            if (lo.has_value() != hi.has_value())
+              throw InputError("", lo ? "hi" : "lo", "give both bounds or neither");
+            CloudMapOptions o;
+            o.voxel = voxel, o.padding = padding, o.scale = scale, o.up_axis = up_axis;
+            o.lo = lo, o.hi = hi;
+            py::gil_scoped_release nogil;
+            return load_world(path, o);
+          },
+          py::arg("path"), py::arg("voxel") = 0.1, py::arg("padding") = 1.0,
+          py::arg("scale") = 1.0, py::arg("up_axis") = "auto", py::arg("lo") = py::none(),
+          py::arg("hi") = py::none(),
+          "The map of any world file, as `omnitraj map --from` makes it: a mesh (through "
+          "assimp; its triangles kept), an OctoMap (.bt, .ot), a point cloud (.pcd, .ply, "
+          "text) or a map file, by the extension")
+      .def_property_readonly("triangles",
+                             [](const ObstacleMap& map) { return map.mesh.faces.size(); },
+                             "the number of the mesh's triangles (0 without a mesh)")
       .def_static(
           "from_points",
           [](const Rows3& points, double voxel, double padding, std::optional<Vec3> lo,
@@ -101,7 +125,7 @@ void add_frontend(py::module_& m) {
   m.def(
       "corridor",
       [](const ObstacleMap& map, std::optional<Vec3> start, std::optional<Vec3> goal,
-         double resolution, double clearance) {
+         double resolution, double clearance, std::optional<std::string> vehicle_file) {
         if (!(resolution >= 0.01 && resolution <= 5.0))
           throw InputError("", "resolution", "must be in [0.01, 5] m");
         if (!(clearance >= 0.0)) throw InputError("", "clearance", "must be >= 0");
@@ -110,11 +134,12 @@ void add_frontend(py::module_& m) {
         FrontendOptions o;
         o.resolution = resolution;
         o.clearance = clearance;
+        const Vehicle vehicle = vehicle_file ? read_vehicle_file(*vehicle_file) : paper_vehicle();
         FrontendResult r;
         {
           py::gil_scoped_release nogil;
           r = run_frontend(map, start ? *start : *map.start, goal ? *goal : *map.goal, o,
-                           paper_vehicle());
+                           vehicle);
         }
         py::dict info;
         Rows3 path(r.path.size(), 3);
@@ -128,10 +153,11 @@ void add_frontend(py::module_& m) {
         return py::make_tuple(r.problem, info);
       },
       py::arg("map"), py::arg("start") = py::none(), py::arg("goal") = py::none(),
-      py::arg("resolution") = 0.2, py::arg("clearance") = 0.6,
+      py::arg("resolution") = 0.2, py::arg("clearance") = 0.6, py::arg("vehicle") = py::none(),
       "A* on the map and a corridor along the path, as `omnitraj corridor` does: returns "
-      "(Problem for the paper's vehicle, {path, expanded, polytopes, grid_ms, search_ms, "
-      "corridor_ms}). Raises PathNotFound or CorridorError.");
+      "(Problem for the vehicle of the file `vehicle`, as `corridor --vehicle` takes it, or "
+      "for the paper's vehicle, {path, expanded, polytopes, grid_ms, search_ms, corridor_ms}). "
+      "Raises PathNotFound or CorridorError.");
 }
 
 }  // namespace omnitraj::python

@@ -91,3 +91,33 @@ def test_the_ablation_example_runs(tmp_path):
         return
     png = tmp_path / "ablation.png"
     assert png.exists() and png.read_bytes()[1:4] == b"PNG"
+
+
+def test_world_files_and_the_users_body(tmp_path):
+    """A mesh world as the program writes it, read as `omnitraj map --from` reads it, planned
+    for a vehicle whose shape is a mesh."""
+    mesh = tmp_path / "rooms.obj"
+    pairs = tmp_path / "pairs.json"
+    subprocess.run([BINARY, "world", "rooms", "-o", str(mesh), "--pairs", str(pairs), "-q"],
+                   check=True)
+    subprocess.run([BINARY, "map", "--from", str(mesh), "-o", str(tmp_path / "m.json"), "-q"],
+                   check=True)
+    world = omnitraj.Map.from_world(str(mesh))
+    assert world.triangles > 100
+    assert json.loads(world.to_json()) == json.load(open(tmp_path / "m.json"))
+    body = tmp_path / "body.obj"
+    corners = [(x, y, z) for x in (-0.4, 0.4) for y in (-0.3, 0.3) for z in (-0.1, 0.1)]
+    body.write_text("".join(f"v {x} {y} {z}\n" for x, y, z in corners) +
+                    "f 1 2 4\nf 1 4 3\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+                    "f 3 4 8\nf 3 8 7\nf 1 3 7\nf 1 7 5\nf 2 4 8\nf 2 8 6\n")
+    vehicle = tmp_path / "vehicle.json"
+    vehicle.write_text(json.dumps({"mass": 1.2, "inertia": [0.02, 0.02, 0.03],
+                                   "shape": "body.obj"}))
+    pair = next(p for p in json.load(open(pairs))["pairs"] if p["label"] == "passable")
+    problem, info = omnitraj.corridor(world, start=np.array(pair["start"]),
+                                      goal=np.array(pair["goal"]), vehicle=str(vehicle))
+    assert json.loads(problem.to_json())["vehicle"]["mass"] == 1.2
+    result = omnitraj.plan(problem)
+    assert result.verified, result.message
+    with pytest.raises(omnitraj.InputError):
+        omnitraj.Map.from_world(str(tmp_path / "missing.dae"))
