@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/body_options.hpp"
+#include "app/bench_timing.hpp"
 #include "app/commands.hpp"
 #include "problem/piece_pool.hpp"
 #include "app/output_path.hpp"
@@ -30,7 +31,6 @@
 namespace omnitraj::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 // CPU time of this thread: what the run costs, whatever else the machine is doing.
 double thread_cpu_ms() {
@@ -39,16 +39,6 @@ double thread_cpu_ms() {
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
 
-double ms(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double mean(const std::vector<double>& v) {
   if (v.empty()) return std::nan("");

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/body_options.hpp"
+#include "app/bench_timing.hpp"
 #include "app/commands.hpp"
 #include "app/isolated_run.hpp"
 #include "app/name_list.hpp"
@@ -34,19 +35,8 @@
 namespace omnitraj::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
-double ms(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 struct WorldsArgs {
   std::string kinds = "rooms,shaft,warehouse,thin_walls", labels = "passable", jsonl;

@@ -31,10 +31,7 @@ std::string output_format(const std::string& format, const std::string& output) 
     throw InputError("", "--format", fmt::format("must be obj, stl, ply, dae or json (got '{}')",
                                                  format));
   }
-  const auto dot = output.rfind('.');
-  std::string ext = dot == std::string::npos ? "" : output.substr(dot);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".json") return "json";
+  if (lowercase_extension(output) == ".json") return "json";
   try {
     return mesh_format_of(output);
   } catch (const InputError&) {

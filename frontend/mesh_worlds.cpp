@@ -677,26 +677,15 @@ MeshWorld make_world(const std::string& kind, std::uint64_t seed) {
 }
 
 MeshWorld make_world(const std::string& kind, std::uint64_t seed, const WorldBody& body) {
-  if (kind == "rooms") {
-    RoomsOptions o;
-    o.seed = seed, o.body = body;
-    return rooms_world(o);
-  }
-  if (kind == "shaft") {
-    ShaftOptions o;
-    o.seed = seed, o.body = body;
-    return shaft_world(o);
-  }
-  if (kind == "warehouse") {
-    WarehouseOptions o;
-    o.seed = seed, o.body = body;
-    return warehouse_world(o);
-  }
-  if (kind == "thin_walls") {
-    ThinWallsOptions o;
-    o.seed = seed, o.body = body;
-    return thin_walls_world(o);
-  }
+  // Each kind's default options with the seed and the body set.
+  const auto made = [&](auto options, MeshWorld (*make)(const decltype(options)&)) {
+    options.seed = seed, options.body = body;
+    return make(options);
+  };
+  if (kind == "rooms") return made(RoomsOptions{}, &rooms_world);
+  if (kind == "shaft") return made(ShaftOptions{}, &shaft_world);
+  if (kind == "warehouse") return made(WarehouseOptions{}, &warehouse_world);
+  if (kind == "thin_walls") return made(ThinWallsOptions{}, &thin_walls_world);
   throw std::invalid_argument(fmt::format(
       "unknown world kind '{}' (the kinds are rooms, shaft, warehouse, thin_walls)", kind));
 }

@@ -159,8 +159,7 @@ std::string dae_text(const TriangleMesh& mesh, const MeshWriteOptions& o) {
 }  // namespace
 
 std::string mesh_format_of(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lowercase_extension(path);
   if (ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".dae") return ext.substr(1);
   throw InputError(path, "",
                    fmt::format("cannot write a mesh as '{}' (the formats are .obj, .stl, .ply "

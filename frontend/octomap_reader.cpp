@@ -19,46 +19,10 @@
 #include "core/error.hpp"
 #include "frontend/octomap_stream.hpp"
 #include "io/input_limits.hpp"
+#include "io/json_file.hpp"
 
 namespace omnitraj {
 namespace {
-
-// The whole file; a regular file past kMaxOctreeFileBytes is refused unread, anything else
-// (a pipe) is read up to it.
-std::string read_bytes(const std::string& path) {
-  const auto fail = [&](int err) {
-    throw InputError(path, "", fmt::format("cannot read: {}", std::strerror(err)));
-  };
-  const auto too_large = [&]() {
-    throw InputError(path, "", fmt::format("is more than the {} MiB an OctoMap file may have",
-                                           kMaxOctreeFileBytes / kMiB));
-  };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) fail(errno);
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st;
-  if (::fstat(fd, &st) != 0) fail(errno);
-  if (S_ISDIR(st.st_mode)) fail(EISDIR);
-  if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > kMaxOctreeFileBytes)
-    too_large();
-  std::string bytes;
-  if (S_ISREG(st.st_mode)) bytes.reserve(static_cast<std::size_t>(st.st_size));
-  char buffer[1 << 16];
-  while (true) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
-    if (n == 0) break;
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail(errno);
-    }
-    if (bytes.size() + static_cast<std::size_t>(n) > kMaxOctreeFileBytes) too_large();
-    bytes.append(buffer, static_cast<std::size_t>(n));
-  }
-  return bytes;
-}
 
 // An istream over a string without copying it; liboctomap's readBinary asks tellg().
 class StringViewBuf : public std::streambuf {
@@ -103,7 +67,7 @@ ObstacleMap map_from_octomap(const std::string& path, const CloudMapOptions& opt
   const auto format = octomap_format(path);
   if (!format)
     throw InputError(path, "", "is not an OctoMap file (the name must end in .bt or .ot)");
-  CheckedOctomap checked = check_octomap(read_bytes(path), *format, path);
+  CheckedOctomap checked = check_octomap(read_file_bytes(path, kMaxOctreeFileBytes), *format, path);
   if (checked.occupied_leaves == 0) throw InputError(path, "", "has no occupied leaf");
 
   // liboctomap reads the checked text, not the file: what it reads is what was checked.

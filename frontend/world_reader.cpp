@@ -11,15 +11,10 @@
 #include "frontend/octomap_reader.hpp"
 #include "io/mesh_reader.hpp"
 #include "io/input_limits.hpp"
+#include "io/json_file.hpp"
 
 namespace omnitraj {
 namespace {
-
-std::string extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 // A PLY file is a mesh when its header declares faces (voxblox's and nvblox's exports), a
 // cloud otherwise (a scanner's).
@@ -42,7 +37,7 @@ bool ply_has_faces(const std::string& path) {
 }  // namespace
 
 std::string world_kind(const std::string& path) {
-  const std::string ext = extension(path);
+  const std::string ext = lowercase_extension(path);
   if (ext == ".json") return "map";
   if (is_octomap_file(path)) return "octomap";
   if (ext == ".pcd" || ext == ".txt" || ext == ".xyz" || ext == ".csv" || ext == ".pts")

@@ -338,25 +338,26 @@ json parse_json_text(const std::string& text, const std::string& source_name,
   return std::move(builder.document());
 }
 
-json read_json_file(const std::string& path, const JsonLimits& limits) {
+std::string lowercase_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+std::string read_file_bytes(const std::string& path, std::size_t max_bytes) {
   if (path.empty()) throw InputError(path, "", "cannot read: no file name given");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) throw InputError(path, "", "cannot read: " + error_text(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
   struct stat st;
-  if (::fstat(fd, &st) != 0) {
-    const int err = errno;
-    ::close(fd);
-    throw InputError(path, "", "cannot read: " + error_text(err));
-  }
-  if (S_ISDIR(st.st_mode)) {
-    ::close(fd);
-    throw InputError(path, "", "cannot read: is a directory");
-  }
+  if (::fstat(fd, &st) != 0) throw InputError(path, "", "cannot read: " + error_text(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "", "cannot read: is a directory");
   // A regular file too large is refused unread; a pipe or device is read up to the limit.
-  if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > limits.max_bytes) {
-    ::close(fd);
-    too_large(path, static_cast<std::size_t>(st.st_size), limits.max_bytes);
-  }
+  if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > max_bytes)
+    too_large(path, static_cast<std::size_t>(st.st_size), max_bytes);
   std::string text;
   if (S_ISREG(st.st_mode)) text.reserve(static_cast<std::size_t>(st.st_size));
   char buffer[1 << 16];
@@ -365,18 +366,17 @@ json read_json_file(const std::string& path, const JsonLimits& limits) {
     if (n == 0) break;
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      throw InputError(path, "", "cannot read: " + error_text(err));
+      throw InputError(path, "", "cannot read: " + error_text(errno));
     }
-    if (text.size() + static_cast<std::size_t>(n) > limits.max_bytes) {
-      ::close(fd);
-      too_large(path, text.size() + static_cast<std::size_t>(n), limits.max_bytes);
-    }
+    if (text.size() + static_cast<std::size_t>(n) > max_bytes)
+      too_large(path, text.size() + static_cast<std::size_t>(n), max_bytes);
     text.append(buffer, static_cast<std::size_t>(n));
   }
-  ::close(fd);
-  return parse_json_text(text, path, limits);
+  return text;
+}
+
+json read_json_file(const std::string& path, const JsonLimits& limits) {
+  return parse_json_text(read_file_bytes(path, limits.max_bytes), path, limits);
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {

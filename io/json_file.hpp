@@ -43,6 +43,13 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
 // is refused before it is read.
 nlohmann::json read_json_file(const std::string& path, const JsonLimits& limits = {});
 
+// The whole file, at most `max_bytes`: a regular file larger than that is refused unread, a
+// pipe or device read up to it; InputError(path, "", ...) on any failure.
+std::string read_file_bytes(const std::string& path, std::size_t max_bytes);
+
+// The extension of `path` with its dot, in lower case ("" when none): readers choose by it.
+std::string lowercase_extension(const std::string& path);
+
 // Replaces the file at `path` with `text` so that it is never seen half-written: the text goes
 // to a temporary file in the same directory, is flushed to disk (fsync) and renamed over the
 // target. On any failure (a full disk, a directory that went away, a write, fsync, close or

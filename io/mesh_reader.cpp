@@ -15,15 +15,10 @@
 
 #include "core/error.hpp"
 #include "io/input_limits.hpp"
+#include "io/json_file.hpp"
 
 namespace omnitraj {
 namespace {
-
-std::string extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
 
 [[noreturn]] void too_many(const std::string& path, const std::string& where,
                            unsigned long long faces) {
@@ -122,7 +117,7 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
 }  // namespace
 
 bool is_mesh_file(const std::string& path) {
-  const std::string ext = extension(path);
+  const std::string ext = lowercase_extension(path);
   if (ext.empty()) return false;
   Assimp::Importer importer;
   return importer.IsExtensionSupported(ext.c_str());
@@ -131,7 +126,7 @@ bool is_mesh_file(const std::string& path) {
 Mat3 mesh_up_rotation(const std::string& path, const std::string& up_axis) {
   std::string up = up_axis;
   if (up == "auto") {
-    const std::string ext = extension(path);
+    const std::string ext = lowercase_extension(path);
     up = ext == ".dae" || ext == ".gltf" || ext == ".glb" ? "y" : "z";
   }
   Mat3 R;
@@ -159,7 +154,7 @@ TriangleMesh read_mesh_file(const std::string& path, const MeshReadOptions& opti
   if (bytes > kMaxMeshFileBytes)
     throw InputError(path, "", fmt::format("is {} bytes, more than the {} MiB a mesh may have",
                                            bytes, kMaxMeshFileBytes / kMiB));
-  const std::string ext = extension(path);
+  const std::string ext = lowercase_extension(path);
   if (!is_mesh_file(path))
     throw InputError(path, "", fmt::format("'{}' is not a mesh format assimp reads", capped(ext)));
   check_declared_size(path, ext, bytes);
