@@ -192,9 +192,6 @@ Header parse_header(const std::string& path, std::istream& in) {
   h.data = single("DATA");
   if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
     fail("DATA", fmt::format("'{}' is not ascii, binary or binary_compressed", capped(h.data)));
-  if (h.points > kMaxCloudPoints)
-    fail("header", fmt::format("declares {} points, more than the {} a cloud may have", h.points,
-                               kMaxCloudPoints));
   return h;
 }
 
@@ -246,9 +243,8 @@ double decode(const unsigned char* b, char type, std::size_t size) {
 
 class Points {
  public:
-  Points(const std::string& path, const Header& h) : path_(path), h_(h) {
-    pts_.reserve(static_cast<std::size_t>(h.points));
-  }
+  Points(const std::string& path, const Header& h, CloudSink& sink)
+      : path_(path), h_(h), sink_(sink) {}
   // Point `i`: dropped with a NaN coordinate (an organised cloud's invalid point), refused
   // with an infinite one.
   void add(std::uint64_t i, const double (&c)[3]) {
@@ -258,18 +254,18 @@ class Points {
         throw InputError(path_, fmt::format("point {}", i),
                          fmt::format("coordinates must be finite ({} is {})",
                                      h_.fields[h_.xyz[a]].name, c[a]));
-    pts_.emplace_back(c[0], c[1], c[2]);
+    sink_.add(Vec3(c[0], c[1], c[2]));  // the header's count was accepted: never refused
   }
-  std::vector<Vec3> take() { return std::move(pts_); }
+  std::vector<Vec3> take() { return sink_.finish(); }
 
  private:
   const std::string& path_;
   const Header& h_;
-  std::vector<Vec3> pts_;
+  CloudSink& sink_;
 };
 
-std::vector<Vec3> read_ascii(const std::string& path, std::istream& in, const Header& h) {
-  Points pts(path, h);
+std::vector<Vec3> read_ascii(const std::string& path, std::istream& in, const Header& h, CloudSink& sink) {
+  Points pts(path, h, sink);
   std::vector<char> buffer(kMaxPcdLineBytes + 1);
   std::size_t length = 0, taken = 0;
   bool too_long = false;
@@ -310,8 +306,8 @@ std::vector<Vec3> read_ascii(const std::string& path, std::istream& in, const He
   return pts.take();
 }
 
-std::vector<Vec3> read_binary(const std::string& path, std::istream& in, const Header& h) {
-  Points pts(path, h);
+std::vector<Vec3> read_binary(const std::string& path, std::istream& in, const Header& h, CloudSink& sink) {
+  Points pts(path, h, sink);
   // Whole records a megabyte at a time: one read per point would cost more than decoding.
   const std::size_t chunk = std::max<std::size_t>(1, (std::size_t{1} << 20) / h.stride);
   std::vector<unsigned char> buffer(chunk * h.stride);
@@ -342,7 +338,7 @@ std::uint32_t le32(const unsigned char* b) {
 // The compressed and uncompressed sizes (uint32 each), then the LZF stream of the records
 // laid out field by field: every point's first field, then every point's second, ...
 std::vector<Vec3> read_compressed(const std::string& path, std::istream& in, const Header& h,
-                                  std::uintmax_t left) {
+                                  std::uintmax_t left, CloudSink& sink) {
   const std::string where = "binary_compressed data";
   auto fail = [&](const std::string& what) { throw InputError(path, where, what); };
   unsigned char sizes[8];
@@ -370,7 +366,7 @@ std::vector<Vec3> read_compressed(const std::string& path, std::istream& in, con
   std::unique_ptr<unsigned char[]> raw(new unsigned char[static_cast<std::size_t>(raw_bytes)]);
   lzf_decompress(packed.data(), packed.size(), raw.get(), static_cast<std::size_t>(raw_bytes),
                  path, where);
-  Points pts(path, h);
+  Points pts(path, h, sink);
   const unsigned char* column[3];
   for (int a = 0; a < 3; ++a) column[a] = raw.get() + h.points * h.fields[h.xyz[a]].offset;
   for (std::uint64_t i = 0; i < h.points; ++i) {
@@ -387,12 +383,21 @@ std::vector<Vec3> read_compressed(const std::string& path, std::istream& in, con
 }  // namespace
 
 std::vector<Vec3> read_pcd(const std::string& path, std::istream& in, std::uintmax_t file_bytes) {
+  CloudSink sink(path);
+  return read_pcd(path, in, file_bytes, sink);
+}
+
+std::vector<Vec3> read_pcd(const std::string& path, std::istream& in, std::uintmax_t file_bytes,
+                           CloudSink& sink) {
   const Header h = parse_header(path, in);
+  if (!sink.accepts(h.points))
+    throw InputError(path, "header", fmt::format("declares {} points, more than the {} a cloud "
+                                                 "may have", h.points, kMaxCloudPoints));
   const std::uintmax_t left = file_bytes > h.bytes ? file_bytes - h.bytes : 0;
   check_fits(path, h, left);
-  if (h.data == "ascii") return read_ascii(path, in, h);
-  if (h.data == "binary") return read_binary(path, in, h);
-  return read_compressed(path, in, h, left);
+  if (h.data == "ascii") return read_ascii(path, in, h, sink);
+  if (h.data == "binary") return read_binary(path, in, h, sink);
+  return read_compressed(path, in, h, left, sink);
 }
 
 }  // namespace omnitraj

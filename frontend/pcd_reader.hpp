@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "frontend/cloud_sink.hpp"
 
 namespace omnitraj {
 
@@ -19,6 +20,9 @@ namespace omnitraj {
 // in the file's order without the NaN ones; possibly none. InputError(path, where, problem)
 // on malformed input: `where` is the header entry ("FIELDS", "POINTS", ...), "header",
 // "point I" (counted from 0) or "binary_compressed data".
+// Points go to `sink` (a cloud past kMaxCloudPoints is refused, or reduced when it reduces).
 std::vector<Vec3> read_pcd(const std::string& path, std::istream& in, std::uintmax_t file_bytes);
+std::vector<Vec3> read_pcd(const std::string& path, std::istream& in, std::uintmax_t file_bytes,
+                           CloudSink& sink);
 
 }  // namespace omnitraj

@@ -16,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "frontend/pcd_reader.hpp"
+#include "frontend/cloud_sink.hpp"
 #include "io/input_limits.hpp"
 
 namespace omnitraj {
@@ -48,8 +49,7 @@ bool next_line(const std::string& path, std::istream& in, std::string& line, lon
                                kMaxCloudPoints));
 }
 
-std::vector<Vec3> read_text_cloud(const std::string& path, std::istream& in) {
-  std::vector<Vec3> pts;
+std::vector<Vec3> read_text_cloud(const std::string& path, std::istream& in, CloudSink& pts) {
   std::string line;
   for (long long number = 1; next_line(path, in, line, number); ++number) {
     for (char& c : line)
@@ -62,11 +62,11 @@ std::vector<Vec3> read_text_cloud(const std::string& path, std::istream& in) {
       throw InputError(path, fmt::format("line {}", number), "expected three numbers x y z");
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
       throw InputError(path, fmt::format("line {}", number), "coordinates must be finite");
-    if (pts.size() == kMaxCloudPoints) too_many_points(path, fmt::format("line {}", number), pts.size() + 1);
-    pts.emplace_back(x, y, z);
+    if (!pts.add(Vec3(x, y, z)))
+      too_many_points(path, fmt::format("line {}", number), pts.points_read());
   }
   if (in.bad()) throw InputError(path, "", "cannot read: read error");
-  return pts;
+  return pts.finish();
 }
 
 struct PlyProperty {
@@ -102,7 +102,8 @@ double decode(const unsigned char* b, const std::string& t, bool swap) {
   return get(double{});
 }
 
-std::vector<Vec3> read_ply(const std::string& path, std::istream& in, std::uintmax_t file_bytes) {
+std::vector<Vec3> read_ply(const std::string& path, std::istream& in, std::uintmax_t file_bytes,
+                           CloudSink& sink) {
   auto fail = [&](const std::string& where, const std::string& what) -> void {
     throw InputError(path, where, what);
   };
@@ -165,7 +166,7 @@ std::vector<Vec3> read_ply(const std::string& path, std::istream& in, std::uintm
     if (props[i].name == "z") iz = i;
   }
   if (ix < 0 || iy < 0 || iz < 0) fail("header", "the vertex element lacks x, y or z");
-  if (static_cast<unsigned long long>(count) > kMaxCloudPoints)
+  if (!sink.accepts(static_cast<unsigned long long>(count)))
     too_many_points(path, "header", static_cast<unsigned long long>(count));
   // The data must fit in what is left of the file (binary: stride bytes per vertex; ascii: at
   // least "0 " per property), so a short file claiming millions of vertices reserves nothing.
@@ -178,14 +179,17 @@ std::vector<Vec3> read_ply(const std::string& path, std::istream& in, std::uintm
     fail("header", fmt::format("declares {} vertices, but the {} bytes after the header hold "
                                "at most {}", count, left, left / std::max<std::uintmax_t>(1, per_vertex)));
 
-  std::vector<Vec3> pts;
-  pts.reserve(static_cast<std::size_t>(count));
+  // Each vertex checked as it is read (a reduced cloud keeps only its cells' corners).
+  const auto put = [&](long long v, const Vec3& p) {
+    if (!p.allFinite()) fail(fmt::format("vertex {}", v), "coordinates must be finite");
+    sink.add(p);  // the header's count was accepted: it never refuses
+  };
   if (format == "ascii") {
     for (long long v = 0; v < count; ++v) {
       std::vector<double> values(props.size());
       for (auto& x : values)
         if (!(in >> x)) fail(fmt::format("vertex {}", v), "expected a number");
-      pts.emplace_back(values[ix], values[iy], values[iz]);
+      put(v, Vec3(values[ix], values[iy], values[iz]));
     }
   } else if (format == "binary_little_endian" || format == "binary_big_endian") {
     const std::uint16_t probe = 1;
@@ -200,21 +204,21 @@ std::vector<Vec3> read_ply(const std::string& path, std::istream& in, std::uintm
     for (long long v = 0; v < count; ++v) {
       if (!in.read(reinterpret_cast<char*>(rec.data()), stride))
         fail(fmt::format("vertex {}", v), "the file ends early");
-      pts.emplace_back(decode(&rec[offset[ix]], props[ix].type, swap),
-                       decode(&rec[offset[iy]], props[iy].type, swap),
-                       decode(&rec[offset[iz]], props[iz].type, swap));
+      put(v, Vec3(decode(&rec[offset[ix]], props[ix].type, swap),
+                  decode(&rec[offset[iy]], props[iy].type, swap),
+                  decode(&rec[offset[iz]], props[iz].type, swap)));
     }
   } else {
     fail("header", "unknown format '" + format + "'");
   }
-  for (std::size_t v = 0; v < pts.size(); ++v)
-    if (!pts[v].allFinite()) fail(fmt::format("vertex {}", v), "coordinates must be finite");
-  return pts;
+  return sink.finish();
 }
 
 }  // namespace
 
-std::vector<Vec3> read_point_cloud(const std::string& path) {
+std::vector<Vec3> read_point_cloud(const std::string& path) { return read_point_cloud(path, 0.0); }
+
+std::vector<Vec3> read_point_cloud(const std::string& path, double reduce_voxel) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot read the file");
   std::error_code ec;
@@ -225,9 +229,10 @@ std::vector<Vec3> read_point_cloud(const std::string& path) {
     throw InputError(path, "", fmt::format("is {} bytes, more than the {} MiB a point cloud may have",
                                            bytes, kMaxCloudFileBytes / kMiB));
   const std::string ext = lower(path.size() >= 4 ? path.substr(path.size() - 4) : "");
-  std::vector<Vec3> pts = ext == ".ply"   ? read_ply(path, in, bytes)
-                          : ext == ".pcd" ? read_pcd(path, in, bytes)
-                                          : read_text_cloud(path, in);
+  CloudSink sink(path, reduce_voxel);
+  std::vector<Vec3> pts = ext == ".ply"   ? read_ply(path, in, bytes, sink)
+                          : ext == ".pcd" ? read_pcd(path, in, bytes, sink)
+                                          : read_text_cloud(path, in, sink);
   if (pts.empty()) throw InputError(path, "", "holds no points");
   return pts;
 }

@@ -17,6 +17,10 @@ namespace omnitraj {
 // By extension: ".ply" (any case) is PLY, ".pcd" (any case) PCD, anything else text.
 // InputError(path, where, problem) on unreadable or malformed input (and on an empty cloud).
 std::vector<Vec3> read_point_cloud(const std::string& path);
+// The same, but a cloud of more than kMaxCloudPoints points is reduced to the corners of the
+// cells of `reduce_voxel` (> 0) that its points fill, which voxelise at that voxel to every
+// voxel the cloud's points lie in (frontend/cloud_sink.hpp), instead of refused.
+std::vector<Vec3> read_point_cloud(const std::string& path, double reduce_voxel);
 
 // How a file becomes a map (clouds, and meshes and OctoMaps through load_world()).
 struct CloudMapOptions {

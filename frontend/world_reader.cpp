@@ -93,7 +93,7 @@ ObstacleMap load_world(const std::string& path, const CloudMapOptions& options) 
     return map_from_mesh(read_mesh_file(path, m), options,
                          std::filesystem::path(path).filename().string());
   }
-  return map_from_points(read_point_cloud(path), options);
+  return map_from_points(read_point_cloud(path, options.voxel), options);
 }
 
 ObstacleMap load_map_or_cloud(const std::string& path, const CloudMapOptions& options) {

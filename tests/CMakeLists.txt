@@ -131,3 +131,4 @@ omnitraj_test(independent_check_test LIBS omnitraj_verify)
 omnitraj_test(fcl_agreement_test LIBS omnitraj fcl)
 omnitraj_test(worlds_cli_test LIBS omnitraj)
 add_dependencies(worlds_cli_test omnitraj_cli)  # it runs the program
+omnitraj_test(cloud_sink_test LIBS omnitraj)

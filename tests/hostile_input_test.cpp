@@ -325,8 +325,9 @@ TEST(HostileCloud, HugeDeclaredCountsAndLongLinesAreRefused) {
     std::string h = header;
     return h.replace(h.find("{}"), 2, std::to_string(n));
   };
+  // A map's cloud past the limit is reduced, not refused: what is refused is the claim.
   expect_map_refused("cloud: 10000001 vertices declared", "c.ply", ply(10'000'001),
-                     "header: declares 10000001 points, more than the 10000000");
+                     "header: declares 10000001 vertices, but the 0 bytes");
   expect_map_refused("cloud: 1M vertices declared, none there", "c.ply", ply(1'000'000),
                      "header: declares 1000000 vertices, but the 0 bytes");
   expect_map_refused("cloud: a 1 MB line", "c.xyz", std::string(1 << 20, '1') + "\n",
