@@ -143,6 +143,13 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   row["min_clearance_m"] = report.min_clearance;
   row["nearest_obstacle"] = report.nearest;
   row["verified"] = result.usable() && report.collision_free;
+  // A claim checked again ten times as densely (0.001 s): a verified run this check rejects is
+  // a false claim.
+  MapCheckOptions fine;
+  fine.dt = 0.001;
+  const MapCheckReport dense = MapChecker(world.map, spec.vehicle.shape, fine).check(result.trajectory);
+  row["dense_collision_free"] = dense.collision_free;
+  row["false_claim"] = row["verified"].get<bool>() && !dense.collision_free;
   return row.dump();
 }
 
@@ -245,7 +252,7 @@ Run add_bench_worlds_command(CLI::App& bench) {
     // check's verdict), and the stages' medians.
     std::map<std::string, std::pair<int, int>> per_kind;
     std::vector<double> front, opt, check, front_warm, opt_warm;
-    int verified = 0, statuses_failed = 0;
+    int verified = 0, statuses_failed = 0, false_claims = 0;
     std::map<std::string, int> failures;
     std::string text;
     for (const json& row : rows) {
@@ -254,6 +261,7 @@ Run add_bench_worlds_command(CLI::App& bench) {
       ++k.second;
       const bool ok = row["verified"].get<bool>();
       k.first += ok, verified += ok;
+      false_claims += row.value("false_claim", false);
       if (!ok) ++failures[row.value("status", std::string("?"))], ++statuses_failed;
       if (row.contains("t_opt_ms")) {
         front.push_back(row["t_frontend_ms"].get<double>());
@@ -269,19 +277,20 @@ Run add_bench_worlds_command(CLI::App& bench) {
     const int n = static_cast<int>(rows.size());
     std::cout << fmt::format(
         "summary: {} of {} runs verified ({:.1f} %): {}\n"
+        "  false claims (verified, but the check at 0.001 s finds a collision): {}\n"
         "  not verified:{}\n"
         "  medians: front end (read + grid + search + corridor) {:.1f} ms, optimisation {:.1f} "
         "ms, FCL check {:.1f} ms (a fresh process)\n"
         "           front end {:.1f} ms, optimisation {:.1f} ms (the same again in that "
         "process)\n",
-        verified, n, n ? 100.0 * verified / n : 0.0, kinds_text,
+        verified, n, n ? 100.0 * verified / n : 0.0, kinds_text, false_claims,
         failure_text.empty() ? " none" : failure_text, median(front), median(opt),
         median(check), median(front_warm), median(opt_warm));
     if (!a->jsonl.empty()) {
       write_file_atomically(a->jsonl, text);
       std::cout << "  rows written to " << a->jsonl << "\n";
     }
-    return n > 0 && verified * 100 >= 95 * n ? 0 : 1;
+    return n > 0 && verified * 100 >= 95 * n && false_claims == 0 ? 0 : 1;
   };
 }
 

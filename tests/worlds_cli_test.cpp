@@ -132,6 +132,7 @@ TEST(WorldsCli, BenchWorldsVerifiesItsRunsAgainstTheMesh) {
     verified += row["verified"].get<bool>();
     EXPECT_EQ(row["label"], "passable");
     if (row["verified"].get<bool>()) EXPECT_TRUE(row["collision_free"].get<bool>());
+    EXPECT_FALSE(row["false_claim"].get<bool>());
   }
   EXPECT_GT(rows, 3);
   EXPECT_GE(verified * 100, 95 * rows);
