@@ -246,6 +246,14 @@ ObstacleMap map_from_points(const std::vector<Vec3>& points, const CloudMapOptio
   map.hi = o.hi ? *o.hi : Vec3(phi + Vec3::Constant(o.padding));
   for (int a = 0; a < 3; ++a)
     if (!(map.lo[a] < map.hi[a])) throw InputError("", "--bounds", "min must be < max");
+  // Voxel indices are integers: bounds of more than 10^12 voxels along an axis (a cloud with
+  // points 10^11 m apart) cannot be indexed, and would be no map to plan in anyway.
+  const double span = (map.hi - map.lo).maxCoeff() / o.voxel;
+  if (!(span <= 1e12))
+    throw InputError("", "--voxel",
+                     fmt::format("the bounds span {:.3g} voxels of {} m along an axis, more than "
+                                 "the 1e12 a map may index (are some points far away?)",
+                                 span, o.voxel));
 
   // Occupied voxels, then runs along x, rectangles in y, boxes in z.
   using Key = std::tuple<long, long, long>;  // (k, j, i): sorted by z, then y, then x
