@@ -147,32 +147,69 @@ class GridRasteriser {
     const int k_first = free_first_[2], k_last = free_last_[2];
     const double inv_h = 1.0 / g_.h_, oz = g_.origin_.z();
     const std::ptrdiff_t step = g_.offset(0, 0, 1);
-    Polygon tri, low, row, left, col;
+    // Horizontal (the floors and ceilings of most meshes): the same cells in every column it
+    // meets.
+    const bool flat = a.z() == b.z() && b.z() == c.z();
+    const int flat_k0 = std::max(k_first, static_cast<int>(std::ceil((a.z() - half - oz) * inv_h - 0.5)));
+    const int flat_k1 = std::min(k_last, static_cast<int>(std::floor((a.z() + half - oz) * inv_h - 0.5)));
+    // Slabs across the thinner horizontal axis A first, columns along the other (B) within
+    // them. A slab that holds the whole triangle (a wall's face: most of its slabs do) clips
+    // nothing, so its columns' runs are the same in each such slab: found once, then copied.
+    const int A = hi.x() - lo.x() < hi.y() - lo.y() ? 0 : 1, B = 1 - A;
+    const double oa = g_.origin_[A], ob = g_.origin_[B];
+    const auto cell = [&](int ia, int ib, int k) {
+      return A == 0 ? g_.index(ia, ib, k) : g_.index(ib, ia, k);
+    };
+    Polygon tri, low, slab, left, col;
     tri.n = 3, tri.v[0] = a, tri.v[1] = b, tri.v[2] = c;
-    const double ox = g_.origin_.x();
-    for (int j = p[1]; j <= q[1]; ++j) {
-      const double cy = g_.center(0, j, 0).y();
-      clip(tri, 1, cy - half, +1, low);
-      clip(low, 1, cy + half, -1, row);
-      if (row.n == 0) continue;
-      // Only the columns whose grown square meets the row's x-range can meet the triangle.
-      double x0 = row.v[0].x(), x1 = x0;
-      for (int k = 1; k < row.n; ++k) x0 = std::min(x0, row.v[k].x()), x1 = std::max(x1, row.v[k].x());
-      const int i0 = std::max(p[0], static_cast<int>(std::ceil((x0 - half - ox) * inv_h - 0.5)));
-      const int i1 = std::min(q[0], static_cast<int>(std::floor((x1 + half - ox) * inv_h - 0.5)));
-      for (int i = i0; i <= i1; ++i) {
-        const double cx = g_.center(i, 0, 0).x();
-        clip(row, 0, cx - half, +1, left);
-        clip(left, 0, cx + half, -1, col);
-        if (col.n == 0) continue;
+    std::vector<std::array<int, 2>>& whole = whole_runs_;  // runs of a whole-triangle slab
+    bool whole_ready = false;
+    int whole_b0 = 0;
+    for (int ia = p[A]; ia <= q[A]; ++ia) {
+      const double ca = oa + g_.h_ * (ia + 0.5);
+      const bool holds_all = lo[A] >= ca - half && hi[A] <= ca + half;
+      if (!holds_all) {
+        clip(tri, A, ca - half, +1, low);
+        clip(low, A, ca + half, -1, slab);
+        if (slab.n == 0) continue;
+      }
+      const Polygon& in = holds_all ? tri : slab;
+      // Only the columns whose grown square meets the slab's extent along B can meet it.
+      double b0 = in.v[0][B], b1 = b0;
+      for (int k = 1; k < in.n; ++k) b0 = std::min(b0, in.v[k][B]), b1 = std::max(b1, in.v[k][B]);
+      const int i0 = std::max(p[B], static_cast<int>(std::ceil((b0 - half - ob) * inv_h - 0.5)));
+      const int i1 = std::min(q[B], static_cast<int>(std::floor((b1 + half - ob) * inv_h - 0.5)));
+      if (i0 > i1) continue;
+      if (flat) {
+        // A horizontal triangle: the slab's polygon is convex, so every column of [i0, i1]
+        // meets it, at the triangle's one height.
+        for (int ib = i0; ib <= i1; ++ib) {
+          std::uint8_t* p8 = &g_.cells_[cell(ia, ib, flat_k0)];
+          for (int k = flat_k0; k <= flat_k1; ++k, p8 += step) *p8 = 1;
+        }
+        continue;
+      }
+      const auto run = [&](int ib) -> std::array<int, 2> {
+        const double cb = ob + g_.h_ * (ib + 0.5);
+        clip(in, B, cb - half, +1, left);
+        clip(left, B, cb + half, -1, col);
+        if (col.n == 0) return {1, 0};
         double z0 = col.v[0].z(), z1 = z0;
         for (int k = 1; k < col.n; ++k) z0 = std::min(z0, col.v[k].z()), z1 = std::max(z1, col.v[k].z());
         // Cells k with centre + half >= z0 and centre - half <= z1.
-        const int k0 = std::max(k_first, static_cast<int>(std::ceil((z0 - half - oz) * inv_h - 0.5)));
-        const int k1 = std::min(k_last, static_cast<int>(std::floor((z1 + half - oz) * inv_h - 0.5)));
-        if (k0 > k1) continue;
-        std::uint8_t* cell = &g_.cells_[g_.index(i, j, k0)];
-        for (int k = k0; k <= k1; ++k, cell += step) *cell = 1;
+        return {std::max(k_first, static_cast<int>(std::ceil((z0 - half - oz) * inv_h - 0.5))),
+                std::min(k_last, static_cast<int>(std::floor((z1 + half - oz) * inv_h - 0.5)))};
+      };
+      if (holds_all && !whole_ready) {
+        whole.clear();
+        for (int ib = i0; ib <= i1; ++ib) whole.push_back(run(ib));
+        whole_ready = true, whole_b0 = i0;
+      }
+      for (int ib = i0; ib <= i1; ++ib) {
+        const std::array<int, 2> r = holds_all ? whole[static_cast<std::size_t>(ib - whole_b0)] : run(ib);
+        if (r[0] > r[1]) continue;
+        std::uint8_t* p8 = &g_.cells_[cell(ia, ib, r[0])];
+        for (int k = r[0]; k <= r[1]; ++k, p8 += step) *p8 = 1;
       }
     }
   }
@@ -301,6 +338,7 @@ class GridRasteriser {
 
   OccupancyGrid& g_;
   double reach_;
+  std::vector<std::array<int, 2>> whole_runs_;  // triangle(): scratch
   // The cells bounds() left free: [first, last] along each axis (empty when first > last).
   std::array<int, 3> free_first_{0, 0, 0}, free_last_{-1, -1, -1};
 };

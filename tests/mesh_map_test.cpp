@@ -140,6 +140,53 @@ TEST(MeshMap, GridBlocksExactlyTheCellsATriangleOverlapsGrownByTheClearance) {
   }
 }
 
+// The rasteriser's shortcuts (slabs that hold a whole triangle share their columns' runs,
+// horizontal triangles fill without clipping, the bounds' margin skipped) against the
+// separating-axis test cell by cell, on random triangles of every orientation and on
+// axis-aligned ones (walls, floors) as meshes of buildings have them. Cells whose verdict is
+// within rounding of the boundary are not compared.
+TEST(MeshMap, GridAgreesWithTheSeparatingAxisTestOnRandomAndAxisAlignedTriangles) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.3, 3.7);
+  for (int trial = 0; trial < 12; ++trial) {
+    ObstacleMap map;
+    map.lo = Vec3(0, 0, 0), map.hi = Vec3(4, 4, 4);
+    for (int t = 0; t < 6; ++t) {
+      Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
+      const int flat = t % 4;  // 0: any; 1, 2, 3: in a plane x, y or z = const
+      if (flat > 0) b[flat - 1] = c[flat - 1] = a[flat - 1];
+      const int base = static_cast<int>(map.mesh.vertices.size());
+      map.mesh.vertices.insert(map.mesh.vertices.end(), {a, b, c});
+      map.mesh.faces.push_back({base, base + 1, base + 2});
+    }
+    const double clearance = trial % 3 == 0 ? 0.0 : 0.07 * (trial % 3);
+    const double h = 0.1;
+    const OccupancyGrid g(map, h, clearance);
+    const double reach = clearance + 0.5 * std::sqrt(3.0) * h;
+    const auto& v = map.mesh.vertices;
+    for (int k = 0; k < g.dims()[2]; ++k)
+      for (int j = 0; j < g.dims()[1]; ++j)
+        for (int i = 0; i < g.dims()[0]; ++i) {
+          const Vec3 c = g.center(i, j, k);
+          bool bounds = false;
+          for (int a = 0; a < 3; ++a)
+            bounds = bounds || !(std::min(c[a] - map.lo[a], map.hi[a] - c[a]) >= reach);
+          if (bounds) continue;
+          const Vec3 half = Vec3::Constant(0.5 * h + clearance);
+          bool inner = false, outer = false;
+          for (const auto& f : map.mesh.faces) {
+            inner = inner || triangle_box_overlap(v[f[0]], v[f[1]], v[f[2]], c,
+                                                  half - Vec3::Constant(1e-9));
+            outer = outer || triangle_box_overlap(v[f[0]], v[f[1]], v[f[2]], c,
+                                                  half + Vec3::Constant(1e-9));
+          }
+          if (inner != outer) continue;  // within rounding of a face
+          ASSERT_EQ(g.blocked(i, j, k), inner)
+              << "trial " << trial << " cell " << i << " " << j << " " << k;
+        }
+  }
+}
+
 TEST(MeshMap, MapFileRoundTripKeepsTheMesh) {
   testing::TempDir dir;
   ObstacleMap map;
