@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <assimp/Importer.hpp>
@@ -117,10 +118,27 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
 }  // namespace
 
 bool is_mesh_file(const std::string& path) {
+  // assimp's list of extensions ("*.3ds;*.obj;..."), asked once: making an Importer registers
+  // every format's reader, which costs as much as reading a small mesh.
+  static const std::set<std::string> extensions = [] {
+    Assimp::Importer importer;
+    std::string list;
+    importer.GetExtensionList(list);
+    std::set<std::string> out;
+    std::size_t start = 0;
+    while (start < list.size()) {
+      std::size_t end = list.find(';', start);
+      if (end == std::string::npos) end = list.size();
+      std::string e = list.substr(start, end - start);  // "*.obj"
+      if (e.size() > 1 && e[0] == '*') e.erase(0, 1);
+      for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      out.insert(e);
+      start = end + 1;
+    }
+    return out;
+  }();
   const std::string ext = lowercase_extension(path);
-  if (ext.empty()) return false;
-  Assimp::Importer importer;
-  return importer.IsExtensionSupported(ext.c_str());
+  return !ext.empty() && extensions.count(ext) > 0;
 }
 
 Mat3 mesh_up_rotation(const std::string& path, const std::string& up_axis) {
