@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <vector>
 
 namespace omnitraj {
@@ -151,8 +153,77 @@ std::vector<ConvexObstacle> convex_cover(const ObstacleMap& map, int ring_segmen
   return out;
 }
 
+namespace {
+
+// Closest points of the segments p1-q1 and p2-q2: s and t on each, from the two lines' closest
+// parameters clamped to [0, 1] in turn (the squared distance is convex in (s, t)).
+double segment_segment(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2, Vec3& c1,
+                       Vec3& c2) {
+  const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a <= 1e-300 && e <= 1e-300) {
+    s = t = 0.0;
+  } else if (a <= 1e-300) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 1e-300) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0, s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0, s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  c1 = p1 + s * d1, c2 = p2 + t * d2;
+  return (c1 - c2).norm();
+}
+
+// A segment and a triangle: 0 where the segment pierces it; else the nearest of the ends
+// against the triangle and the segment against its three edges (a segment in the triangle's
+// plane that crosses it crosses an edge).
+double segment_triangle(const ConvexObstacle& o, const Vec3& p, const Vec3& q, Vec3& on_segment,
+                        Vec3& on_solid) {
+  const Vec3 n = (o.b - o.a).cross(o.c - o.a);
+  const double dp = n.dot(p - o.a), dq = n.dot(q - o.a);
+  if ((dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0)) {
+    const Vec3 x = p + (q - p) * (dp / (dp - dq));
+    const Vec3 y = closest_on_triangle(o.a, o.b, o.c, x);
+    if ((y - x).norm() <= 1e-12 * (1.0 + x.cwiseAbs().maxCoeff())) {
+      on_segment = on_solid = x;
+      return 0.0;
+    }
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec3* e : {&p, &q}) {
+    const Vec3 y = closest_on_triangle(o.a, o.b, o.c, *e);
+    const double d = (y - *e).norm();
+    if (d < best) best = d, on_segment = *e, on_solid = y;
+  }
+  for (const auto& [u, w] : {std::pair{&o.a, &o.b}, std::pair{&o.b, &o.c}, std::pair{&o.c, &o.a}}) {
+    Vec3 c1, c2;
+    const double d = segment_segment(p, q, *u, *w, c1, c2);
+    if (d < best) best = d, on_segment = c1, on_solid = c2;
+  }
+  return best;
+}
+
+}  // namespace
+
 double closest_points(const ConvexObstacle& o, const Vec3& p, const Vec3& q, Vec3& on_segment,
                       Vec3& on_solid) {
+  if (o.kind == ConvexObstacle::Kind::triangle) return segment_triangle(o, p, q, on_segment, on_solid);
+  return closest_points_search(o, p, q, on_segment, on_solid);
+}
+
+double closest_points_search(const ConvexObstacle& o, const Vec3& p, const Vec3& q,
+                             Vec3& on_segment, Vec3& on_solid) {
   // The squared distance to a convex set is convex along the segment: golden-section search
   // narrows [0, 1] to about 1e-12 in 60 steps.
   auto f = [&](double t) {

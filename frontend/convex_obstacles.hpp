@@ -37,8 +37,13 @@ std::vector<ConvexObstacle> convex_cover(const ObstacleMap& map, int ring_segmen
 double ring_cover_excess(double R, int segments);
 
 // Closest points of the segment p-q and the solid: returns the distance, sets the points.
-// (Golden-section search over the segment parameter on the convex squared distance.)
+// Exact for a triangle (the segment against its face, its ends and its edges); for the other
+// solids closest_points_search().
 double closest_points(const ConvexObstacle& o, const Vec3& p, const Vec3& q, Vec3& on_segment,
                       Vec3& on_solid);
+// The same by golden-section search over the segment parameter on the convex squared distance
+// (any solid; to about 1e-12 of the segment).
+double closest_points_search(const ConvexObstacle& o, const Vec3& p, const Vec3& q,
+                             Vec3& on_segment, Vec3& on_solid);
 
 }  // namespace omnitraj

@@ -57,6 +57,26 @@ TEST(MeshMap, ClosestPointOnADegenerateTriangleIsOnItsLongestEdge) {
   EXPECT_NEAR((closest_on_triangle(a, a, a, Vec3(0, 2, 0)) - a).norm(), 0, 1e-12);
 }
 
+// The exact segment-triangle distance against the golden-section search over the segment.
+TEST(MeshMap, SegmentTriangleDistanceIsTheSearchs) {
+  std::mt19937_64 rng(13);
+  int piercing = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    ConvexObstacle t;
+    t.kind = ConvexObstacle::Kind::triangle;
+    t.a = random_point(rng, 1), t.b = random_point(rng, 1), t.c = random_point(rng, 1);
+    const Vec3 p = random_point(rng, 1.5), q = random_point(rng, 1.5);
+    Vec3 s1, o1, s2, o2;
+    const double exact = closest_points(t, p, q, s1, o1);
+    const double search = closest_points_search(t, p, q, s2, o2);
+    ASSERT_NEAR(exact, search, 1e-6) << trial;
+    ASSERT_LE(exact, search + 1e-9) << trial;  // never farther than a point the search found
+    ASSERT_NEAR((s1 - o1).norm(), exact, 1e-9);  // the points are where the distance is
+    piercing += exact == 0.0;
+  }
+  EXPECT_GT(piercing, 100);
+}
+
 // GJK's distance between the triangle and the box (an independent test of the same question).
 double gjk_triangle_box(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& centre,
                         const Vec3& half) {
