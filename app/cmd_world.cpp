@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "frontend/mesh_worlds.hpp"
 #include "frontend/mesh_writer.hpp"
+#include "frontend/octomap_writer.hpp"
 #include "io/json_file.hpp"
 
 namespace omnitraj::cli {
@@ -26,18 +27,20 @@ std::string kinds_text() {
 std::string output_format(const std::string& format, const std::string& output) {
   if (!format.empty()) {
     if (format == "json" || format == "obj" || format == "stl" || format == "ply" ||
-        format == "dae")
+        format == "dae" || format == "bt" || format == "ot")
       return format;
-    throw InputError("", "--format", fmt::format("must be obj, stl, ply, dae or json (got '{}')",
-                                                 format));
+    throw InputError("", "--format",
+                     fmt::format("must be obj, stl, ply, dae, bt, ot or json (got '{}')", format));
   }
-  if (lowercase_extension(output) == ".json") return "json";
+  const std::string ext = lowercase_extension(output);
+  if (ext == ".json") return "json";
+  if (ext == ".bt" || ext == ".ot") return ext.substr(1);
   try {
     return mesh_format_of(output);
   } catch (const InputError&) {
     throw InputError("", "-o/--output",
                      fmt::format("'{}': the extension names no format (.obj, .stl, .ply, .dae, "
-                                 ".json); give --format", output));
+                                 ".bt, .ot, .json); give --format", output));
   }
 }
 
@@ -62,7 +65,7 @@ Run add_world_command(CLI::App& app) {
           "labelled passable, needs_turn or blocked for the paper's 1.0 x 1.0 x 0.35 m body");
   struct Args {
     std::string kind, output, format, pairs, dae_up_axis = "Z_UP", seed_text = "1";
-    double dae_meter = 1.0;
+    double dae_meter = 1.0, octree_resolution = 0.1;
     bool quiet = false;
   };
   auto a = std::make_shared<Args>();
@@ -71,9 +74,13 @@ Run add_world_command(CLI::App& app) {
   cmd->add_option("--seed", a->seed_text, "random seed, 0 to 2^64 - 1 (same seed, same world)")
       ->capture_default_str();
   cmd->add_option("--format", a->format,
-                  "obj | stl | ply | dae | json (default: from the output's extension); json is "
-                  "the omnitraj-map/1 map with the mesh inline, the first passable pair as its "
-                  "start and goal, and the pairs in its generator object");
+                  "obj | stl | ply | dae | bt | ot | json (default: from the output's extension); "
+                  "bt and ot are OctoMaps of the world built with liboctomap (--octree-resolution "
+                  "cells), json the omnitraj-map/1 map with the mesh inline, the first passable "
+                  "pair as its start and goal, and the pairs in its generator object");
+  cmd->add_option("--octree-resolution", a->octree_resolution,
+                  "bt, ot: the OctoMap's finest cell, m")
+      ->capture_default_str();
   cmd->add_option("--pairs", a->pairs,
                   "also write every start/goal pair with its label (omnitraj-world-pairs/1 JSON)");
   cmd->add_option("--dae-meter", a->dae_meter, "dae: metres per unit of the file (<unit meter>)")
@@ -104,8 +111,12 @@ Run add_world_command(CLI::App& app) {
     // Every byte is made before anything is written; each file is replaced atomically.
     std::string pairs_text;
     if (!a->pairs.empty()) pairs_text = world_pairs_json(world).dump(2) + "\n";
+    if (!(a->octree_resolution >= 0.01 && a->octree_resolution <= 10.0))
+      throw InputError("", "--octree-resolution", "must be in [0.01, 10] m");
     if (format == "json") {
       write_map_file(a->output, world.map);
+    } else if (format == "bt" || format == "ot") {
+      write_octomap(a->output, world.map, a->octree_resolution);
     } else {
       write_file_atomically(a->output, mesh_file_bytes(world.map.mesh, format, options));
     }

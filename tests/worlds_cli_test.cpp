@@ -46,7 +46,14 @@ TEST(WorldsCli, MapFromEachWorldFileIsTheLibrarysMap) {
   const auto r = run_omnitraj(dir, "map --from " + shell_quote(dir.file("w.bt")) + " -o " +
                                        shell_quote(dir.file("o.json")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_GT(read_map_file(dir.file("o.json")).boxes.size(), 10u);
+  const ObstacleMap from_lib = read_map_file(dir.file("o.json"));
+  EXPECT_GT(from_lib.boxes.size(), 10u);
+  // `omnitraj world ... -o W.bt` writes the same OctoMap.
+  const auto made = run_omnitraj(dir, "world rooms --seed 3 -q -o " + shell_quote(dir.file("c.bt")));
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  ASSERT_EQ(run_omnitraj(dir, "map --from " + shell_quote(dir.file("c.bt")) + " -o " +
+                                  shell_quote(dir.file("c.json"))).exit_code, 0);
+  EXPECT_EQ(read_map_file(dir.file("c.json")).boxes.size(), from_lib.boxes.size());
 }
 
 TEST(WorldsCli, BadWorldFilesAreOneErrorAndWriteNothing) {
