@@ -7,6 +7,24 @@
 #include "math/convex_hull.hpp"
 
 namespace omnitraj {
+namespace {
+
+std::shared_ptr<fcl::Convexd> fcl_hull(const std::vector<Vec3>& shape) {
+  const ConvexHull hull = convex_hull(shape, "the body's shape");
+  auto points = std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
+  auto faces = std::make_shared<std::vector<int>>();
+  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  return std::make_shared<fcl::Convexd>(points, static_cast<int>(hull.triangles.size()), faces);
+}
+
+fcl::Transform3d pose(const Vec3& p, const Mat3& R) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = R;
+  T.translation() = p;
+  return T;
+}
+
+}  // namespace
 
 struct FclMeshDistance::Impl {
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> mesh;
@@ -27,11 +45,7 @@ FclMeshDistance::FclMeshDistance(const TriangleMesh& mesh, const std::vector<Vec
   impl_->mesh->addSubModel(vertices, triangles);
   impl_->mesh->endModel();
 
-  const ConvexHull hull = convex_hull(shape, "the body's shape");
-  auto points = std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
-  auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-  impl_->body = std::make_shared<fcl::Convexd>(points, static_cast<int>(hull.triangles.size()), faces);
+  impl_->body = fcl_hull(shape);
   impl_->mesh_object = std::make_unique<fcl::CollisionObjectd>(impl_->mesh);
   impl_->body_object = std::make_unique<fcl::CollisionObjectd>(impl_->body);
 }
@@ -41,10 +55,7 @@ FclMeshDistance::FclMeshDistance(FclMeshDistance&&) noexcept = default;
 FclMeshDistance& FclMeshDistance::operator=(FclMeshDistance&&) noexcept = default;
 
 double FclMeshDistance::signed_distance(const Vec3& p, const Mat3& R, int* face) const {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
-  T.linear() = R;
-  T.translation() = p;
-  impl_->body_object->setTransform(T);
+  impl_->body_object->setTransform(pose(p, R));
   impl_->body_object->computeAABB();
   fcl::DistanceRequestd request;
   request.distance_tolerance = 1e-8;
@@ -70,6 +81,54 @@ double FclMeshDistance::signed_distance(const Vec3& p, const Mat3& R, int* face)
   }
   if (face) *face = which;
   return -depth;
+}
+
+struct FclPenetration::Impl {
+  std::unique_ptr<fcl::CollisionObjectd> body;
+};
+
+FclPenetration::FclPenetration(const std::vector<Vec3>& shape) : impl_(std::make_unique<Impl>()) {
+  impl_->body = std::make_unique<fcl::CollisionObjectd>(fcl_hull(shape));
+}
+
+FclPenetration::~FclPenetration() = default;
+
+double FclPenetration::depth(const ConvexObstacle& o, const Vec3& p, const Mat3& R) const {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  std::shared_ptr<fcl::CollisionGeometryd> g;
+  switch (o.kind) {
+    case ConvexObstacle::Kind::box:
+      g = std::make_shared<fcl::Boxd>(o.b - o.a);
+      T.translation() = 0.5 * (o.a + o.b);
+      break;
+    case ConvexObstacle::Kind::cylinder:
+      g = std::make_shared<fcl::Cylinderd>(o.radius, (o.b - o.a).norm());
+      T.translation() = 0.5 * (o.a + o.b);
+      break;
+    case ConvexObstacle::Kind::capsule:
+      g = std::make_shared<fcl::Capsuled>(o.radius, (o.b - o.a).norm());
+      T.translation() = 0.5 * (o.a + o.b);
+      T.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.b - o.a).toRotationMatrix();
+      break;
+    case ConvexObstacle::Kind::triangle: {
+      auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      mesh->beginModel();
+      mesh->addTriangle(o.a, o.b, o.c);
+      mesh->endModel();
+      g = mesh;
+      break;
+    }
+  }
+  const fcl::CollisionObjectd solid(g, T);
+  impl_->body->setTransform(pose(p, R));
+  impl_->body->computeAABB();
+  fcl::CollisionRequestd request(8, true);
+  fcl::CollisionResultd result;
+  fcl::collide(impl_->body.get(), &solid, request, result);
+  double d = 0.0;
+  for (std::size_t i = 0; i < result.numContacts(); ++i)
+    d = std::max(d, result.getContact(i).penetration_depth);
+  return d;
 }
 
 }  // namespace omnitraj

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "frontend/convex_obstacles.hpp"
 #include "frontend/obstacle_map.hpp"
 
 namespace omnitraj {
@@ -26,6 +27,20 @@ class FclMeshDistance {
 
   // The tolerance taken off FCL's distances (m).
   static constexpr double kTolerance = 1e-6;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// How deep the body's hull at (p, R) reaches into one convex solid that it touches (FCL's EPA
+// on FCL's primitive of the solid): the check's hand-written GJK gives the clearance, and in
+// contact this gives the depth (0 when they do not overlap).
+class FclPenetration {
+ public:
+  explicit FclPenetration(const std::vector<Vec3>& shape);
+  ~FclPenetration();
+  double depth(const ConvexObstacle& solid, const Vec3& p, const Mat3& R) const;
 
  private:
   struct Impl;

@@ -13,7 +13,7 @@ namespace omnitraj {
 
 MapChecker::MapChecker(const ObstacleMap& map, std::vector<Vec3> shape,
                        const MapCheckOptions& options)
-    : map_(map), shape_(std::move(shape)), options_(options) {
+    : map_(map), shape_(std::move(shape)), options_(options), penetration_(shape_) {
   for (const Vec3& v : shape_) body_radius_ = std::max(body_radius_, v.norm());
   world_.resize(shape_.size());
   solids_ = convex_cover(map, options.ring_segments);
@@ -86,7 +86,9 @@ double MapChecker::clearance(const Vec3& p, const Mat3& R, int* nearest) const {
     // Only a distance below `best` matters: GJK may stop once its lower bound reaches it.
     const GjkResult g = gjk_distance(body_support, [&o](const Vec3& d) { return o.support(d); },
                                      1e-7, 200, best);
-    if (g.lower < best) best = g.lower, who = o.source;
+    // In contact, how deep (FCL's EPA; contacts are rare, so its cost does not matter).
+    const double value = g.intersecting ? -penetration_.depth(o, p, R) : g.lower;
+    if (value < best) best = value, who = o.source;
   }
   if (mesh_) {
     int face = -1;

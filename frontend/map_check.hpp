@@ -31,7 +31,7 @@ struct MapCheckOptions {
 struct MapCheckReport {
   bool collision_free = true;  // no sample touches an obstacle or leaves the bounds
   double min_clearance = 0.0;  // m, over samples, obstacles and bounds (a lower bound);
-                               // in contact with a mesh, minus FCL's penetration depth
+                               // in contact, minus FCL's penetration depth (or 0)
   double at_time = 0.0;
   std::string nearest;         // "cylinders[3]", "rings[0]", "boxes[1]" or "bounds"
   int samples = 0;
@@ -64,6 +64,7 @@ class MapChecker {
   std::vector<int> bucket_start_;   // cell c's solids: bucket_solids_[start[c] .. start[c + 1])
   std::vector<int> bucket_solids_;
   std::optional<FclMeshDistance> mesh_;  // the map's triangles, when it has any
+  FclPenetration penetration_;           // the depth into a solid the body touches
   int mesh_first_ = 0;                   // obstacle index of the mesh's face 0
   mutable std::vector<Vec3> world_;  // scratch: the body's vertices in the world
 };

@@ -139,6 +139,22 @@ TEST(MapCheck, EveryCollidingSampleIsCountedAfterADeeperOne) {
   EXPECT_GT(got.colliding_samples, 150);
 }
 
+// In contact the clearance is minus the depth: a level body 0.1 m into a box's face, and
+// 0.05 m into a cylinder's side.
+TEST(MapCheck, ContactReportsThePenetrationDepth) {
+  ObstacleMap map;
+  map.lo = Vec3(0, 0, 0), map.hi = Vec3(10, 10, 4);
+  map.boxes.push_back({Vec3(5, 3, 1), Vec3(8, 7, 3)});
+  map.cylinders.push_back({Eigen::Vector2d(2, 8), 0.4, 0.0, 4.0});
+  const MapChecker checker(map, paper_vehicle().shape, MapCheckOptions{});
+  int who = -2;
+  EXPECT_NEAR(checker.clearance(Vec3(4.6, 5, 2), Mat3::Identity(), &who), -0.1, 1e-6);
+  EXPECT_EQ(who, 1);  // boxes[0], after the cylinder
+  EXPECT_NEAR(checker.clearance(Vec3(2, 8 - 0.4 - 0.5 + 0.05, 2), Mat3::Identity(), &who), -0.05, 1e-3);
+  EXPECT_EQ(who, 0);
+  EXPECT_NEAR(checker.clearance(Vec3(4.3, 5, 2), Mat3::Identity()), 0.2, 1e-6);  // apart
+}
+
 // Fewer samples than one stride, one sample and none.
 TEST(MapCheck, ShortSequencesAreCheckedWhole) {
   ObstacleMap map;
