@@ -90,7 +90,7 @@ void make_figures(const DemoArgs& a, const fs::path& dir, const Trajectory& traj
   }
   std::cout << fmt::format("  [{}/{}] figures  {:8.1f} ms  {}\n", stage, stages, ms_since(t0),
                            figures);
-  std::cout << fmt::format("                           swept body: {} hulls, {} faces -> {}\n",
+  std::cout << fmt::format("                           swept body: {} poses of the body, {} faces -> {}\n",
                            info.instances, info.faces, mesh.string());
 }
 

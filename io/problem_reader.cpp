@@ -253,7 +253,8 @@ std::vector<Vec3> read_shape_mesh(const Reader& r, const json& v, const std::str
   if (v.is_string()) {
     file = r.text(v, f);
   } else {
-    r.only_known_keys(v, f, {"mesh", "scale", "up_axis"});
+    // "hull": what the writer stores for readers without a mesh reader; the mesh decides.
+    r.only_known_keys(v, f, {"mesh", "scale", "up_axis", "hull"});
     file = r.text(r.required(v, f, "mesh"), join(f, "mesh"));
     if (const json* s = Reader::find(v, "scale")) mesh.scale = r.positive(*s, join(f, "scale"));
     if (const json* u = Reader::find(v, "up_axis")) mesh.up_axis = r.text(*u, join(f, "up_axis"));

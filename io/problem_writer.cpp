@@ -29,11 +29,14 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
   nlohmann::json inertia = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) inertia.push_back(vec(spec.vehicle.inertia.row(r).transpose()));
   // A shape read from a mesh is written as that mesh (an absolute path, so that the problem
-  // reads the same from any folder): reading it makes the same hull again.
+  // reads the same from any folder): reading it makes the same hull again. The hull's vertices
+  // go beside it for readers without a mesh reader (the figure scripts); the reader ignores
+  // them.
   if (const auto& m = spec.vehicle.shape_mesh) {
     shape = {{"mesh", std::filesystem::absolute(m->file).lexically_normal().string()},
              {"scale", m->scale},
-             {"up_axis", m->up_axis}};
+             {"up_axis", m->up_axis},
+             {"hull", shape}};
   }
   j["vehicle"] = {{"mass", spec.vehicle.mass}, {"inertia", inertia}, {"shape", shape}};
   if (spec.vehicle.has_actuators()) j["vehicle"]["actuators"] = actuators_to_json(spec.vehicle.actuators);

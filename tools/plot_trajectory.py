@@ -112,6 +112,19 @@ def hull_2d(points):
     return np.array(lower[:-1] + upper[:-1])
 
 
+def vehicle_shape(problem):
+    """The body's vertices: the list itself, or for a shape read from a mesh the hull that
+    omnitraj's problem writer stores beside the mesh's name (a mesh named in a hand-written
+    problem has none here: omnitraj reads meshes, this script does not)."""
+    shape = problem["vehicle"]["shape"]
+    if isinstance(shape, dict) and "hull" in shape:
+        shape = shape["hull"]
+    if not isinstance(shape, list):
+        raise SystemExit("plot_trajectory: vehicle.shape names a mesh without its hull; "
+                         "write the problem with omnitraj (corridor, demo) to have it")
+    return np.array(shape, float)
+
+
 def body_faces(shape):
     """Faces of the convex hull of the body's vertices (body frame)."""
     shape = np.asarray(shape, float)
@@ -279,7 +292,7 @@ def plot_top(traj, problem, obstacle_map, path, corridor, every, out):
     if path:
         p = np.array(path["path"], float)
         ax.plot(p[:, 0], p[:, 1], "k--", lw=0.8, label="path (A*, shortened)")
-    shape = np.array(problem["vehicle"]["shape"], float)
+    shape = vehicle_shape(problem)
     for pos, R in body_poses(traj, every):
         world = pos + shape @ R.T
         h = hull_2d(world[:, :2])
@@ -337,7 +350,7 @@ def plot_3d(traj, problem, obstacle_map, corridor, every, out):
             cfaces.extend(faces_of(verts, A, b))
     ax.add_collection3d(Poly3DCollection(cfaces, facecolor=(0.55, 0.75, 1.0, 0.08),
                                          edgecolor=(0.3, 0.5, 0.9, 0.25), lw=0.3))
-    shape = np.array(problem["vehicle"]["shape"], float)
+    shape = vehicle_shape(problem)
     bf = body_faces(shape)
     bodies = []
     for pos, R in body_poses(traj, every):
