@@ -125,6 +125,26 @@ TEST(WorldsCli, CorridorPlansForTheUsersBody) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("z.json")));
 }
 
+// The demo for a vehicle whose shape is a mesh: planned, checked, and its figures drawn from the
+// hull the problem file carries beside the mesh's name.
+TEST(WorldsCli, TheDemoFliesAMeshVehicle) {
+  TempDir dir;
+  write_body_obj(dir.file("body.obj"));
+  std::ofstream(dir.file("vehicle.json"))
+      << R"({"mass": 1.2, "inertia": [0.02, 0.02, 0.03], "shape": "body.obj"})";
+  const auto r = run_omnitraj(dir, "demo --vehicle " + shell_quote(dir.file("vehicle.json")) +
+                                       " --out " + shell_quote(dir.file("demo")));
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json p = read_json(dir.file("demo/problem.json"));
+  EXPECT_EQ(p["vehicle"]["shape"]["hull"].size(), 8u);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("demo/swept_body.obj")));
+  // Figures when this machine has matplotlib (CI's does; the demo says it skipped them
+  // otherwise), and never a figure script that failed.
+  EXPECT_EQ(r.out.find("FAILED"), std::string::npos) << r.out;
+  if (r.out.find("view_3d.png") != std::string::npos)
+    EXPECT_TRUE(std::filesystem::exists(dir.file("demo/view_3d.png")));
+}
+
 TEST(WorldsCli, BenchWorldsVerifiesItsRunsAgainstTheMesh) {
   TempDir dir;
   const auto r = run_omnitraj(dir, "bench worlds --kinds rooms,thin_walls --seeds 1 -q --jsonl " +
