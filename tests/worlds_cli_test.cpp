@@ -136,7 +136,9 @@ TEST(WorldsCli, TheDemoFliesAMeshVehicle) {
                                        " --out " + shell_quote(dir.file("demo")));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const nlohmann::json p = read_json(dir.file("demo/problem.json"));
-  EXPECT_EQ(p["vehicle"]["shape"]["hull"].size(), 8u);
+  const nlohmann::json& shape = p.at("vehicle").at("shape");
+  ASSERT_TRUE(shape.is_object() && shape.contains("hull")) << shape.dump();
+  EXPECT_EQ(shape.at("hull").size(), 8u);
   EXPECT_TRUE(std::filesystem::exists(dir.file("demo/swept_body.obj")));
   // Figures when this machine has matplotlib (CI's does; the demo says it skipped them
   // otherwise), and never a figure script that failed.
