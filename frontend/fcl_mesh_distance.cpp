@@ -2,12 +2,10 @@
 
 #include <algorithm>
 
-#include <fcl/fcl.h>
-
+#include "frontend/fcl_geometry.hpp"
 #include "math/convex_hull.hpp"
 
 namespace omnitraj {
-namespace {
 
 std::shared_ptr<fcl::Convexd> fcl_hull(const std::vector<Vec3>& shape) {
   const ConvexHull hull = convex_hull(shape, "the body's shape");
@@ -17,14 +15,29 @@ std::shared_ptr<fcl::Convexd> fcl_hull(const std::vector<Vec3>& shape) {
   return std::make_shared<fcl::Convexd>(points, static_cast<int>(hull.triangles.size()), faces);
 }
 
-fcl::Transform3d pose(const Vec3& p, const Mat3& R) {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
-  T.linear() = R;
-  T.translation() = p;
-  return T;
+std::shared_ptr<fcl::CollisionGeometryd> fcl_geometry(const ConvexObstacle& o, fcl::Transform3d& T) {
+  T = fcl::Transform3d::Identity();
+  switch (o.kind) {
+    case ConvexObstacle::Kind::box:
+      T.translation() = 0.5 * (o.a + o.b);
+      return std::make_shared<fcl::Boxd>(o.b - o.a);
+    case ConvexObstacle::Kind::cylinder:
+      T.translation() = 0.5 * (o.a + o.b);
+      return std::make_shared<fcl::Cylinderd>(o.radius, (o.b - o.a).norm());
+    case ConvexObstacle::Kind::capsule:
+      T.translation() = 0.5 * (o.a + o.b);
+      T.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.b - o.a).toRotationMatrix();
+      return std::make_shared<fcl::Capsuled>(o.radius, (o.b - o.a).norm());
+    case ConvexObstacle::Kind::triangle: {
+      auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      mesh->beginModel();
+      mesh->addTriangle(o.a, o.b, o.c);
+      mesh->endModel();
+      return mesh;
+    }
+  }
+  return nullptr;
 }
-
-}  // namespace
 
 struct FclMeshDistance::Impl {
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> mesh;
@@ -55,7 +68,7 @@ FclMeshDistance::FclMeshDistance(FclMeshDistance&&) noexcept = default;
 FclMeshDistance& FclMeshDistance::operator=(FclMeshDistance&&) noexcept = default;
 
 double FclMeshDistance::signed_distance(const Vec3& p, const Mat3& R, int* face) const {
-  impl_->body_object->setTransform(pose(p, R));
+  impl_->body_object->setTransform(fcl_pose(p, R));
   impl_->body_object->computeAABB();
   fcl::DistanceRequestd request;
   request.distance_tolerance = 1e-8;
@@ -94,33 +107,10 @@ FclPenetration::FclPenetration(const std::vector<Vec3>& shape) : impl_(std::make
 FclPenetration::~FclPenetration() = default;
 
 double FclPenetration::depth(const ConvexObstacle& o, const Vec3& p, const Mat3& R) const {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
-  std::shared_ptr<fcl::CollisionGeometryd> g;
-  switch (o.kind) {
-    case ConvexObstacle::Kind::box:
-      g = std::make_shared<fcl::Boxd>(o.b - o.a);
-      T.translation() = 0.5 * (o.a + o.b);
-      break;
-    case ConvexObstacle::Kind::cylinder:
-      g = std::make_shared<fcl::Cylinderd>(o.radius, (o.b - o.a).norm());
-      T.translation() = 0.5 * (o.a + o.b);
-      break;
-    case ConvexObstacle::Kind::capsule:
-      g = std::make_shared<fcl::Capsuled>(o.radius, (o.b - o.a).norm());
-      T.translation() = 0.5 * (o.a + o.b);
-      T.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.b - o.a).toRotationMatrix();
-      break;
-    case ConvexObstacle::Kind::triangle: {
-      auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      mesh->beginModel();
-      mesh->addTriangle(o.a, o.b, o.c);
-      mesh->endModel();
-      g = mesh;
-      break;
-    }
-  }
+  fcl::Transform3d T;
+  std::shared_ptr<fcl::CollisionGeometryd> g = fcl_geometry(o, T);
   const fcl::CollisionObjectd solid(g, T);
-  impl_->body->setTransform(pose(p, R));
+  impl_->body->setTransform(fcl_pose(p, R));
   impl_->body->computeAABB();
   fcl::CollisionRequestd request(8, true);
   fcl::CollisionResultd result;

@@ -6,11 +6,10 @@
 // measurement in bench/micro/frontend_bench.cpp); a mesh's triangles go to FCL.
 #include <random>
 
-#include <fcl/fcl.h>
 #include <gtest/gtest.h>
 
-#include "math/convex_hull.hpp"
 #include "frontend/convex_obstacles.hpp"
+#include "frontend/fcl_geometry.hpp"
 #include "frontend/fcl_mesh_distance.hpp"
 #include "frontend/gjk.hpp"
 
@@ -24,42 +23,10 @@ std::vector<Vec3> paper_body() {
   return v;
 }
 
-std::shared_ptr<fcl::Convexd> fcl_body(const std::vector<Vec3>& shape) {
-  const ConvexHull hull = convex_hull(shape);
-  auto points = std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
-  auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-  return std::make_shared<fcl::Convexd>(points, static_cast<int>(hull.triangles.size()), faces);
-}
-
-// The solid as an FCL object: its geometry about its own origin and the transform to the world.
+// The solid as an FCL object, by the conversion the check uses (frontend/fcl_geometry.hpp).
 fcl::CollisionObjectd fcl_solid(const ConvexObstacle& o) {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
-  std::shared_ptr<fcl::CollisionGeometryd> g;
-  switch (o.kind) {
-    case ConvexObstacle::Kind::box:
-      g = std::make_shared<fcl::Boxd>(o.b - o.a);
-      T.translation() = 0.5 * (o.a + o.b);
-      break;
-    case ConvexObstacle::Kind::cylinder:
-      g = std::make_shared<fcl::Cylinderd>(o.radius, (o.b - o.a).norm());
-      T.translation() = 0.5 * (o.a + o.b);
-      break;
-    case ConvexObstacle::Kind::capsule: {
-      g = std::make_shared<fcl::Capsuled>(o.radius, (o.b - o.a).norm());
-      T.translation() = 0.5 * (o.a + o.b);
-      T.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.b - o.a).toRotationMatrix();
-      break;
-    }
-    case ConvexObstacle::Kind::triangle: {
-      auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      mesh->beginModel();
-      mesh->addTriangle(o.a, o.b, o.c);
-      mesh->endModel();
-      g = mesh;
-      break;
-    }
-  }
+  fcl::Transform3d T;
+  auto g = fcl_geometry(o, T);
   fcl::CollisionObjectd object(g, T);
   object.computeAABB();
   return object;
@@ -97,7 +64,7 @@ ConvexObstacle random_solid(std::mt19937_64& rng, int kind) {
 
 TEST(FclAgreement, GjkAndFclAgreeOnOneHundredThousandPoses) {
   const std::vector<Vec3> shape = paper_body();
-  fcl::CollisionObjectd body(fcl_body(shape));
+  fcl::CollisionObjectd body(fcl_hull(shape));
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   int compared = 0, contacts = 0, near = 0;
@@ -117,9 +84,7 @@ TEST(FclAgreement, GjkAndFclAgreeOnOneHundredThousandPoses) {
     };
     const GjkResult g = gjk_distance(body_support, [&](const Vec3& d) { return o.support(d); },
                                      1e-9, 200);
-    fcl::Transform3d T = fcl::Transform3d::Identity();
-    T.linear() = R, T.translation() = p;
-    body.setTransform(T);
+    body.setTransform(fcl_pose(p, R));
     body.computeAABB();
     const fcl::CollisionObjectd solid = fcl_solid(o);
     fcl::DistanceRequestd request;

@@ -107,6 +107,13 @@ TEST(MeshMap, TriangleBoxOverlapAgreesWithGjk) {
   EXPECT_GT(apart, 2000);
 }
 
+// The grid's rule for the bounds: a centre less than `reach` inside a face is blocked.
+bool near_bounds(const ObstacleMap& map, const Vec3& c, double reach) {
+  for (int a = 0; a < 3; ++a)
+    if (!(std::min(c[a] - map.lo[a], map.hi[a] - c[a]) >= reach)) return true;
+  return false;
+}
+
 TriangleMesh slanted_mesh() {
   TriangleMesh m;
   m.vertices = {{1.03, 1.07, 0.21}, {3.91, 1.52, 1.13}, {2.22, 3.77, 2.71},  // slanted
@@ -129,10 +136,7 @@ TEST(MeshMap, GridBlocksExactlyTheCellsATriangleOverlapsGrownByTheClearance) {
       for (int j = 0; j < g.dims()[1]; ++j)
         for (int i = 0; i < g.dims()[0]; ++i) {
           const Vec3 c = g.center(i, j, k);
-          bool bounds = false;
-          for (int a = 0; a < 3; ++a)
-            bounds = bounds || !(std::min(c[a] - map.lo[a], map.hi[a] - c[a]) >= reach);
-          if (bounds) {
+          if (near_bounds(map, c, reach)) {
             ASSERT_TRUE(g.blocked(i, j, k));
             continue;
           }
@@ -188,10 +192,7 @@ TEST(MeshMap, GridAgreesWithTheSeparatingAxisTestOnRandomAndAxisAlignedTriangles
       for (int j = 0; j < g.dims()[1]; ++j)
         for (int i = 0; i < g.dims()[0]; ++i) {
           const Vec3 c = g.center(i, j, k);
-          bool bounds = false;
-          for (int a = 0; a < 3; ++a)
-            bounds = bounds || !(std::min(c[a] - map.lo[a], map.hi[a] - c[a]) >= reach);
-          if (bounds) continue;
+          if (near_bounds(map, c, reach)) continue;
           const Vec3 half = Vec3::Constant(0.5 * h + clearance);
           bool inner = false, outer = false;
           for (const auto& f : map.mesh.faces) {

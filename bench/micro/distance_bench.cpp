@@ -8,10 +8,9 @@
 #include <random>
 
 #include <benchmark/benchmark.h>
-#include <fcl/fcl.h>
 
-#include "math/convex_hull.hpp"
 #include "frontend/convex_obstacles.hpp"
+#include "frontend/fcl_geometry.hpp"
 #include "frontend/gjk.hpp"
 
 namespace omnitraj::bench {
@@ -80,37 +79,9 @@ void gjk_bench(benchmark::State& state) {
   }
 }
 
-std::shared_ptr<fcl::CollisionGeometryd> fcl_geometry(const ConvexObstacle& o, fcl::Transform3d& T) {
-  T = fcl::Transform3d::Identity();
-  switch (o.kind) {
-    case ConvexObstacle::Kind::box:
-      T.translation() = 0.5 * (o.a + o.b);
-      return std::make_shared<fcl::Boxd>(o.b - o.a);
-    case ConvexObstacle::Kind::cylinder:
-      T.translation() = 0.5 * (o.a + o.b);
-      return std::make_shared<fcl::Cylinderd>(o.radius, (o.b - o.a).norm());
-    case ConvexObstacle::Kind::capsule:
-      T.translation() = 0.5 * (o.a + o.b);
-      T.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.b - o.a).toRotationMatrix();
-      return std::make_shared<fcl::Capsuled>(o.radius, (o.b - o.a).norm());
-    case ConvexObstacle::Kind::triangle: {
-      auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      mesh->beginModel();
-      mesh->addTriangle(o.a, o.b, o.c);
-      mesh->endModel();
-      return mesh;
-    }
-  }
-  return nullptr;
-}
-
 void fcl_bench(benchmark::State& state) {
   const std::vector<Case> all = cases(static_cast<int>(state.range(0)));
-  const ConvexHull hull = convex_hull(body_shape());
-  auto points = std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
-  auto faces = std::make_shared<std::vector<int>>();
-  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-  fcl::CollisionObjectd body(std::make_shared<fcl::Convexd>(points, static_cast<int>(hull.triangles.size()), faces));
+  fcl::CollisionObjectd body(fcl_hull(body_shape()));
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> solids;
   for (const Case& c : all) {
     fcl::Transform3d T;
@@ -120,9 +91,7 @@ void fcl_bench(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t k = i++ % all.size();
-    fcl::Transform3d T = fcl::Transform3d::Identity();
-    T.linear() = all[k].R, T.translation() = all[k].p;
-    body.setTransform(T);
+    body.setTransform(fcl_pose(all[k].p, all[k].R));
     body.computeAABB();
     fcl::DistanceRequestd request;
     fcl::DistanceResultd result;
