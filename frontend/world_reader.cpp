@@ -1,9 +1,6 @@
 #include "frontend/world_reader.hpp"
 
-#include <cctype>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -14,27 +11,6 @@
 #include "io/json_file.hpp"
 
 namespace omnitraj {
-namespace {
-
-// A PLY file is a mesh when its header declares faces (voxblox's and nvblox's exports), a
-// cloud otherwise (a scanner's).
-bool ply_has_faces(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  std::size_t read = 0;
-  while (std::getline(in, line) && read < kMaxPlyHeaderBytes) {
-    read += line.size() + 1;
-    std::istringstream s(line);
-    std::string word, name;
-    long long n = 0;
-    s >> word;
-    if (word == "end_header") break;
-    if (word == "element" && (s >> name >> n) && name == "face" && n > 0) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 std::string world_kind(const std::string& path) {
   const std::string ext = lowercase_extension(path);
@@ -42,7 +18,7 @@ std::string world_kind(const std::string& path) {
   if (is_octomap_file(path)) return "octomap";
   if (ext == ".pcd" || ext == ".txt" || ext == ".xyz" || ext == ".csv" || ext == ".pts")
     return "cloud";
-  if (ext == ".ply") return ply_has_faces(path) ? "mesh" : "cloud";
+  if (ext == ".ply") return ply_declared_counts(path).faces > 0 ? "mesh" : "cloud";  // voxblox's meshes; scans' clouds
   if (is_mesh_file(path)) return "mesh";
   return "cloud";  // as before meshes were read: a text cloud, whatever its extension
 }

@@ -29,6 +29,31 @@ namespace {
                                where == "header" ? "declares" : "holds", faces, kMaxMeshFaces));
 }
 
+}  // namespace
+
+PlyCounts ply_declared_counts(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  PlyCounts c;
+  std::string line;
+  std::size_t read = 0;
+  while (std::getline(in, line) && read < kMaxPlyHeaderBytes) {
+    read += line.size() + 1;
+    std::istringstream s(line);
+    std::string word, name;
+    s >> word;
+    if (word == "end_header") break;
+    long long n = -1;
+    if (word == "element" && (s >> name >> n)) {
+      if (n < 0) c.negative = true;
+      if (name == "face" && n > 0) c.faces = static_cast<unsigned long long>(n);
+      if (name == "vertex" && n > 0) c.vertices = static_cast<unsigned long long>(n);
+    }
+  }
+  return c;
+}
+
+namespace {
+
 // assimp reserves what a file declares before it reads the data, so a short file that
 // declares 10^8 faces would cost gigabytes: the declared counts of the formats that have them
 // (PLY, binary STL) and the face lines of an OBJ are checked here first, against the limit and
@@ -36,23 +61,9 @@ namespace {
 void check_declared_size(const std::string& path, const std::string& ext, std::uintmax_t bytes) {
   std::ifstream in(path, std::ios::binary);
   if (ext == ".ply") {
-    std::string line, format;
-    unsigned long long faces = 0, vertices = 0;
-    std::size_t read = 0;
-    while (std::getline(in, line) && read < kMaxPlyHeaderBytes) {
-      read += line.size() + 1;
-      std::istringstream s(line);
-      std::string word, name;
-      s >> word;
-      if (word == "end_header") break;
-      if (word == "format") s >> format;
-      long long n = -1;
-      if (word == "element" && (s >> name >> n)) {
-        if (n < 0) throw InputError(path, "header", "an element count is negative");
-        if (name == "face") faces = static_cast<unsigned long long>(n);
-        if (name == "vertex") vertices = static_cast<unsigned long long>(n);
-      }
-    }
+    const PlyCounts counts = ply_declared_counts(path);
+    if (counts.negative) throw InputError(path, "header", "an element count is negative");
+    const unsigned long long faces = counts.faces, vertices = counts.vertices;
     if (faces > kMaxMeshFaces) too_many(path, "header", faces);
     // A face takes at least 4 bytes (ascii "3 0 1 2" is 7 and more, binary 1 + 3 indices);
     // a vertex at least 6 ("0 0 0" / three floats in binary take 12).

@@ -17,6 +17,14 @@ struct MeshReadOptions {
   std::string up_axis = "auto";  // auto | x | y | z: the file's up axis, turned to z
 };
 
+// The element counts a PLY file's header declares (up to its end or kMaxPlyHeaderBytes): a
+// PLY with faces is a mesh, one without a cloud.
+struct PlyCounts {
+  unsigned long long vertices = 0, faces = 0;
+  bool negative = false;  // some element's count is negative
+};
+PlyCounts ply_declared_counts(const std::string& path);
+
 // Whether assimp reads files with this name's extension (any case).
 bool is_mesh_file(const std::string& path);
 
