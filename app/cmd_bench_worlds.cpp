@@ -30,7 +30,9 @@
 #include "frontend/pipeline.hpp"
 #include "io/json_file.hpp"
 #include "io/mesh_reader.hpp"
+#include "io/trajectory_writer.hpp"
 #include "planner/planner.hpp"
+#include "verify/independent_check.hpp"
 
 namespace omnitraj::cli {
 namespace {
@@ -112,7 +114,14 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
     Planner planner(spec);
     PlanResult r = planner.plan();
     opt_ms.push_back(ms(t, Clock::now()));
-    if (run == 0) result = std::move(r);
+    if (run == 0) {
+      result = std::move(r);
+      // The independent dense check (verify/independent_check.hpp: no evaluation code shared
+      // with the planner) of the trajectory file: corridor, limits, v = dp/dt, omega.
+      const testing::IndependentReport ind =
+          testing::independent_check(trajectory_to_json(result, planner.model(), 0.01), spec, 0.01);
+      row["independent_ok"] = ind.ok();
+    }
   }
   std::error_code ec;
   std::filesystem::remove(mesh_file, ec);
@@ -143,13 +152,14 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   row["min_clearance_m"] = report.min_clearance;
   row["nearest_obstacle"] = report.nearest;
   row["verified"] = result.usable() && report.collision_free;
-  // A claim checked again ten times as densely (0.001 s): a verified run this check rejects is
-  // a false claim.
+  // A claim checked again ten times as densely (0.001 s): a verified run this check or the
+  // independent check rejects is a false claim.
   MapCheckOptions fine;
   fine.dt = 0.001;
   const MapCheckReport dense = MapChecker(world.map, spec.vehicle.shape, fine).check(result.trajectory);
   row["dense_collision_free"] = dense.collision_free;
-  row["false_claim"] = row["verified"].get<bool>() && !dense.collision_free;
+  row["false_claim"] =
+      row["verified"].get<bool>() && (!dense.collision_free || !row["independent_ok"].get<bool>());
   return row.dump();
 }
 
@@ -277,7 +287,8 @@ Run add_bench_worlds_command(CLI::App& bench) {
     const int n = static_cast<int>(rows.size());
     std::cout << fmt::format(
         "summary: {} of {} runs verified ({:.1f} %): {}\n"
-        "  false claims (verified, but the check at 0.001 s finds a collision): {}\n"
+        "  false claims (verified, but the check at 0.001 s finds a collision or the independent "
+        "check fails): {}\n"
         "  not verified:{}\n"
         "  medians: front end (read + grid + search + corridor) {:.1f} ms, optimisation {:.1f} "
         "ms, FCL check {:.1f} ms (a fresh process)\n"
