@@ -68,7 +68,11 @@ FrontStages front_end(const WorldsArgs& a, const MeshWorld& world, const WorldPa
                       const std::string& mesh_file) {
   FrontStages s;
   auto t = Clock::now();
-  ObstacleMap map = world.map;
+  // The map as a user's file gives it: the world's bounds and the triangles read back; the
+  // generator's description stays out of the timed read.
+  ObstacleMap map;
+  map.lo = world.map.lo;
+  map.hi = world.map.hi;
   map.mesh = read_mesh_file(mesh_file);
   s.read_ms = ms(t, Clock::now());
   s.fr = run_frontend(map, pair.start, pair.goal, a.front, a.body.vehicle);

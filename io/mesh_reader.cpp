@@ -184,11 +184,13 @@ TriangleMesh read_mesh_file(const std::string& path, const MeshReadOptions& opti
     throw InputError(path, "", fmt::format("is {} bytes, more than the {} MiB a mesh may have",
                                            bytes, kMaxMeshFileBytes / kMiB));
   const std::string ext = lowercase_extension(path);
-  if (!is_mesh_file(path))
+  // The importer that reads the file answers for its extension too: a second Importer (or
+  // is_mesh_file's list) would register every format's reader again.
+  Assimp::Importer importer;
+  if (ext.empty() || !importer.IsExtensionSupported(ext))
     throw InputError(path, "", fmt::format("'{}' is not a mesh format assimp reads", capped(ext)));
   check_declared_size(path, ext, bytes);
 
-  Assimp::Importer importer;
   // Polygons triangulated, and the scene validated (indices in range) before it is read here;
   // collect() skips lines and points (they bound nothing).
   const aiScene* scene =
