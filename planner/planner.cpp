@@ -37,16 +37,6 @@ unsigned needs_of(const std::vector<Term>& terms) {
 // 5 cm outside the corridor with its 1 cm tolerance).
 constexpr double kRestartBadness = 5.0;
 
-SolverOptions options_from(const Settings& S) {
-  SolverOptions o;
-  o.max_iterations = S.max_iterations;
-  o.time_limit = S.time_limit;
-  o.gradient_tolerance = S.gradient_tolerance;
-  o.function_tolerance = S.function_tolerance;
-  o.memory = S.memory;
-  return o;
-}
-
 }  // namespace
 
 Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
@@ -166,7 +156,7 @@ Trajectory Planner::trajectory_of(const VecX& x) {
                     model_->spec.gravity);
 }
 
-SolverOptions Planner::solver_options() const { return options_from(model_->spec.settings); }
+SolverOptions Planner::solver_options() const { return SolverOptions(model_->spec.settings); }
 
 PlanResult Planner::result_at(const VecX& x, SolverSummary summary, std::string solver,
                               std::vector<double>* piece_worst) {

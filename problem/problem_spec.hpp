@@ -12,6 +12,7 @@
 
 #include "core/types.hpp"
 #include "penalties/penalty.hpp"
+#include "solvers/solver.hpp"
 #include "state/vehicle.hpp"
 
 namespace omnitraj {
@@ -60,7 +61,9 @@ std::vector<std::string> term_names(const std::vector<TermSpec>& terms);
 // name repeats an earlier one's (the reader and the Planner both ask).
 void check_term_names(const std::vector<TermSpec>& terms, const std::string& file);
 
-struct Settings {
+// The solver's limits and tolerances (max_iterations, time_limit, gradient_tolerance,
+// function_tolerance, memory) are the base, solvers/solver.hpp's SolverLimits.
+struct Settings : SolverLimits {
   int order = 4;                         // MINCO s; polynomial degree 2s - 1
   int samples_per_piece = 16;            // kappa
   std::string attitude_map = "stereographic";
@@ -69,11 +72,6 @@ struct Settings {
   double piece_length = 1.0;             // m of path per piece, see docs/method.md
   int min_pieces_per_polytope = 2;
   double safety_margin = 0.03;           // m the corridor is shrunk by for the optimiser
-  int max_iterations = 2000;
-  double time_limit = 10.0;              // s of solver time
-  double gradient_tolerance = 1e-6;      // relative, see SolverOptions
-  double function_tolerance = 1e-5;      // relative decrease over 3 iterations (see docs)
-  int memory = 16;                       // L-BFGS history
   double waypoint_norm_weight = 1.0;     // keeps |xi| near 1, see math/waypoint_map.hpp
   // The joints inside one polytope: "free" (plain positions; the corridor term keeps the body
   // inside there, as at every sample) or "hull" (the paper's: convex weights over the

@@ -60,15 +60,24 @@ struct IterationInfo {
   double elapsed_s = 0.0;
 };
 
-struct SolverOptions {
+// The stopping rules every backend honours. A problem's Settings hold them (as their base) and
+// a planner hands them to the solver whole, so each has one home and one default: the
+// planner's.
+struct SolverLimits {
   int max_iterations = 2000;
-  double time_limit = std::numeric_limits<double>::infinity();  // s
+  double time_limit = 10.0;  // s of solver time; infinity for none
   // Converged when |g|_inf <= gradient_tolerance * max(1, |x|_inf).
   double gradient_tolerance = 1e-6;
   // Converged when (f_{k-past} - f_k) <= function_tolerance * max(1, |f_k|).
-  double function_tolerance = 1e-9;
+  double function_tolerance = 1e-5;
+  int memory = 16;  // L-BFGS history length
+};
+
+struct SolverOptions : SolverLimits {
+  SolverOptions() = default;
+  explicit SolverOptions(const SolverLimits& limits) : SolverLimits(limits) {}
+
   int past = 3;
-  int memory = 16;             // L-BFGS history length
   double wolfe_c1 = 1e-4;      // sufficient decrease
   double wolfe_c2 = 0.9;       // curvature
   int max_line_search = 40;    // trial steps per line search

@@ -14,6 +14,7 @@
 #include "plugins/builtins.hpp"
 #include "problem/constraint_problem.hpp"
 #include "planner/planner.hpp"
+#include "solver_test_options.hpp"
 #include "problem/scenarios.hpp"
 #include "verify/finite_difference.hpp"
 
@@ -357,7 +358,7 @@ TEST(ConstrainedBackends, ReachTheConstrainedMinimum) {
     Disc f;
     VecX x(2);
     x << -0.5, 0.3;
-    const SolverSummary s = constrained_solver(name)->solve_constrained(f, x, SolverOptions());
+    const SolverSummary s = constrained_solver(name)->solve_constrained(f, x, precise_options());
     EXPECT_EQ(s.status, SolverStatus::converged) << name << ": " << s.BriefReport();
     EXPECT_LT((x - VecX::Constant(2, std::sqrt(0.5))).lpNorm<Eigen::Infinity>(), 1e-4)
         << name << ": " << x.transpose();
@@ -374,7 +375,7 @@ TEST(ConstrainedBackends, ReportAnInfeasibleProblem) {
   for (const char* name : kConstrainedSolvers) {
     Disc f(/*shift=*/2.0);  // x >= 2 and x^2 + y^2 <= 1
     VecX x = VecX::Zero(2);
-    SolverOptions options;
+    SolverOptions options = precise_options();
     options.max_iterations = 200;
     const SolverSummary s = constrained_solver(name)->solve_constrained(f, x, options);
     EXPECT_NE(s.status, SolverStatus::converged) << name << ": " << s.BriefReport();
@@ -387,7 +388,7 @@ TEST(ConstrainedBackends, HonourIterationLimitAndCallback) {
     Disc f;
     VecX x(2);
     x << -0.5, 0.3;
-    SolverOptions options;
+    SolverOptions options = precise_options();
     options.max_iterations = 2;
     SolverSummary s = constrained_solver(name)->solve_constrained(f, x, options);
     EXPECT_EQ(s.status, SolverStatus::max_iterations) << name << ": " << s.BriefReport();
@@ -414,7 +415,7 @@ TEST(ConstrainedBackends, ExceptionsPropagateAndNanStartIsReported) {
     f.throw_after = 3;
     VecX x(2);
     x << -0.5, 0.3;
-    EXPECT_THROW(constrained_solver(name)->solve_constrained(f, x, SolverOptions()),
+    EXPECT_THROW(constrained_solver(name)->solve_constrained(f, x, precise_options()),
                  std::domain_error)
         << name;
     EXPECT_TRUE(x.allFinite()) << name;
@@ -423,7 +424,7 @@ TEST(ConstrainedBackends, ExceptionsPropagateAndNanStartIsReported) {
     VecX nan_start(2);
     nan_start << std::numeric_limits<double>::quiet_NaN(), 0.0;
     const SolverSummary s =
-        constrained_solver(name)->solve_constrained(g, nan_start, SolverOptions());
+        constrained_solver(name)->solve_constrained(g, nan_start, precise_options());
     EXPECT_EQ(s.status, SolverStatus::non_finite) << name << ": " << s.BriefReport();
   }
 }
@@ -453,10 +454,10 @@ TEST(ConstrainedBackends, SolveOfAConstrainedObjectiveKeepsItsConstraints) {
     VecX xa(2), xb(2);
     xa << -0.5, 0.3;
     xb = xa;
-    const SolverSummary sa = constrained_solver(name)->solve_constrained(a, xa, SolverOptions());
+    const SolverSummary sa = constrained_solver(name)->solve_constrained(a, xa, precise_options());
     std::unique_ptr<Solver> plain = solvers().create(name);
     Objective& as_objective = b;
-    const SolverSummary sb = plain->solve(as_objective, xb, SolverOptions());
+    const SolverSummary sb = plain->solve(as_objective, xb, precise_options());
     EXPECT_EQ(xa, xb) << name;
     EXPECT_EQ(sa.iterations, sb.iterations) << name;
     EXPECT_EQ(sa.message, sb.message) << name;
@@ -478,7 +479,7 @@ TEST(ConstrainedBackends, SolveOfAPlainObjectiveIgnoresConstraints) {
     DiscCostOnly f;
     VecX x(2);
     x << -0.5, 0.3;
-    const SolverSummary s = solvers().create(name)->solve(f, x, SolverOptions());
+    const SolverSummary s = solvers().create(name)->solve(f, x, precise_options());
     EXPECT_EQ(s.status, SolverStatus::converged) << name << ": " << s.BriefReport();
     EXPECT_LT((x - VecX::Constant(2, 2.0)).lpNorm<Eigen::Infinity>(), 1e-4) << name;
   }
@@ -487,8 +488,8 @@ TEST(ConstrainedBackends, SolveOfAPlainObjectiveIgnoresConstraints) {
   VecX x1(2), x2(2);
   x1 << -0.5, 0.3;
   x2 = x1;
-  const SolverSummary s1 = solvers().create("ipopt_constrained")->solve(f1, x1, SolverOptions());
-  const SolverSummary s2 = solvers().create("ipopt")->solve(f2, x2, SolverOptions());
+  const SolverSummary s1 = solvers().create("ipopt_constrained")->solve(f1, x1, precise_options());
+  const SolverSummary s2 = solvers().create("ipopt")->solve(f2, x2, precise_options());
   EXPECT_EQ(x1, x2);
   EXPECT_EQ(s1.iterations, s2.iterations);
   EXPECT_EQ(s1.message, "ipopt_constrained (no constraints, as ipopt): " + s2.message);

@@ -13,6 +13,7 @@
 
 #include <Eigen/QR>
 
+#include "solver_test_options.hpp"
 #include "solvers/lbfgs.hpp"
 #include "solvers/solver.hpp"
 
@@ -134,7 +135,7 @@ double cost_at(Objective& f, const VecX& x) {
 }
 
 SolverOptions tight() {
-  SolverOptions o;
+  SolverOptions o = precise_options();
   o.gradient_tolerance = 1e-8;
   o.function_tolerance = 0.0;
   return o;
@@ -180,14 +181,14 @@ TEST(SolverOptions, EachBadValueIsRejectedWithItsName) {
       {"max_line_search", [](SolverOptions& o) { o.max_line_search = 0; }},
   };
   for (const Case& c : cases) {
-    SolverOptions o;
+    SolverOptions o = precise_options();
     c.spoil(o);
     std::string why;
     EXPECT_FALSE(o.IsValid(&why)) << c.field;
     EXPECT_NE(why.find(c.field), std::string::npos) << why;
   }
   // Two bad options: both reported.
-  SolverOptions o;
+  SolverOptions o = precise_options();
   o.memory = -1;
   o.max_line_search = -1;
   std::string why;
@@ -200,7 +201,7 @@ TEST(Lbfgs, InvalidOptionsFailWithoutTouchingX) {
   Rosenbrock f(2);
   VecX x = Rosenbrock::start(2);
   const VecX x0 = x;
-  SolverOptions o;
+  SolverOptions o = precise_options();
   o.wolfe_c2 = 2.0;
   const SolverSummary s = LbfgsSolver().solve(f, x, o);
   EXPECT_EQ(s.status, SolverStatus::failed);
@@ -213,7 +214,7 @@ TEST(Lbfgs, InvalidOptionsFailWithoutTouchingX) {
 TEST(Lbfgs, WrongSizeOfXFails) {
   Rosenbrock f(4);
   VecX x = VecX::Zero(3);
-  const SolverSummary s = LbfgsSolver().solve(f, x, SolverOptions());
+  const SolverSummary s = LbfgsSolver().solve(f, x, precise_options());
   EXPECT_EQ(s.status, SolverStatus::failed);
   EXPECT_NE(s.message.find("dimension"), std::string::npos) << s.message;
 }
@@ -245,7 +246,7 @@ TEST(Lbfgs, Rosenbrock100D) {
 TEST(Lbfgs, DefaultOptionsConvergeOnRosenbrock100D) {
   Rosenbrock f(100);
   VecX x = Rosenbrock::start(100);
-  const SolverSummary s = LbfgsSolver().solve(f, x, SolverOptions());
+  const SolverSummary s = LbfgsSolver().solve(f, x, precise_options());
   ASSERT_EQ(s.status, SolverStatus::converged) << s.BriefReport();
   EXPECT_LT((x - VecX::Ones(100)).lpNorm<Eigen::Infinity>(), 1e-4);
   std::printf("Rosenbrock-100 (default options): %s\n", s.BriefReport().c_str());
@@ -282,7 +283,7 @@ TEST(Lbfgs, NonFiniteAtTheStart) {
   PseudoHuberInBall f(VecX::Zero(3), 1.0);
   VecX x = VecX::Constant(3, 2.0);
   const VecX x0 = x;
-  const SolverSummary s = LbfgsSolver().solve(f, x, SolverOptions());
+  const SolverSummary s = LbfgsSolver().solve(f, x, precise_options());
   EXPECT_EQ(s.status, SolverStatus::non_finite);
   EXPECT_FALSE(s.usable());
   EXPECT_EQ(s.iterations, 0);
@@ -313,7 +314,7 @@ TEST(Lbfgs, NonFiniteEverywhereButTheStart) {
   VecX x = VecX::Constant(2, 0.3);
   const VecX x0 = x;
   FiniteOnlyAt f(x0);
-  const SolverSummary s = LbfgsSolver().solve(f, x, SolverOptions());
+  const SolverSummary s = LbfgsSolver().solve(f, x, precise_options());
   EXPECT_EQ(s.status, SolverStatus::non_finite) << s.BriefReport();
   EXPECT_EQ(x, x0);
   EXPECT_EQ(s.final_cost, 1.0);
@@ -337,7 +338,7 @@ TEST(Lbfgs, ZeroMaxIterationsReturnsTheStart) {
   Rosenbrock f(4);
   VecX x = Rosenbrock::start(4);
   const VecX x0 = x;
-  SolverOptions o;
+  SolverOptions o = precise_options();
   o.max_iterations = 0;
   const SolverSummary s = LbfgsSolver().solve(f, x, o);
   EXPECT_EQ(s.status, SolverStatus::max_iterations);
@@ -349,7 +350,7 @@ TEST(Lbfgs, ZeroMaxIterationsReturnsTheStart) {
 TEST(Lbfgs, StationaryStartConvergesAtOnce) {
   Rosenbrock f(4);
   VecX x = VecX::Ones(4);
-  const SolverSummary s = LbfgsSolver().solve(f, x, SolverOptions());
+  const SolverSummary s = LbfgsSolver().solve(f, x, precise_options());
   EXPECT_EQ(s.status, SolverStatus::converged);
   EXPECT_EQ(s.iterations, 0);
   EXPECT_EQ(s.evaluations, 1);
@@ -359,7 +360,7 @@ TEST(Lbfgs, TimeLimitIsHonoured) {
   // 2 ms per evaluation; an unlimited run would take hundreds of evaluations.
   Rosenbrock f(100, std::chrono::milliseconds(2));
   VecX x = Rosenbrock::start(100);
-  SolverOptions o;
+  SolverOptions o = precise_options();
   o.gradient_tolerance = 0.0;
   o.function_tolerance = 0.0;
   o.max_iterations = 100000;
@@ -432,7 +433,7 @@ TEST(Lbfgs, BestIterateIncludesRejectedTrialPoints) {
   Bowl f;
   VecX x(2);
   x << 3.0, 0.0;
-  SolverOptions o;
+  SolverOptions o = precise_options();
   o.wolfe_c2 = 0.1;
   o.max_line_search = 1;
   const SolverSummary s = LbfgsSolver().solve(f, x, o);
@@ -501,7 +502,7 @@ TEST(Lbfgs, IterationsDoNotAllocate) {
 TEST(Lbfgs, BriefReportNamesTheOutcome) {
   Rosenbrock f(2);
   VecX x = Rosenbrock::start(2);
-  const SolverSummary s = LbfgsSolver().solve(f, x, SolverOptions());
+  const SolverSummary s = LbfgsSolver().solve(f, x, precise_options());
   const std::string r = s.BriefReport();
   EXPECT_NE(r.find("converged"), std::string::npos) << r;
   EXPECT_NE(r.find(std::to_string(s.iterations) + " iterations"), std::string::npos) << r;
@@ -531,7 +532,7 @@ TEST(SolverRegistry, CreatesLbfgsAndListsKnownNamesForUnknownOnes) {
   // The created solver works.
   Rosenbrock f(2);
   VecX x = Rosenbrock::start(2);
-  EXPECT_EQ(solver->solve(f, x, SolverOptions()).status, SolverStatus::converged);
+  EXPECT_EQ(solver->solve(f, x, precise_options()).status, SolverStatus::converged);
 }
 
 // What one call to solvers() registers, every later call and every thread sees (a registry

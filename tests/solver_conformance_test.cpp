@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "solver_test_options.hpp"
 #include "solvers/external_solvers.hpp"
 #include "solvers/solver.hpp"
 
@@ -197,7 +198,7 @@ class SolverConformance : public ::testing::TestWithParam<std::string> {
 // few thousand iterations): a tight function tolerance keeps it from stopping on a tiny
 // per-iteration decrease, and the budget lets it arrive.
 SolverOptions rosenbrock_options() {
-  SolverOptions options;
+  SolverOptions options = precise_options();
   options.function_tolerance = 1e-12;
   options.max_iterations = 10000;
   return options;
@@ -216,7 +217,7 @@ TEST_P(SolverConformance, Rosenbrock2ReachesMinimum) {
 TEST_P(SolverConformance, Quadratic50ReachesMinimum) {
   Quadratic f(50);
   VecX x = VecX::Zero(50);
-  const SolverSummary s = run(f, x, SolverOptions());
+  const SolverSummary s = run(f, x, precise_options());
   print_row("quadratic50", GetParam(), s);
   EXPECT_TRUE(s.usable()) << s.BriefReport();
   EXPECT_LT((x - f.minimiser()).lpNorm<Eigen::Infinity>(),
@@ -227,7 +228,7 @@ TEST_P(SolverConformance, Quadratic50ReachesMinimum) {
 TEST_P(SolverConformance, SummaryIsFilled) {
   Rosenbrock f(2);
   VecX x = Rosenbrock::start(2);
-  const SolverSummary s = run(f, x, SolverOptions());
+  const SolverSummary s = run(f, x, precise_options());
   EXPECT_GT(s.iterations, 0);
   EXPECT_GT(s.evaluations, 0);
   EXPECT_GE(s.initial_cost, s.final_cost);
@@ -239,7 +240,7 @@ TEST_P(SolverConformance, SummaryIsFilled) {
 TEST_P(SolverConformance, MaxIterationsHonoured) {
   Rosenbrock f(2);
   VecX x = Rosenbrock::start(2);
-  SolverOptions options;
+  SolverOptions options = precise_options();
   options.max_iterations = 5;
   const SolverSummary s = run(f, x, options);
   EXPECT_EQ(s.status, SolverStatus::max_iterations) << s.BriefReport();
@@ -252,7 +253,7 @@ TEST_P(SolverConformance, TimeLimitHonoured) {
   // 30 ms limit, and far fewer than minimising extended Rosenbrock-20 takes.
   Rosenbrock f(20, /*sleep_ms=*/1);
   VecX x = Rosenbrock::start(20);
-  SolverOptions options;
+  SolverOptions options = precise_options();
   options.time_limit = 0.03;
   const SolverSummary s = run(f, x, options);
   EXPECT_EQ(s.status, SolverStatus::time_limit) << s.BriefReport();
@@ -263,7 +264,7 @@ TEST_P(SolverConformance, TimeLimitHonoured) {
 TEST_P(SolverConformance, CallbackStopsTheRun) {
   Rosenbrock f(2);
   VecX x = Rosenbrock::start(2);
-  SolverOptions options;
+  SolverOptions options = precise_options();
   std::vector<IterationInfo> seen;
   options.callback = [&seen](const IterationInfo& info) {
     seen.push_back(info);
@@ -288,7 +289,7 @@ TEST_P(SolverConformance, CallbackStopsTheRun) {
 TEST_P(SolverConformance, SurvivesNanRegion) {
   NanBeyondBoundary f;
   VecX x = VecX::Zero(5);
-  SolverOptions options;
+  SolverOptions options = precise_options();
   options.max_iterations = 200;
   const SolverSummary s = run(f, x, options);
   std::printf("[ nan      ] %-14s %s, %d of %d evaluations NaN\n", GetParam().c_str(),
@@ -327,7 +328,7 @@ TEST_P(SolverConformance, WrongGradientIsNotConvergence) {
   UphillGradient f;
   VecX x(2);
   x << 3.0, -4.0;
-  const SolverSummary s = run(f, x, SolverOptions());
+  const SolverSummary s = run(f, x, precise_options());
   EXPECT_NE(s.status, SolverStatus::converged) << s.BriefReport();
   EXPECT_EQ(s.final_cost, s.initial_cost) << s.BriefReport();
 }
@@ -336,7 +337,7 @@ TEST_P(SolverConformance, NanAtStartIsReported) {
   NanBeyondBoundary f;
   VecX x = VecX::Constant(5, 0.75);
   const VecX x0 = x;
-  const SolverSummary s = run(f, x, SolverOptions());
+  const SolverSummary s = run(f, x, precise_options());
   EXPECT_EQ(s.status, SolverStatus::non_finite) << s.BriefReport();
   EXPECT_FALSE(s.usable());
   EXPECT_EQ(x, x0);
@@ -360,7 +361,7 @@ TEST_P(SolverConformance, ConvergedMeansOurTolerances) {
   if (GetParam().rfind("nlopt_", 0) == 0) GTEST_SKIP() << "function test is NLopt's own ftol";
   OffsetRosenbrock f(10);
   VecX x = Rosenbrock::start(10);
-  SolverOptions options;
+  SolverOptions options = precise_options();
   std::vector<double> costs;
   options.callback = [&costs](const IterationInfo& i) {
     costs.push_back(i.cost);
@@ -388,7 +389,7 @@ TEST_P(SolverConformance, InvalidOptionsAreRefused) {
   Rosenbrock f(2);
   VecX x = Rosenbrock::start(2);
   const VecX x0 = x;
-  SolverOptions options;
+  SolverOptions options = precise_options();
   options.memory = 0;
   const SolverSummary s = make()->solve(f, x, options);
   EXPECT_EQ(s.status, SolverStatus::failed);
@@ -431,7 +432,7 @@ TEST(ExternalSolvers, ObjectiveExceptionsPropagate) {
   for (const auto& e : registry.entries()) {
     Throws f;
     VecX x = Rosenbrock::start(2);
-    EXPECT_THROW(e.factory()->solve(f, x, SolverOptions()), std::domain_error) << e.name;
+    EXPECT_THROW(e.factory()->solve(f, x, precise_options()), std::domain_error) << e.name;
     // x is still the best point seen before the exception.
     EXPECT_TRUE(x.allFinite()) << e.name;
     EXPECT_EQ(f.value_at(x), f.lowest) << e.name;
@@ -445,7 +446,7 @@ TEST(ExternalSolvers, ZeroIterationsReturnsTheStart) {
     Rosenbrock f(2);
     VecX x = Rosenbrock::start(2);
     const VecX x0 = x;
-    SolverOptions options;
+    SolverOptions options = precise_options();
     options.max_iterations = 0;
     const SolverSummary s = e.factory()->solve(f, x, options);
     EXPECT_EQ(s.status, SolverStatus::max_iterations) << e.name;
