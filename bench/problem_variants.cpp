@@ -108,7 +108,7 @@ std::vector<std::string> problem_files(const std::vector<std::string>& args,
 Verification independent_verification(const PlanResult& result, const ProblemModel& model) {
   Verification v;
   const json traj = trajectory_to_json(result, model, 0.01);
-  const testing::IndependentReport report = testing::independent_check(traj, model.spec, 0.01);
+  const testing::IndependentReport report = testing::independent_check(traj, stated_problem(model), 0.01);
   v.ok = report.ok();
   v.failures = report.failures;
   return v;

@@ -185,11 +185,11 @@ Diagnosis diagnose(const PlanResult& r, const ProblemModel& model) {
                                 worst->type, where);
       } else {
         double limit = 0.0;
-        const TermSpec* spec = nullptr;
-        for (size_t k = 0; k < model.terms.size(); ++k)
-          if (model.terms[k].type == worst->type && model.terms[k].enabled) {
-            limit = model.terms[k].penalty->limit();
-            if (k < model.spec.penalties.size()) spec = &model.spec.penalties[k];
+        const Term* spec = nullptr;
+        for (const Term& t : model.terms)
+          if (t.type == worst->type && t.enabled) {
+            limit = t.penalty->limit();
+            spec = &t;
           }
         if (limit > 0.0)
           d.summary = fmt::format(

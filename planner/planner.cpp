@@ -75,6 +75,8 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
     term.type = ts.type;
     term.weight = ts.weight;
     term.enabled = ts.enabled;
+    term.params = ts.params;
+    term.field = ts.field;
     if (ts.object) {
       term.penalty = ts.object;
     } else if (ts.maker) {
@@ -96,6 +98,7 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
                                    ts.type, m.attitude->name()));
     m.terms.push_back(std::move(term));
   }
+  m.spec.penalties.clear();  // the statement's terms live in m.terms from here on
   m.needs = needs_of(m.terms);
   // Code-built problems skip the reader, and the reader's rules know no "> 1".
   const Settings& S = m.spec.settings;
@@ -134,16 +137,12 @@ void Planner::set_weight(const std::string& name, double weight) {
   if (!(weight > 0.0) || !std::isfinite(weight))
     throw std::invalid_argument(fmt::format("set_weight('{}', {}): weights are positive", name,
                                             weight));
-  const std::size_t k = index_of(name);
-  // The model keeps its statement in step with the terms it evaluates.
-  model_->terms[k].weight = weight;
-  model_->spec.penalties[k].weight = weight;
+  model_->terms[index_of(name)].weight = weight;
 }
 
 void Planner::set_enabled(const std::string& name, bool on) {
   const std::size_t k = index_of(name);
   model_->terms[k].enabled = on;
-  model_->spec.penalties[k].enabled = on;
   model_->needs = needs_of(model_->terms);
   // The objective sizes its work by what the enabled terms read.
   objective_ = std::make_unique<TrajectoryObjective>(*model_);

@@ -57,6 +57,7 @@ ConstraintProblem::ConstraintProblem(const ProblemModel& model)
   Z_ = Minco::RowMat::Zero(6 * kMaxDeriv, n_);
   row_.setZero(n_);
   dT_dtau_.resize(pieces_);
+  regulariser_.assign(static_cast<size_t>(std::max(pieces_ - 1, 0)), 0.0);
   t_start_.assign(static_cast<size_t>(pieces_), 0.0);
   int most = 0;
   for (int k : terms_) most = std::max(most, max_residuals_[k]);
@@ -103,11 +104,7 @@ void ConstraintProblem::build_structure() {
 double ConstraintProblem::evaluate(const VecX& x, VecX& g) {
   const DecisionLayout& L = model_.layout;
   const Settings& S = model_.spec.settings;
-  for (int j = 0; j + 1 < pieces_; ++j) {
-    points_.row(j).head<3>() = L.hulls[j].forward(x.data() + L.xi_offset[j]).transpose();
-    points_.row(j).tail<3>() = x.segment<3>(L.sigma_offset + 3 * j).transpose();
-  }
-  for (int i = 0; i < pieces_; ++i) T_[i] = time_map::forward(x[L.tau_offset + i]);
+  L.decode(x, points_, T_);
   minco_.generate(points_, T_);
 
   gc_.setZero();
@@ -119,15 +116,8 @@ double ConstraintProblem::evaluate(const VecX& x, VecX& g) {
   minco_.propagate(gc_, gT_, gq_);
 
   g.setZero();
-  for (int j = 0; j + 1 < pieces_; ++j) {
-    const double* xi = x.data() + L.xi_offset[j];
-    double* gxi = g.data() + L.xi_offset[j];
-    L.hulls[j].backward(xi, gq_.row(j).head<3>().transpose(), gxi);
-    f += L.hulls[j].regulariser(xi, S.waypoint_norm_weight, gxi);
-    g.segment<3>(L.sigma_offset + 3 * j) = gq_.row(j).tail<3>().transpose();
-  }
-  for (int i = 0; i < pieces_; ++i)
-    g[L.tau_offset + i] = gT_[i] * time_map::derivative(x[L.tau_offset + i]);
+  L.pull_back(x, gq_, gT_, S.waypoint_norm_weight, g, regulariser_.data(), 0, pieces_);
+  for (int j = 0; j + 1 < pieces_; ++j) f += regulariser_[j];  // in joint order
   return f;
 }
 
@@ -158,11 +148,7 @@ void ConstraintProblem::build_coefficient_jacobian() {
 
 bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
   const DecisionLayout& L = model_.layout;
-  for (int j = 0; j + 1 < pieces_; ++j) {
-    points_.row(j).head<3>() = L.hulls[j].forward(x.data() + L.xi_offset[j]).transpose();
-    points_.row(j).tail<3>() = x.segment<3>(L.sigma_offset + 3 * j).transpose();
-  }
-  for (int i = 0; i < pieces_; ++i) T_[i] = time_map::forward(x[L.tau_offset + i]);
+  L.decode(x, points_, T_);
   minco_.generate(points_, T_);
   if (jacobian) {
     for (int i = 0; i < pieces_; ++i) dT_dtau_[i] = time_map::derivative(x[L.tau_offset + i]);

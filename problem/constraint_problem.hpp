@@ -86,6 +86,7 @@ class ConstraintProblem final : public ConstrainedObjective {
   Minco::RowMat Z_;        // rows 6k .. 6k+5: dz^(k)(t_ij) / dx for one sample
   Eigen::Matrix<double, 1, Eigen::Dynamic> row_;  // one dense Jacobian row
   VecX dT_dtau_;
+  std::vector<double> regulariser_;  // per joint, of the last evaluate()
   std::vector<double> t_start_;
   std::vector<double> r_buf_;
   std::vector<StateGradient> g_buf_;

@@ -147,31 +147,27 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
                             static_cast<int>(std::ceil(len / S.piece_length - 1e-9)));
   }
 
-  DecisionLayout& L = m.layout;
-  L = DecisionLayout{};
+  std::vector<int> piece_polytope;
+  std::vector<HullMap> hulls;
   std::vector<Vec3> joints;
   std::vector<const ConvexPolytope*> joint_region;
   for (int k = 0; k < N; ++k) {
-    for (int p = 0; p < pieces_in[k]; ++p) L.piece_polytope.push_back(k);
+    for (int p = 0; p < pieces_in[k]; ++p) piece_polytope.push_back(k);
     for (int p = 1; p < pieces_in[k]; ++p) {
       joints.push_back(path[k] + (path[k + 1] - path[k]) * (double(p) / pieces_in[k]));
-      L.hulls.push_back(S.inner_waypoints == "hull" ? HullMap(C.shrunk[k].vertices)
-                                                    : HullMap::free_point());
+      hulls.push_back(S.inner_waypoints == "hull" ? HullMap(C.shrunk[k].vertices)
+                                                  : HullMap::free_point());
       joint_region.push_back(&C.shrunk[k]);
     }
     if (k + 1 < N) {
       joints.push_back(path[k + 1]);
-      L.hulls.emplace_back(C.overlaps[k].vertices);
+      hulls.emplace_back(C.overlaps[k].vertices);
       joint_region.push_back(&C.overlaps[k]);
     }
   }
-  const int M = static_cast<int>(L.piece_polytope.size());
-  L.pieces = M;
-  int offset = 0;
-  for (const auto& h : L.hulls) L.xi_offset.push_back(offset), offset += h.dimension();
-  L.sigma_offset = offset;
-  L.tau_offset = offset + 3 * (M - 1);
-  L.dimension = L.tau_offset + M;
+  m.layout = DecisionLayout(std::move(piece_polytope), std::move(hulls));
+  const DecisionLayout& L = m.layout;
+  const int M = L.pieces;
 
   // Cumulative path length at every joint, for the attitude interpolation.
   std::vector<Vec3> all{m.spec.start.position};
@@ -181,14 +177,11 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   for (size_t i = 1; i < all.size(); ++i) arc[i] = arc[i - 1] + (all[i] - all[i - 1]).norm();
   const double total = std::max(arc.back(), 1e-12);
 
-  VecX x(L.dimension);
   const Vec3 sigma_start = m.attitude->from_quaternion(m.spec.start.attitude, Vec3::Zero());
   Vec3 previous = sigma_start;
+  std::vector<Vec3> sigmas;
   std::vector<Vec4> q_at{m.spec.start.attitude.normalized()};
   for (int j = 0; j + 1 < M; ++j) {
-    x.segment(L.xi_offset[j], L.hulls[j].dimension()) = L.hulls[j].inverse(joints[j]);
-    if (L.hulls[j].is_free())
-      x.segment<3>(L.xi_offset[j]) += nudge(j, *joint_region[j], joints[j]);
     const double u = arc.back() > 1e-12 ? arc[j + 1] / total : double(j + 1) / M;
     const Vec4 guess = slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
     const Vec4 q = fitting_attitude(*joint_region[j], m.spec.vehicle.shape, joints[j], guess,
@@ -202,16 +195,19 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
           L.piece_polytope[j], L.piece_polytope[j] + 1, out));
     q_at.push_back(q);
     previous = m.attitude->from_quaternion(q, previous);
-    x.segment<3>(L.sigma_offset + 3 * j) = previous;
+    sigmas.push_back(previous);
   }
   q_at.push_back(m.spec.goal.attitude.normalized());
   const Vec3 sigma_goal = m.attitude->from_quaternion(m.spec.goal.attitude, previous);
+  VecX durations(M);
   for (int i = 0; i < M; ++i) {
     const double len = (all[i + 1] - all[i]).norm();
     const double rot = angle_between(q_at[i], q_at[i + 1]);
-    const double T = std::max({len / speed, rot / angular_speed, 0.1});
-    x[L.tau_offset + i] = time_map::inverse(T);
+    durations[i] = std::max({len / speed, rot / angular_speed, 0.1});
   }
+  VecX x = L.encode(joints, sigmas, durations);
+  for (int j = 0; j + 1 < M; ++j)  // a free joint starts a little off the path (nudge)
+    if (L.hulls[j].is_free()) x.segment<3>(L.xi_offset[j]) += nudge(j, *joint_region[j], joints[j]);
 
   // Boundary conditions: position derivatives from the file, attitude rates from omega.
   const int s = S.order;

@@ -8,37 +8,30 @@
 
 #include "attitude/attitude_map.hpp"
 #include "problem/corridor_model.hpp"
+#include "problem/decision_layout.hpp"
 #include "math/minco.hpp"
 #include "problem/problem_spec.hpp"
-#include "math/waypoint_map.hpp"
 #include "penalties/penalty.hpp"
 
 namespace omnitraj {
 
-// One named, weighted term; switched off terms stay listed (ablations) but cost nothing.
+// One named, weighted term. The model's list is the one home of each term's name, type,
+// weight and switch from set-up on (Planner::set_weight and set_enabled write here); the
+// spec's `penalties` are the statement it was made from. Switched off terms stay listed
+// (ablations) but cost nothing.
 struct Term {
   std::string name;  // unique in the problem (TermSpec::name)
   std::string type;
   double weight = 1.0;
   bool enabled = true;
+  nlohmann::json params = nlohmann::json::object();  // its own parameters, as stated
+  std::string field;  // where it was stated, e.g. "penalties[2]", for messages
   std::shared_ptr<const Penalty> penalty;
 };
 
-// x = [xi_1 .. xi_{M-1} | sigma_1 .. sigma_{M-1} | tau_1 .. tau_M]: joint j's position is
-// hulls[j].forward(xi_j) (in the overlap of two polytopes a hull map; inside one, xi_j itself
-// unless settings.inner_waypoints is "hull"), its attitude parameter sigma_j is free, and
-// piece i lasts time_map::forward(tau_i).
-struct DecisionLayout {
-  int pieces = 0;
-  std::vector<int> piece_polytope;  // M: which corridor polytope each piece must stay in
-  std::vector<HullMap> hulls;       // M-1
-  std::vector<int> xi_offset;       // M-1
-  int sigma_offset = 0;
-  int tau_offset = 0;
-  int dimension = 0;
-};
-
 struct ProblemModel {
+  // The statement, but for its terms: they moved into `terms` at set-up, so spec.penalties is
+  // empty here (stated_problem() gives the statement with the terms as they are now).
   ProblemSpec spec;
   CorridorModel corridor;
   std::shared_ptr<const AttitudeMap> attitude;
@@ -49,5 +42,9 @@ struct ProblemModel {
   // Found while setting up (e.g. an overlap too small for the body): reported with the result.
   std::vector<std::string> warnings;
 };
+
+// The problem as the model states it now: its spec with the terms, their weights and switches
+// as set since set-up (for writers and independent checks).
+ProblemSpec stated_problem(const ProblemModel& model);
 
 }  // namespace omnitraj

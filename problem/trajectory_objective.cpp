@@ -80,14 +80,7 @@ void TrajectoryObjective::reset_multipliers() {
 }
 
 void TrajectoryObjective::decode(const VecX& x, Minco::RowMat& points, VecX& durations) const {
-  const DecisionLayout& L = model_.layout;
-  points.resize(L.pieces - 1, 6);
-  durations.resize(L.pieces);
-  for (int j = 0; j + 1 < L.pieces; ++j) {
-    points.row(j).head<3>() = L.hulls[j].forward(x.data() + L.xi_offset[j]).transpose();
-    points.row(j).tail<3>() = x.segment<3>(L.sigma_offset + 3 * j).transpose();
-  }
-  for (int i = 0; i < L.pieces; ++i) durations[i] = time_map::forward(x[L.tau_offset + i]);
+  model_.layout.decode(x, points, durations);
 }
 
 const Minco& TrajectoryObjective::trajectory_of(const VecX& x) {
@@ -100,7 +93,7 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
   const DecisionLayout& L = model_.layout;
   const Settings& S = model_.spec.settings;
   const int M = L.pieces;
-  decode(x, points_, T_);
+  L.decode(x, points_, T_);
   // MINCO stays on this thread. Its six columns could be solved three on each thread (the
   // same bits), but that measured slower with 2 threads: in place the two threads write
   // the same cache lines on every row, and in a buffer of their own each half still cost
@@ -119,15 +112,7 @@ double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
   g.setZero();
   pool_.run(M, [&](int begin, int end) {
     minco_.propagate_durations(begin, end, gT_);
-    for (int i = begin; i < end; ++i)
-      g[L.tau_offset + i] = gT_[i] * time_map::derivative(x[L.tau_offset + i]);
-    for (int j = begin; j < std::min(end, M - 1); ++j) {
-      const double* xi = x.data() + L.xi_offset[j];
-      double* gxi = g.data() + L.xi_offset[j];
-      L.hulls[j].backward(xi, gq_.row(j).head<3>().transpose(), gxi);
-      joint_regulariser_[j] = L.hulls[j].regulariser(xi, S.waypoint_norm_weight, gxi);
-      g.segment<3>(L.sigma_offset + 3 * j) = gq_.row(j).tail<3>().transpose();
-    }
+    L.pull_back(x, gq_, gT_, S.waypoint_norm_weight, g, joint_regulariser_.data(), begin, end);
   });
   parts_.regulariser = 0.0;  // in joint order: the same bits for any thread count
   for (int j = 0; j + 1 < M; ++j) parts_.regulariser += joint_regulariser_[j];

@@ -116,8 +116,9 @@ TEST(TermWeights, LiveInOnePlaceAndScaleTheCost) {
   // statement says the same.
   base.set_weight("corridor", 4.0 * base.term("corridor").weight);
   EXPECT_NEAR(term_cost(base, "corridor"), 4.0 * c0, 1e-9 * c0);
-  EXPECT_EQ(base.model().spec.penalties[index_in(base, "corridor")].weight,
+  EXPECT_EQ(stated_problem(base.model()).penalties[index_in(base, "corridor")].weight,
             base.term("corridor").weight);
+  EXPECT_TRUE(base.model().spec.penalties.empty()) << "the model's terms are the one list";
   EXPECT_THROW(base.set_weight("corridor", 0.0), std::invalid_argument);
   EXPECT_THROW(base.set_weight("nope", 1.0), std::out_of_range);
 }
