@@ -1,6 +1,6 @@
 // AttitudeMap: a smooth surjection R(sigma): R^3 -> SO(3) together with every derivative the
 // planner needs. It is the only place that knows how sigma becomes an attitude; the core only
-// moves sigma, sigma' and sigma'' in and their adjoints out.
+// moves a jet of sigma in (SigmaJet) and an adjoint of the attitude back (AttitudeAdjoint).
 #pragma once
 
 #include <cstddef>
@@ -14,16 +14,41 @@
 
 namespace omnitraj {
 
-// Attitude quantities at one instant.
-struct AttitudeState {
-  Vec4 q;          // unit quaternion [w, x, y, z], body -> world
-  Mat3 R;          // rotation matrix of q
-  Vec3 omega;      // angular velocity, world frame
-  Vec3 omega_dot;  // angular acceleration, world frame
+// sigma and its time derivatives at one instant: what a map reads. ddds (the third
+// derivative) is read at the third order only.
+struct SigmaJet {
+  Vec3 s = Vec3::Zero(), ds = Vec3::Zero(), dds = Vec3::Zero(), ddds = Vec3::Zero();
 };
 
-// Scratch that a map fills in forward_cached() and reads back in backward_cached() at the same
-// sample, so that the reverse pass does not recompute the forward one. Opaque to the core: a
+// How far a map's pass goes: to omega_dot (the second order, from sigma, sigma' and sigma''),
+// or to omega_ddot as well (the third, from the third derivative too; for terms that read the
+// angular jerk).
+enum class AttitudeOrder { second = 2, third = 3 };
+
+// Attitude quantities at one instant: what a map gives.
+struct AttitudeState {
+  Vec4 q;           // unit quaternion [w, x, y, z], body -> world
+  Mat3 R;           // rotation matrix of q
+  Vec3 omega;       // angular velocity, world frame
+  Vec3 omega_dot;   // angular acceleration, world frame
+  Vec3 omega_ddot;  // angular jerk, world frame: written at the third order only
+};
+
+// dL/dR, dL/domega, dL/domega_dot (and dL/domega_ddot at the third order): what the core hands
+// back to a map's backward().
+struct AttitudeAdjoint {
+  Mat3 R = Mat3::Zero();
+  Vec3 omega = Vec3::Zero(), omega_dot = Vec3::Zero(), omega_ddot = Vec3::Zero();
+  // backward() is linear in the adjoint: where it is zero it would add only zeros.
+  bool is_zero(AttitudeOrder order) const {
+    return (R.array() == 0.0).all() && (omega.array() == 0.0).all() &&
+           (omega_dot.array() == 0.0).all() &&
+           (order == AttitudeOrder::second || (omega_ddot.array() == 0.0).all());
+  }
+};
+
+// Scratch that a map fills in forward() and reads back in backward() at the same sample, so
+// that the reverse pass does not recompute the forward one. Opaque to the core: a
 // map keeps a copy of its own struct in it (put / get), at most kBytes large. (Compute into a
 // local and put() it at the end: writing the cache as you go makes every store a possible
 // alias of the inputs, and that cost more than the recomputation it saves.)
@@ -49,43 +74,24 @@ class AttitudeMap {
   virtual std::string name() const = 0;
   virtual std::string description() const = 0;
 
-  // (sigma, sigma', sigma'') -> q, R, omega, omega_dot.
-  virtual void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                       AttitudeState& out) const = 0;
+  // The two passes through R(sigma), at `order` (never above highest_order()):
+  //   forward:  the jet -> q, R, omega, omega_dot (and omega_ddot at the third order). With a
+  //             cache, it also leaves there what backward() needs at the same jet and order.
+  //   backward: the vector-Jacobian product of forward at the jet. Given the adjoint, it ADDS
+  //             dL/dsigma, dL/dsigma', dL/dsigma'' (and dL/dsigma''' at the third order) to
+  //             out.s, out.ds, out.dds (out.ddds). With the cache forward() filled at the same
+  //             jet and order it reads that; with nullptr it recomputes what it needs.
+  // The core calls backward only at samples where a term is active, and reuses one cache per
+  // thread: a map keeps nothing between calls but what it puts in the cache.
+  virtual void forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
+                       AttitudeCache* cache) const = 0;
+  virtual void backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& adjoint,
+                        const AttitudeCache* cache, SigmaJet& out) const = 0;
 
-  // Vector-Jacobian product of forward: given dL/dR, dL/domega and dL/domega_dot at
-  // (s, ds, dds), ADDS dL/ds, dL/dds and dL/ddds to g_s, g_ds, g_dds. Stateless, so it
-  // recomputes what it needs (the core calls it only at samples where a term is active).
-  virtual void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
-                        const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                        Vec3& g_dds) const = 0;
-
-  // forward() that also leaves in `cache` what backward_cached() needs at the same (s, ds,
-  // dds). The defaults fall back on the stateless pair, so a map may skip both.
-  virtual void forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds, AttitudeState& out,
-                              AttitudeCache& /*cache*/) const {
-    forward(s, ds, dds, out);
-  }
-  // backward() after forward_cached(s, ds, dds, ., cache) at the same arguments.
-  virtual void backward_cached(const AttitudeCache& /*cache*/, const Vec3& s, const Vec3& ds,
-                               const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
-                               const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                               Vec3& g_dds) const {
-    backward(s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
-  }
-
-  // The third order, for terms that read the angular jerk omega'' = d omega_dot / dt
-  // (kNeedAngularJerk, e.g. the rate of the body torque): forward() plus omega_ddot, from
-  // sigma''' too, and the vector-Jacobian product of all of it, which ADDS to g_s .. g_ddds.
-  // Optional: a map whose has_angular_jerk() is false is refused, by name, when such a term is
-  // in the problem (the defaults throw std::logic_error, so they are never reached from it).
-  virtual bool has_angular_jerk() const { return false; }
-  virtual void forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
-                            AttitudeState& out, Vec3& omega_ddot) const;
-  virtual void backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
-                             const Mat3& gR, const Vec3& g_omega, const Vec3& g_omega_dot,
-                             const Vec3& g_omega_ddot, Vec3& g_s, Vec3& g_ds, Vec3& g_dds,
-                             Vec3& g_ddds) const;
+  // The highest order the map gives. A problem with a term that reads the angular jerk
+  // (kNeedAngularJerk) is refused, by name, for a map whose highest order is the second.
+  virtual AttitudeOrder highest_order() const { return AttitudeOrder::second; }
+  bool has_angular_jerk() const { return highest_order() == AttitudeOrder::third; }
 
   // An upper bound on |omega| from (sigma, sigma') alone, cheaper than forward(): the core
   // skips the attitude at samples where it shows every attitude-reading term inactive

@@ -108,32 +108,32 @@ void backward_from(const Forward& fw, const Vec3& ds, const Vec3& dds, const Mat
 
 }  // namespace
 
-void EulerZyxMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                          AttitudeState& out) const {
+static void forward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                          AttitudeState& out) {
   Forward fw;
   forward_into(s, ds, dds, fw, out);
 }
 
-void EulerZyxMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+static void backward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                            const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                           Vec3& g_dds) const {
+                           Vec3& g_dds) {
   Forward fw;
   AttitudeState unused;
   forward_into(s, ds, dds, fw, unused);
   backward_from(fw, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
-void EulerZyxMap::forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                 AttitudeState& out, AttitudeCache& cache) const {
+static void forward_cached_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                 AttitudeState& out, AttitudeCache& cache) {
   Forward fw;
   forward_into(s, ds, dds, fw, out);
   cache.put(fw);
 }
 
-void EulerZyxMap::backward_cached(const AttitudeCache& cache, const Vec3& /*s*/, const Vec3& ds,
+static void backward_cached_impl(const AttitudeCache& cache, const Vec3& /*s*/, const Vec3& ds,
                                   const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
                                   const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                                  Vec3& g_dds) const {
+                                  Vec3& g_dds) {
   backward_from(cache.get<Forward>(), ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
@@ -166,17 +166,17 @@ void forward3_into(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& d
 
 }  // namespace
 
-void EulerZyxMap::forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
-                               AttitudeState& out, Vec3& omega_ddot) const {
+static void forward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
+                               AttitudeState& out, Vec3& omega_ddot) {
   Forward3 fw;
   forward3_into(s, ds, dds, ddds, fw);
   jet3::to_state(fw.q, out, omega_ddot);
 }
 
-void EulerZyxMap::backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+static void backward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                 const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
                                 const Vec3& g_omega_dot, const Vec3& g_omega_ddot, Vec3& g_s,
-                                Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) const {
+                                Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) {
   Forward3 fw;
   forward3_into(s, ds, dds, ddds, fw);
   jet3::Quat gq, gzy, ge[3];
@@ -240,6 +240,30 @@ double EulerZyxMap::singularity_threshold() const { return std::cos(80.0 * kPi /
 
 std::string EulerZyxMap::singularity_note() const {
   return "|cos(pitch)|: below the threshold pitch is within 10 deg of +-90 deg (gimbal lock)";
+}
+
+// The six passes above behind the interface's two: the cache at the second order, the
+// third order recomputed in the reverse pass (the terms that need it are few).
+void EulerZyxMap::forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
+                      AttitudeCache* cache) const {
+  if (order == AttitudeOrder::third)
+    forward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, out, out.omega_ddot);
+  else if (cache)
+    forward_cached_impl(jet.s, jet.ds, jet.dds, out, *cache);
+  else
+    forward_impl(jet.s, jet.ds, jet.dds, out);
+}
+
+void EulerZyxMap::backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& g,
+                       const AttitudeCache* cache, SigmaJet& out) const {
+  if (order == AttitudeOrder::third)
+    backward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, g.R, g.omega, g.omega_dot,
+                       g.omega_ddot, out.s, out.ds, out.dds, out.ddds);
+  else if (cache)
+    backward_cached_impl(*cache, jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s,
+                         out.ds, out.dds);
+  else
+    backward_impl(jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s, out.ds, out.dds);
 }
 
 }  // namespace omnitraj

@@ -103,50 +103,50 @@ void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, jet::RadialPas
 
 }  // namespace
 
-void LieAlgebraMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                            AttitudeState& out) const {
+static void forward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                            AttitudeState& out) {
   jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
   jet::to_state(fw.q, out);
 }
 
-void LieAlgebraMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+static void backward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                              const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                             Vec3& g_ds, Vec3& g_dds) const {
+                             Vec3& g_ds, Vec3& g_dds) {
   jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
   jet::radial_pass_backward(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
-void LieAlgebraMap::forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                   AttitudeState& out, AttitudeCache& cache) const {
+static void forward_cached_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                   AttitudeState& out, AttitudeCache& cache) {
   jet::RadialPass fw;
   forward_into(s, ds, dds, fw);
   jet::to_state(fw.q, out);
   cache.put(fw);
 }
 
-void LieAlgebraMap::backward_cached(const AttitudeCache& cache, const Vec3& s, const Vec3& ds,
+static void backward_cached_impl(const AttitudeCache& cache, const Vec3& s, const Vec3& ds,
                                     const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
                                     const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                                    Vec3& g_dds) const {
+                                    Vec3& g_dds) {
   jet::radial_pass_backward(cache.get<jet::RadialPass>(), s, ds, dds, gR, g_omega, g_omega_dot,
                             g_s, g_ds, g_dds);
 }
 
-void LieAlgebraMap::forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                 const Vec3& ddds, AttitudeState& out, Vec3& omega_ddot) const {
+static void forward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                 const Vec3& ddds, AttitudeState& out, Vec3& omega_ddot) {
   jet3::Taylor4 f, g;
-  scalars4(s.squaredNorm(), f, g);
+  LieAlgebraMap::scalars4(s.squaredNorm(), f, g);
   jet3::to_state(jet3::radial(f, g, s, ds, dds, ddds), out, omega_ddot);
 }
 
-void LieAlgebraMap::backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+static void backward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                   const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
                                   const Vec3& g_omega_dot, const Vec3& g_omega_ddot, Vec3& g_s,
-                                  Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) const {
+                                  Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) {
   jet3::Taylor4 f, g;
-  scalars4(s.squaredNorm(), f, g);
+  LieAlgebraMap::scalars4(s.squaredNorm(), f, g);
   jet3::Quat gq;
   jet3::to_state_backward(jet3::radial(f, g, s, ds, dds, ddds), gR, g_omega, g_omega_dot,
                           g_omega_ddot, gq);
@@ -178,6 +178,30 @@ Vec3 LieAlgebraMap::from_quaternion(const Vec4& q_in, const Vec3& near) const {
   const double theta = 2.0 * std::atan2(rn, q[0]);  // in (0, 2 pi)
   const double k = std::round((near.dot(axis) - theta) / two_pi);
   return axis * (theta + k * two_pi);
+}
+
+// The six passes above behind the interface's two: the cache at the second order, the
+// third order recomputed in the reverse pass (the terms that need it are few).
+void LieAlgebraMap::forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
+                      AttitudeCache* cache) const {
+  if (order == AttitudeOrder::third)
+    forward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, out, out.omega_ddot);
+  else if (cache)
+    forward_cached_impl(jet.s, jet.ds, jet.dds, out, *cache);
+  else
+    forward_impl(jet.s, jet.ds, jet.dds, out);
+}
+
+void LieAlgebraMap::backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& g,
+                       const AttitudeCache* cache, SigmaJet& out) const {
+  if (order == AttitudeOrder::third)
+    backward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, g.R, g.omega, g.omega_dot,
+                       g.omega_ddot, out.s, out.ds, out.dds, out.ddds);
+  else if (cache)
+    backward_cached_impl(*cache, jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s,
+                         out.ds, out.dds);
+  else
+    backward_impl(jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s, out.ds, out.dds);
 }
 
 }  // namespace omnitraj

@@ -15,24 +15,11 @@ class LieAlgebraMap final : public AttitudeMap {
  public:
   std::string name() const override { return "lie_algebra"; }
   std::string description() const override;
-  void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
-               AttitudeState& out) const override;
-  void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
-                const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                Vec3& g_dds) const override;
-  void forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds, AttitudeState& out,
-                      AttitudeCache& cache) const override;
-  void backward_cached(const AttitudeCache& cache, const Vec3& s, const Vec3& ds,
-                       const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
-                       const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                       Vec3& g_dds) const override;
-  bool has_angular_jerk() const override { return true; }
-  void forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
-                    AttitudeState& out, Vec3& omega_ddot) const override;
-  void backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
-                     const Mat3& gR, const Vec3& g_omega, const Vec3& g_omega_dot,
-                     const Vec3& g_omega_ddot, Vec3& g_s, Vec3& g_ds, Vec3& g_dds,
-                     Vec3& g_ddds) const override;
+  void forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
+               AttitudeCache* cache) const override;
+  void backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& adjoint,
+                const AttitudeCache* cache, SigmaJet& out) const override;
+  AttitudeOrder highest_order() const override { return AttitudeOrder::third; }
   // |sigma'|: the exponential map moves q at most half as fast as phi.
   double angular_speed_bound(const Vec3& s, const Vec3& ds) const override;
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;

@@ -1,6 +1,5 @@
 // The process-wide attitude-map registry and the built-in maps.
 #include <memory>
-#include <stdexcept>
 
 #include "attitude/attitude_map.hpp"
 #include "attitude/euler_zyx.hpp"
@@ -15,20 +14,6 @@ AttitudeMapRegistry& attitude_maps() {
   static const bool filled = (register_builtin_attitude_maps(registry), true);
   (void)filled;
   return registry;
-}
-
-// Reached only by a caller that did not ask has_angular_jerk() first.
-void AttitudeMap::forward_jerk(const Vec3&, const Vec3&, const Vec3&, const Vec3&,
-                               AttitudeState&, Vec3&) const {
-  throw std::logic_error("attitude map " + name() +
-                         " does not provide the angular jerk (has_angular_jerk() is false)");
-}
-
-void AttitudeMap::backward_jerk(const Vec3&, const Vec3&, const Vec3&, const Vec3&, const Mat3&,
-                                const Vec3&, const Vec3&, const Vec3&, Vec3&, Vec3&, Vec3&,
-                                Vec3&) const {
-  throw std::logic_error("attitude map " + name() +
-                         " does not provide the angular jerk (has_angular_jerk() is false)");
 }
 
 namespace {

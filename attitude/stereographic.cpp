@@ -79,32 +79,32 @@ void backward_from(const Forward& fw, const Vec3& s, const Vec3& ds, const Vec3&
 
 }  // namespace
 
-void StereographicMap::forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                               AttitudeState& out) const {
+static void forward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                               AttitudeState& out) {
   Forward fw;
   forward_into(s, ds, dds, fw, out);
 }
 
-void StereographicMap::backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
+static void backward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
                                 const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                                Vec3& g_ds, Vec3& g_dds) const {
+                                Vec3& g_ds, Vec3& g_dds) {
   Forward fw;
   AttitudeState unused;
   forward_into(s, ds, dds, fw, unused);
   backward_from(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
-void StereographicMap::forward_cached(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                      AttitudeState& out, AttitudeCache& cache) const {
+static void forward_cached_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
+                                      AttitudeState& out, AttitudeCache& cache) {
   Forward fw;
   forward_into(s, ds, dds, fw, out);
   cache.put(fw);
 }
 
-void StereographicMap::backward_cached(const AttitudeCache& cache, const Vec3& s,
+static void backward_cached_impl(const AttitudeCache& cache, const Vec3& s,
                                        const Vec3& ds, const Vec3& dds, const Mat3& gR,
                                        const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                                       Vec3& g_ds, Vec3& g_dds) const {
+                                       Vec3& g_ds, Vec3& g_dds) {
   backward_from(cache.get<Forward>(), s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
 }
 
@@ -120,18 +120,18 @@ void scalars4(const Vec3& s, jet3::Taylor4& f, jet3::Taylor4& g) {
 
 }  // namespace
 
-void StereographicMap::forward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+static void forward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                     const Vec3& ddds, AttitudeState& out,
-                                    Vec3& omega_ddot) const {
+                                    Vec3& omega_ddot) {
   jet3::Taylor4 f, g;
   scalars4(s, f, g);
   jet3::to_state(jet3::radial(f, g, s, ds, dds, ddds), out, omega_ddot);
 }
 
-void StereographicMap::backward_jerk(const Vec3& s, const Vec3& ds, const Vec3& dds,
+static void backward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
                                      const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
                                      const Vec3& g_omega_dot, const Vec3& g_omega_ddot,
-                                     Vec3& g_s, Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) const {
+                                     Vec3& g_s, Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) {
   jet3::Taylor4 f, g;
   scalars4(s, f, g);
   jet3::Quat gq;
@@ -173,6 +173,30 @@ Vec3 StereographicMap::from_quaternion(const Vec4& q_in, const Vec3& near) const
   if (!has_a) return b;
   if (!has_b) return a;
   return (a - near).squaredNorm() <= (b - near).squaredNorm() ? a : b;
+}
+
+// The six passes above behind the interface's two: the cache at the second order, the
+// third order recomputed in the reverse pass (the terms that need it are few).
+void StereographicMap::forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
+                      AttitudeCache* cache) const {
+  if (order == AttitudeOrder::third)
+    forward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, out, out.omega_ddot);
+  else if (cache)
+    forward_cached_impl(jet.s, jet.ds, jet.dds, out, *cache);
+  else
+    forward_impl(jet.s, jet.ds, jet.dds, out);
+}
+
+void StereographicMap::backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& g,
+                       const AttitudeCache* cache, SigmaJet& out) const {
+  if (order == AttitudeOrder::third)
+    backward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, g.R, g.omega, g.omega_dot,
+                       g.omega_ddot, out.s, out.ds, out.dds, out.ddds);
+  else if (cache)
+    backward_cached_impl(*cache, jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s,
+                         out.ds, out.dds);
+  else
+    backward_impl(jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s, out.ds, out.dds);
 }
 
 }  // namespace omnitraj

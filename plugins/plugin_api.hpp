@@ -42,8 +42,9 @@
 // penalty.hpp, attitude_map.hpp, solver.hpp, registry.hpp, params.hpp, the PluginHost or the
 // info struct below after its first member). Every omnitraj minor release may change it.
 // (3: the Vehicle holds its actuators; 4: attitude maps may give the angular jerk, and the
-// sampled state carries it. plugins/in_tree.cmake reads the number off the next line.)
-#define OMNITRAJ_PLUGIN_ABI_VERSION 4
+// sampled state carries it; 5: an attitude map is two passes, forward and backward, over a
+// SigmaJet at an AttitudeOrder. plugins/in_tree.cmake reads the number off the next line.)
+#define OMNITRAJ_PLUGIN_ABI_VERSION 5
 
 // The symbol the loader looks up.
 #define OMNITRAJ_PLUGIN_ENTRY_NAME "omnitraj_plugin_entry"

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "math/waypoint_map.hpp"
+#include "problem/sample_chain.hpp"
 
 namespace omnitraj {
 namespace {
@@ -164,7 +165,6 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
   const int K = deriv_;  // Z_ holds dz^(k)/dx for k = 0..K
   const double* coeffs = minco_.coefficients().data();
   SampleState st;
-  AttitudeState att;
   for (int i = 1; i < pieces_; ++i) t_start_[i] = t_start_[i - 1] + T_[i - 1];
 
   size_t row = 0;
@@ -182,24 +182,10 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
     st.t = t_start_[i] + t;
     st.piece = i;
     st.polytope = L.piece_polytope[i];
-    st.p = z[0].head<3>().transpose();
-    st.v = z[1].head<3>().transpose();
-    st.a = z[2].head<3>().transpose();
-    st.j = z[3].head<3>().transpose();
-    if (attitude_ && angular_jerk_) {  // the third order, recomputed in the reverse pass
-      model_.attitude->forward_jerk(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
-                                    z[2].tail<3>().transpose(), z[3].tail<3>().transpose(), att,
-                                    st.omega_ddot);
-    } else if (attitude_) {
-      model_.attitude->forward_cached(z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
-                                      z[2].tail<3>().transpose(), att, cache_);
-    }
-    if (attitude_) {
-      st.q = att.q;
-      st.R = att.R;
-      st.omega = att.omega;
-      st.omega_dot = att.omega_dot;
-    }
+    const SampleRows rows = {z[0].data(), z[1].data(), z[2].data(), z[3].data()};
+    const SigmaJet jet = assemble_state(rows, st);
+    const AttitudeOrder order = angular_jerk_ ? AttitudeOrder::third : AttitudeOrder::second;
+    if (attitude_) assemble_attitude(*model_.attitude, jet, order, &cache_, st);
     if (jacobian) {
       // dz^(k)(t_ij)/dx = sum_c beta_c^(k)(t) dc_ic/dx + alpha z^(k+1) dT_i/dx.
       Z_.topRows(6 * (K + 1)).setZero();
@@ -220,31 +206,9 @@ bool ConstraintProblem::constraints(const VecX& x, VecX& c, double* jacobian) {
       for (int r = 0; r < count; ++r, ++row) {
         c[static_cast<Eigen::Index>(row)] = r_buf_[r];
         if (!jacobian) continue;
-        const StateGradient& g = g_buf_[r];
         PieceSampler::Row6 gz[4];
-        gz[0] << g.p.transpose(), 0.0, 0.0, 0.0;
-        gz[1] << g.v.transpose(), 0.0, 0.0, 0.0;
-        gz[2] << g.a.transpose(), 0.0, 0.0, 0.0;
-        gz[3] << g.j.transpose(), 0.0, 0.0, 0.0;
-        if (term_attitude_[k]) {
-          Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
-          if (angular_jerk_) {
-            Vec3 gddds = Vec3::Zero();
-            model_.attitude->backward_jerk(
-                z[0].tail<3>().transpose(), z[1].tail<3>().transpose(),
-                z[2].tail<3>().transpose(), z[3].tail<3>().transpose(), g.R, g.omega,
-                g.omega_dot, g.omega_ddot, gs, gds, gdds, gddds);
-            gz[3].tail<3>() = gddds.transpose();
-          } else {
-            model_.attitude->backward_cached(cache_, z[0].tail<3>().transpose(),
-                                             z[1].tail<3>().transpose(),
-                                             z[2].tail<3>().transpose(), g.R, g.omega,
-                                             g.omega_dot, gs, gds, gdds);
-          }
-          gz[0].tail<3>() = gs.transpose();
-          gz[1].tail<3>() = gds.transpose();
-          gz[2].tail<3>() = gdds.transpose();
-        }
+        pull_back_state(g_buf_[r], term_attitude_[k] ? model_.attitude.get() : nullptr, jet, order,
+                        &cache_, gz);
         row_.setZero();
         for (int d = 0; d <= K && d < 4; ++d)
           if (!gz[d].isZero(0.0)) row_.noalias() += gz[d] * Z_.middleRows(6 * d, 6);

@@ -31,7 +31,7 @@ void boundary_rates(const ProblemModel& m, const Vec3& sigma, const Vec3& omega,
   Mat3 E;
   AttitudeState a;
   for (int k = 0; k < 3; ++k) {
-    m.attitude->forward(sigma, Vec3::Unit(k), Vec3::Zero(), a);
+    m.attitude->forward({sigma, Vec3::Unit(k)}, AttitudeOrder::second, a, nullptr);
     E.col(k) = a.omega;
   }
   Eigen::JacobiSVD<Mat3> svd(E);
@@ -41,7 +41,7 @@ void boundary_rates(const ProblemModel& m, const Vec3& sigma, const Vec3& omega,
                                  "attitude (its Jacobian is singular there: {})",
                                  m.attitude->name(), m.attitude->singularity_note()));
   ds = E.colPivHouseholderQr().solve(omega);
-  m.attitude->forward(sigma, ds, Vec3::Zero(), a);
+  m.attitude->forward({sigma, ds}, AttitudeOrder::second, a, nullptr);
   dds = E.colPivHouseholderQr().solve(-a.omega_dot);
 }
 

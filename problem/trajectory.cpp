@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "problem/piece_sampler.hpp"
+#include "problem/sample_chain.hpp"
 
 namespace omnitraj {
 
@@ -44,8 +45,9 @@ FlatState Trajectory::state(double t) const {
   f.acceleration = z[2].head<3>();
   f.jerk = z[3].head<3>();
   f.sigma = z[0].tail<3>();
-  AttitudeState a;
-  attitude_->forward(z[0].tail<3>(), z[1].tail<3>(), z[2].tail<3>(), a);
+  SampleState a;
+  const SigmaJet jet = assemble_state({z[0].data(), z[1].data(), z[2].data(), nullptr}, a);
+  assemble_attitude(*attitude_, jet, AttitudeOrder::second, nullptr, a);
   f.attitude = a.q;
   f.R = a.R;
   f.angular_velocity = a.omega;
@@ -69,25 +71,16 @@ SampleState Trajectory::sample(double t, Vec3* sigma) const {
   s.polytope = piece_polytope_[s.piece];
   Row6 z[4];
   derivatives(s.piece, local, z);
-  s.p = z[0].head<3>();
-  s.v = z[1].head<3>();
-  s.a = z[2].head<3>();
-  s.j = z[3].head<3>();
-  if (sigma) *sigma = z[0].tail<3>();
-  // One pass of the map: its third order gives the same q, R, omega and omega_dot as
-  // forward() (tests/attitude_jerk_test.cpp) and omega_ddot besides.
-  AttitudeState a;
+  const SigmaJet jet = assemble_state({z[0].data(), z[1].data(), z[2].data(), z[3].data()}, s);
+  if (sigma) *sigma = jet.s;
+  // One pass of the map: its third order gives the same q, R, omega and omega_dot as the
+  // second (tests/attitude_jerk_test.cpp) and omega_ddot besides.
   if (attitude_->has_angular_jerk()) {
-    attitude_->forward_jerk(z[0].tail<3>(), z[1].tail<3>(), z[2].tail<3>(), z[3].tail<3>(), a,
-                            s.omega_ddot);
+    assemble_attitude(*attitude_, jet, AttitudeOrder::third, nullptr, s);
   } else {
-    attitude_->forward(z[0].tail<3>(), z[1].tail<3>(), z[2].tail<3>(), a);
+    assemble_attitude(*attitude_, jet, AttitudeOrder::second, nullptr, s);
     s.omega_ddot.setConstant(std::numeric_limits<double>::quiet_NaN());  // the map lacks it
   }
-  s.q = a.q;
-  s.R = a.R;
-  s.omega = a.omega;
-  s.omega_dot = a.omega_dot;
   return s;
 }
 

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "problem/sample_chain.hpp"
+
 namespace omnitraj {
 namespace {
 
@@ -173,120 +175,83 @@ void TrajectoryObjective::add_pieces() {
 //   cost_ij = W f(state(c_i, t_ij)) w_j T_i / kappa   (W = weight * multiplier(term, i)),
 //   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
 //   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
-// The sampler (piece_sampler.hpp) does the sums over the basis. A sample where the attitude
-// map's bound on |omega| and the position show every attitude-reading term inactive skips
-// the attitude map: those terms would return 0 there, so the result is the same.
-// Pieces [begin, end): writes only their rows of gc_, their gT_ and their piece_terms_.
+// The sampler (piece_sampler.hpp) does the sums over the basis, sample_chain.hpp the step
+// between z and the state. Pieces [begin, end): writes only their rows of gc_, their gT_ and
+// their piece_terms_.
 void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
-  const ProblemModel& m = model_;
-  const int n = 2 * m.spec.settings.order, kappa = m.spec.settings.samples_per_piece;
-  Scratch& scratch = scratch_[static_cast<std::size_t>(worker)];
-  PieceSampler& sampler = scratch.sampler;
-  SampleState& st = scratch.state;
-  StateGradient& grad = scratch.grad;
-  AttitudeState& att = scratch.attitude;
-  AttitudeCache& cache = scratch.cache;
-  const double* coeffs = minco_.coefficients().data();
-  const std::size_t nterms = m.terms.size();
-  const std::size_t stride = static_cast<std::size_t>(m.layout.pieces);
-  const bool needs_attitude = reads_attitude(m.needs);  // of the terms enabled now
-  // The third order (no cache: only terms on rates of the torque read it).
-  const bool angular_jerk = (m.needs & kNeedAngularJerk) != 0;
+  const int n = 2 * model_.spec.settings.order, kappa = model_.spec.settings.samples_per_piece;
+  const std::size_t nterms = model_.terms.size();
+  Scratch& sc = scratch_[static_cast<std::size_t>(worker)];
   for (int i = begin; i < end; ++i) {
-    const double T = T_[i], t0 = start_[i];
     // The piece's integrals sum in this thread's own memory and are stored once at the end:
     // piece_terms_ is shared with the other threads' pieces.
-    double* piece_terms = scratch.terms.data();
-    std::fill(piece_terms, piece_terms + nterms, 0.0);
-    double* gc = gc_.data() + static_cast<size_t>(n) * 6 * i;
-    st.piece = i;
-    st.polytope = m.layout.piece_polytope[i];
-    const double* mult = multipliers_.data() + i;  // mult[k * pieces]: term k on this piece
-    sampler.sample(coeffs + static_cast<size_t>(n) * 6 * i, T);
-    const auto z0 = sampler.z(0);  // views of the sampler's blocks
-    const auto z1 = sampler.z(1);
-    const auto z2 = sampler.z(2);
-    const auto z3 = sampler.z(deriv_);  // z''' when a term reads it (deriv_ = 3)
+    std::fill(sc.terms.begin(), sc.terms.end(), 0.0);
+    sc.state.piece = i;
+    sc.state.polytope = model_.layout.piece_polytope[i];
+    sc.sampler.sample(minco_.coefficients().data() + static_cast<size_t>(n) * 6 * i, T_[i]);
     double gTi = 0.0;
-    for (int j = 0; j <= kappa; ++j) {
-      const double w = ((j == 0 || j == kappa) ? 0.5 : 1.0) * T / kappa;
-      st.t = t0 + sampler.alpha(j) * T;
-      st.p = z0.row(j).head<3>().transpose();
-      st.v = z1.row(j).head<3>().transpose();
-      st.a = z2.row(j).head<3>().transpose();
-      if (deriv_ >= 3) st.j = z3.row(j).head<3>().transpose();
-      const Vec3 s = z0.row(j).tail<3>().transpose(), ds = z1.row(j).tail<3>().transpose(),
-                 dds = z2.row(j).tail<3>().transpose();
-      bool attitude = needs_attitude;
-      if (attitude) {  // unless the bounds rule every attitude-reading term out
-        const BoundInput in{m.attitude.get(), &s, &ds};
-        const AttitudeBounds bounds(&angular_speed_of, &in);
-        attitude = false;
-        for (std::size_t k : attitude_terms_)
-          if (m.terms[k].enabled && !m.terms[k].penalty->inactive_for_any_attitude(st, bounds)) {
-            attitude = true;
-            if (k < Scratch::kCounted) ++scratch.refused[k];
-            break;
-          }
-      }
-      if (needs_attitude && !attitude) ++scratch.without_attitude;
-      const Vec3 ddds = angular_jerk ? Vec3(z3.row(j).tail<3>().transpose()) : Vec3::Zero();
-      if (attitude) {
-        if (angular_jerk)
-          m.attitude->forward_jerk(s, ds, dds, ddds, att, st.omega_ddot);
-        else
-          m.attitude->forward_cached(s, ds, dds, att, cache);
-        st.q = att.q;
-        st.R = att.R;
-        st.omega = att.omega;
-        st.omega_dot = att.omega_dot;
-      }
-      grad.setZero();
-      double F = 0.0;
-      for (size_t k = 0; k < nterms; ++k) {
-        const Term& term = m.terms[k];
-        // Without the attitude, the terms that read it are known to be 0 here.
-        if (!term.enabled || (!attitude && term_reads_attitude_[k])) continue;
-        // weight * 1.0 == weight exactly: unit multipliers leave every bit as it was.
-        const double W = term.weight * mult[k * stride];
-        const double f = term.penalty->evaluate(st, W * w, grad);
-        if (f == 0.0) continue;
-        F += W * f;
-        piece_terms[k] += W * w * f;
-      }
-      if (F == 0.0) continue;
-
-      PieceSampler::Row6 gz[PieceSampler::kMaxDerivative];
-      gz[0] << grad.p.transpose(), 0.0, 0.0, 0.0;
-      gz[1] << grad.v.transpose(), 0.0, 0.0, 0.0;
-      gz[2] << grad.a.transpose(), 0.0, 0.0, 0.0;
-      gz[3] << grad.j.transpose(), 0.0, 0.0, 0.0;
-      // The map's backward is linear in these adjoints: where every one is 0 (a sample at
-      // which only terms on p, v, a or j are active) it would add only zeros.
-      if (attitude && ((grad.R.array() != 0.0).any() || (grad.omega.array() != 0.0).any() ||
-                       (grad.omega_dot.array() != 0.0).any() ||
-                       (angular_jerk && (grad.omega_ddot.array() != 0.0).any()))) {
-        Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero();
-        if (angular_jerk) {
-          Vec3 gddds = Vec3::Zero();
-          m.attitude->backward_jerk(s, ds, dds, ddds, grad.R, grad.omega, grad.omega_dot,
-                                    grad.omega_ddot, gs, gds, gdds, gddds);
-          gz[3].tail<3>() = gddds.transpose();
-        } else {
-          m.attitude->backward_cached(cache, s, ds, dds, grad.R, grad.omega, grad.omega_dot, gs,
-                                      gds, gdds);
-        }
-        gz[0].tail<3>() = gs.transpose();
-        gz[1].tail<3>() = gds.transpose();
-        gz[2].tail<3>() = gdds.transpose();
-      }
-      sampler.set_adjoint(j, gz);
-      gTi += F * w / T;
-    }
-    gTi += sampler.add_adjoint(gc);
+    for (int j = 0; j <= kappa; ++j) gTi += add_sample(i, j, sc);
+    gTi += sc.sampler.add_adjoint(gc_.data() + static_cast<size_t>(n) * 6 * i);
     gT_[i] += gTi;
-    std::copy(piece_terms, piece_terms + nterms, piece_terms_.data() + i * nterms);
+    std::copy(sc.terms.begin(), sc.terms.end(), piece_terms_.data() + i * nterms);
   }
+}
+
+// Sample j of piece i (sampled into sc.sampler): the terms' weighted values into sc.terms,
+// the adjoint into the sampler; returns the sample's part of d/dT_i through its weight.
+double TrajectoryObjective::add_sample(int i, int j, Scratch& sc) {
+  const int kappa = model_.spec.settings.samples_per_piece;
+  const double T = T_[i];
+  const double w = ((j == 0 || j == kappa) ? 0.5 : 1.0) * T / kappa;
+  SampleState& st = sc.state;
+  const PieceSampler& sampler = sc.sampler;
+  st.t = start_[i] + sampler.alpha(j) * T;
+  const SampleRows z = {sampler.z(0).row(j).data(), sampler.z(1).row(j).data(),
+                        sampler.z(2).row(j).data(),
+                        deriv_ >= 3 ? sampler.z(3).row(j).data() : nullptr};
+  const SigmaJet jet = assemble_state(z, st);
+  const bool attitude = attitude_here(jet, sc);
+  const AttitudeOrder order =
+      (model_.needs & kNeedAngularJerk) ? AttitudeOrder::third : AttitudeOrder::second;
+  if (attitude) assemble_attitude(*model_.attitude, jet, order, &sc.cache, st);
+
+  sc.grad.setZero();
+  double F = 0.0;
+  const double* mult = multipliers_.data() + i;  // mult[k * pieces]: term k on this piece
+  const std::size_t stride = static_cast<std::size_t>(model_.layout.pieces);
+  for (std::size_t k = 0; k < model_.terms.size(); ++k) {
+    const Term& term = model_.terms[k];
+    // Without the attitude, the terms that read it are known to be 0 here.
+    if (!term.enabled || (!attitude && term_reads_attitude_[k])) continue;
+    // weight * 1.0 == weight exactly: unit multipliers leave every bit as it was.
+    const double W = term.weight * mult[k * stride];
+    const double f = term.penalty->evaluate(st, W * w, sc.grad);
+    if (f == 0.0) continue;
+    F += W * f;
+    sc.terms[k] += W * w * f;
+  }
+  if (F == 0.0) return 0.0;
+  PieceSampler::Row6 gz[PieceSampler::kMaxDerivative];
+  pull_back_state(sc.grad, attitude ? model_.attitude.get() : nullptr, jet, order, &sc.cache, gz);
+  sc.sampler.set_adjoint(j, gz);
+  return F * w / T;
+}
+
+// Whether this sample needs the attitude: some enabled term reads it, and the map's bound on
+// |omega| with the position does not show every such term inactive (they would return 0
+// there, so skipping the map changes no result).
+bool TrajectoryObjective::attitude_here(const SigmaJet& jet, Scratch& sc) {
+  if (!reads_attitude(model_.needs)) return false;
+  const BoundInput in{model_.attitude.get(), &jet.s, &jet.ds};
+  const AttitudeBounds bounds(&angular_speed_of, &in);
+  for (std::size_t k : attitude_terms_)
+    if (model_.terms[k].enabled &&
+        !model_.terms[k].penalty->inactive_for_any_attitude(sc.state, bounds)) {
+      if (k < Scratch::kCounted) ++sc.refused[k];
+      return true;
+    }
+  ++sc.without_attitude;
+  return false;
 }
 
 }  // namespace omnitraj

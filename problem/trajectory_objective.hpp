@@ -57,6 +57,9 @@ class TrajectoryObjective final : public Objective {
   // Every piece's energy and terms with their gradients, in parallel blocks of pieces.
   void add_pieces();
   void add_penalties(int begin, int end, int worker);
+  struct Scratch;
+  double add_sample(int piece, int sample, Scratch& scratch);
+  bool attitude_here(const SigmaJet& jet, Scratch& scratch);
 
   const ProblemModel& model_;
   Minco minco_;
@@ -73,7 +76,6 @@ class TrajectoryObjective final : public Objective {
   struct alignas(kCacheLine) Scratch {
     SampleState state;
     StateGradient grad;
-    AttitudeState attitude;
     AttitudeCache cache;
     std::size_t without_attitude = 0;  // samples of the last evaluate() that skipped it
     // Per term (the first kCounted): samples where it stopped the culling.

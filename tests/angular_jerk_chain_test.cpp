@@ -111,14 +111,13 @@ class SecondOrderOnly final : public AttitudeMap {
  public:
   std::string name() const override { return "second_order_only"; }
   std::string description() const override { return "test: no angular jerk"; }
-  void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
-               AttitudeState& out) const override {
-    inner_->forward(s, ds, dds, out);
+  void forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
+               AttitudeCache* cache) const override {
+    inner_->forward(jet, order, out, cache);
   }
-  void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
-                const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                Vec3& g_dds) const override {
-    inner_->backward(s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  void backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& adjoint,
+                const AttitudeCache* cache, SigmaJet& out) const override {
+    inner_->backward(jet, order, adjoint, cache, out);
   }
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override {
     return inner_->from_quaternion(q, near);

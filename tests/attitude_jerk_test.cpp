@@ -1,8 +1,9 @@
-// The third order of every built-in attitude map (forward_jerk / backward_jerk, for terms that
-// read the angular jerk): it agrees with the second-order pass, omega'' is the time derivative
-// of omega_dot along a curve, and backward_jerk is the transpose of the full Jacobian of
-// forward_jerk, all against finite differences. Also the exponential map's fourth derivatives
-// and the refusal of a map without the third order.
+// The third order of every built-in attitude map (forward and backward at
+// AttitudeOrder::third, for terms that read the angular jerk): it agrees with the second-order
+// pass, omega'' is the time derivative of omega_dot along a curve, and the third-order
+// backward is the transpose of the full Jacobian of the third-order forward, all against
+// finite differences. Also the exponential map's fourth derivatives, and a map without the
+// third order saying so.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "attitude_calls.hpp"
 #include "attitude/attitude_map.hpp"
 #include "attitude/lie_algebra.hpp"
 #include "attitude/quaternion_jet3.hpp"
@@ -45,7 +47,7 @@ using Out = Eigen::Matrix<double, 18, 1>;  // R (column-major), omega, omega_dot
 Out forward_stacked(const AttitudeMap& map, const In& x) {
   AttitudeState st;
   Vec3 wdd;
-  map.forward_jerk(x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), x.segment<3>(9), st, wdd);
+  forward3(map, x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), x.segment<3>(9), st, wdd);
   Out o;
   o << Eigen::Map<const Eigen::Matrix<double, 9, 1>>(st.R.data()), st.omega, st.omega_dot, wdd;
   return o;
@@ -65,8 +67,8 @@ TEST_P(AttitudeJerkTest, ProvidesItAndAgreesWithTheSecondOrderPass) {
     const Vec3 ds = random_vec(rng), dds = random_vec(rng), ddds = random_vec(rng);
     AttitudeState a, b;
     Vec3 wdd;
-    map_->forward(s, ds, dds, a);
-    map_->forward_jerk(s, ds, dds, ddds, b, wdd);
+    forward2(*map_, s, ds, dds, a);
+    forward3(*map_, s, ds, dds, ddds, b, wdd);
     EXPECT_LT((a.q - b.q).norm(), 1e-15);
     EXPECT_LT((a.R - b.R).norm(), 1e-15);
     EXPECT_LT((a.omega - b.omega).norm(), 1e-14 * (1.0 + a.omega.norm()));
@@ -88,7 +90,7 @@ TEST_P(AttitudeJerkTest, AngularJerkIsTheDerivativeOfOmegaDotAlongACurve) {
       const Vec3 ddds = 6.0 * d + 24.0 * e * u;
       AttitudeState st;
       Vec3 w;
-      map_->forward_jerk(s, ds, dds, ddds, st, w);
+      forward3(*map_, s, ds, dds, ddds, st, w);
       if (wdd) *wdd = w;
       return st;
     };
@@ -102,7 +104,8 @@ TEST_P(AttitudeJerkTest, AngularJerkIsTheDerivativeOfOmegaDotAlongACurve) {
   }
 }
 
-// The 18 x 12 Jacobian, one unit adjoint per output, against differences of forward_jerk.
+// The 18 x 12 Jacobian, one unit adjoint per output, against differences of the third-order
+// forward.
 TEST_P(AttitudeJerkTest, BackwardJerkIsTheTransposeOfTheJacobian) {
   std::mt19937 rng(3);
   for (const Vec3& s : test_points()) {
@@ -122,7 +125,7 @@ TEST_P(AttitudeJerkTest, BackwardJerkIsTheTransposeOfTheJacobian) {
       onehot[k] = 1.0;
       const Mat3 gR = Eigen::Map<const Mat3>(onehot.data());
       Vec3 g[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-      map_->backward_jerk(x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), x.segment<3>(9), gR,
+      backward3(*map_, x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), x.segment<3>(9), gR,
                           onehot.segment<3>(9), onehot.segment<3>(12), onehot.segment<3>(15),
                           g[0], g[1], g[2], g[3]);
       J.row(k) << g[0].transpose(), g[1].transpose(), g[2].transpose(), g[3].transpose();
@@ -144,7 +147,8 @@ TEST_P(AttitudeJerkTest, BackwardJerkIsTheTransposeOfTheJacobian) {
   }
 }
 
-// backward_jerk ADDS, and without an adjoint on omega'' it is backward() (sigma''' untouched).
+// The third-order backward ADDS, and without an adjoint on omega'' it is the second-order
+// one (sigma''' untouched).
 TEST_P(AttitudeJerkTest, BackwardJerkAccumulatesAndReducesToBackward) {
   std::mt19937 rng(4);
   for (const Vec3& s : test_points()) {
@@ -155,8 +159,8 @@ TEST_P(AttitudeJerkTest, BackwardJerkAccumulatesAndReducesToBackward) {
     const Vec3 pre[4] = {random_vec(rng), random_vec(rng), random_vec(rng), random_vec(rng)};
     Vec3 a[3] = {pre[0], pre[1], pre[2]};
     Vec3 b[4] = {pre[0], pre[1], pre[2], pre[3]};
-    map_->backward(s, ds, dds, gR, gw, gdw, a[0], a[1], a[2]);
-    map_->backward_jerk(s, ds, dds, ddds, gR, gw, gdw, Vec3::Zero(), b[0], b[1], b[2], b[3]);
+    backward2(*map_, s, ds, dds, gR, gw, gdw, a[0], a[1], a[2]);
+    backward3(*map_, s, ds, dds, ddds, gR, gw, gdw, Vec3::Zero(), b[0], b[1], b[2], b[3]);
     for (int k = 0; k < 3; ++k)
       EXPECT_LT((a[k] - b[k]).norm(), 1e-12 * (1.0 + (a[k] - pre[k]).norm()))
           << GetParam() << " input " << k << " at s = " << s.transpose();
@@ -195,34 +199,30 @@ TEST(LieAlgebraJerk, FourthDerivativesOfTheScalars) {
   EXPECT_NEAR(s.f4, 24.0 / (2.0 * 256.0 * 362880.0), 1e-20);
 }
 
-// A map without the third order says so, and its defaults refuse by name.
+// A map says how far it goes; one without the third order says so (the planner then refuses
+// a term that reads the angular jerk, by name: tests/angular_jerk_chain_test.cpp).
 class SecondOrderOnly final : public AttitudeMap {
  public:
   std::string name() const override { return "second_order_only"; }
   std::string description() const override { return "a test map"; }
-  void forward(const Vec3&, const Vec3&, const Vec3&, AttitudeState& out) const override {
+  void forward(const SigmaJet&, AttitudeOrder, AttitudeState& out, AttitudeCache*) const override {
     out.q = Vec4(1, 0, 0, 0);
     out.R.setIdentity();
     out.omega.setZero();
     out.omega_dot.setZero();
   }
-  void backward(const Vec3&, const Vec3&, const Vec3&, const Mat3&, const Vec3&, const Vec3&,
-                Vec3&, Vec3&, Vec3&) const override {}
+  void backward(const SigmaJet&, AttitudeOrder, const AttitudeAdjoint&, const AttitudeCache*,
+                SigmaJet&) const override {}
   Vec3 from_quaternion(const Vec4&, const Vec3&) const override { return Vec3::Zero(); }
 };
 
-TEST(AttitudeJerk, AMapWithoutItRefusesByName) {
-  const SecondOrderOnly map;
-  EXPECT_FALSE(map.has_angular_jerk());
-  AttitudeState st;
-  Vec3 w, g = Vec3::Zero();
-  try {
-    map.forward_jerk(w, w, w, w, st, w);
-    FAIL() << "no exception";
-  } catch (const std::logic_error& e) {
-    EXPECT_NE(std::string(e.what()).find("second_order_only"), std::string::npos) << e.what();
+TEST(AttitudeJerk, AMapSaysHowFarItGoes) {
+  EXPECT_FALSE(SecondOrderOnly().has_angular_jerk());
+  EXPECT_EQ(SecondOrderOnly().highest_order(), AttitudeOrder::second);
+  for (const char* name : {"stereographic", "euler_zyx", "lie_algebra"}) {
+    EXPECT_TRUE(attitude_maps().create(name)->has_angular_jerk()) << name;
+    EXPECT_EQ(attitude_maps().create(name)->highest_order(), AttitudeOrder::third) << name;
   }
-  EXPECT_THROW(map.backward_jerk(g, g, g, g, Mat3::Zero(), g, g, g, g, g, g, g), std::logic_error);
 }
 
 }  // namespace

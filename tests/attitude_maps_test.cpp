@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "attitude_calls.hpp"
 #include "attitude/attitude_map.hpp"
 #include "attitude/lie_algebra.hpp"
 #include "attitude/quaternion_jet.hpp"
@@ -83,7 +84,7 @@ Out stack(const AttitudeState& st) {
 
 Out forward_stacked(const AttitudeMap& map, const In& x) {
   AttitudeState st;
-  map.forward(x.head<3>(), x.segment<3>(3), x.tail<3>(), st);
+  forward2(map, x.head<3>(), x.segment<3>(3), x.tail<3>(), st);
   return stack(st);
 }
 
@@ -98,7 +99,7 @@ double quaternion_distance(const Vec4& q1, const Vec4& q2) {
 
 Vec4 quaternion_of(const AttitudeMap& map, const Vec3& s) {
   AttitudeState st;
-  map.forward(s, Vec3::Zero(), Vec3::Zero(), st);
+  forward2(map, s, Vec3::Zero(), Vec3::Zero(), st);
   return st.q;
 }
 
@@ -120,7 +121,7 @@ TEST_P(AttitudeMapTest, RotationIsOrthonormalAndMatchesQuaternion) {
   std::mt19937 rng(1);
   for (const Vec3& s : test_points()) {
     AttitudeState st;
-    map_->forward(s, random_vec(rng), random_vec(rng), st);
+    forward2(*map_, s, random_vec(rng), random_vec(rng), st);
     EXPECT_NEAR(st.q.norm(), 1.0, 1e-14) << "s = " << s.transpose();
     EXPECT_LT((st.R * st.R.transpose() - Mat3::Identity()).norm(), 1e-14);
     EXPECT_NEAR(st.R.determinant(), 1.0, 1e-14);
@@ -145,7 +146,7 @@ TEST_P(AttitudeMapTest, OmegaAndOmegaDotMatchFiniteDifferencesAlongCurve) {
       Vec3 s, ds, dds;
       sigma(t, s, ds, dds);
       AttitudeState st;
-      map_->forward(s, ds, dds, st);
+      forward2(*map_, s, ds, dds, st);
       return st;
     };
     const double h = 1e-3;
@@ -195,7 +196,7 @@ TEST_P(AttitudeMapTest, BackwardMatchesFiniteDifferencesOfForward) {
       onehot[k] = 1.0;
       const Mat3 gR = Eigen::Map<const Mat3>(onehot.data());
       Vec3 g_s = Vec3::Zero(), g_ds = Vec3::Zero(), g_dds = Vec3::Zero();
-      map_->backward(x.head<3>(), x.segment<3>(3), x.tail<3>(), gR, onehot.segment<3>(9),
+      backward2(*map_, x.head<3>(), x.segment<3>(3), x.tail<3>(), gR, onehot.segment<3>(9),
                      onehot.tail<3>(), g_s, g_ds, g_dds);
       J.row(k) << g_s.transpose(), g_ds.transpose(), g_dds.transpose();
     }
@@ -230,7 +231,7 @@ TEST_P(AttitudeMapTest, BackwardIsAVectorJacobianProductAndAccumulates) {
     const Vec3 g_omega = random_vec(rng), g_omega_dot = random_vec(rng);
     auto loss = [&](const In& x) {
       AttitudeState st;
-      map_->forward(x.head<3>(), x.segment<3>(3), x.tail<3>(), st);
+      forward2(*map_, x.head<3>(), x.segment<3>(3), x.tail<3>(), st);
       return (gR.array() * st.R.array()).sum() + g_omega.dot(st.omega) +
              g_omega_dot.dot(st.omega_dot);
     };
@@ -248,7 +249,7 @@ TEST_P(AttitudeMapTest, BackwardIsAVectorJacobianProductAndAccumulates) {
     }
     const Vec3 pre_s = random_vec(rng), pre_ds = random_vec(rng), pre_dds = random_vec(rng);
     Vec3 g_s = pre_s, g_ds = pre_ds, g_dds = pre_dds;
-    map_->backward(s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+    backward2(*map_, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
     In grad;
     grad << g_s - pre_s, g_ds - pre_ds, g_dds - pre_dds;
     EXPECT_LT((grad - grad_fd).norm(), 1e-7 * std::max(1.0, grad.norm()))
@@ -304,8 +305,8 @@ TEST_P(AttitudeMapTest, ForwardAndBackwardDoNotAllocate) {
   AttitudeState st;
   const long before = g_mallocs.load();
   for (const Vec3& s : pts) {
-    map_->forward(s, ds, dds, st);
-    map_->backward(s, ds, dds, gR, ds, dds, g_s, g_ds, g_dds);
+    forward2(*map_, s, ds, dds, st);
+    backward2(*map_, s, ds, dds, gR, ds, dds, g_s, g_ds, g_dds);
   }
   const long after = g_mallocs.load();
   EXPECT_EQ(after - before, 0);
@@ -332,14 +333,14 @@ TEST_P(AttitudeMapTest, CachedForwardAndBackwardEqualTheStatelessOnes) {
     const Mat3 gR = Mat3::Random();
     const Vec3 gw = random_vec(rng), gdw = random_vec(rng);
     AttitudeState a, b;
-    map_->forward(s, ds, dds, a);
-    map_->forward_cached(s, ds, dds, b, cache);
+    forward2(*map_, s, ds, dds, a);
+    forward2(*map_, s, ds, dds, b, &cache);
     EXPECT_TRUE(close(stack(a), stack(b))) << "s = " << s.transpose();
     EXPECT_TRUE(close(a.q, b.q));
     Vec3 g1 = Vec3::Ones(), g2 = Vec3::Ones(), g3 = Vec3::Ones();
     Vec3 h1 = Vec3::Ones(), h2 = Vec3::Ones(), h3 = Vec3::Ones();
-    map_->backward(s, ds, dds, gR, gw, gdw, g1, g2, g3);
-    map_->backward_cached(cache, s, ds, dds, gR, gw, gdw, h1, h2, h3);
+    backward2(*map_, s, ds, dds, gR, gw, gdw, g1, g2, g3);
+    backward2(*map_, s, ds, dds, gR, gw, gdw, h1, h2, h3, &cache);
     EXPECT_TRUE(close(g1, h1)) << "s = " << s.transpose() << ": " << g1.transpose() << " vs "
                                << h1.transpose();
     EXPECT_TRUE(close(g2, h2));
@@ -356,7 +357,7 @@ TEST_P(AttitudeMapTest, AngularSpeedBoundHolds) {
     for (int r = 0; r < 20; ++r) {
       const Vec3 ds = random_vec(rng, r % 2 ? 0.1 : 3.0);
       AttitudeState a;
-      map_->forward(s, ds, Vec3::Zero(), a);
+      forward2(*map_, s, ds, Vec3::Zero(), a);
       const double bound = map_->angular_speed_bound(s, ds), w = a.omega.norm();
       ASSERT_TRUE(std::isfinite(bound));
       EXPECT_LE(w, bound * (1.0 + 1e-12)) << "s = " << s.transpose() << ", ds = " << ds.transpose();
@@ -413,7 +414,7 @@ TEST(EulerZyx, MatchesElementaryRotations) {
                   Eigen::AngleAxisd(r, Vec3::UnitX()))
                      .toRotationMatrix();
   AttitudeState st;
-  map->forward(Vec3(r, p, y), Vec3::Zero(), Vec3::Zero(), st);
+  forward2(*map, Vec3(r, p, y), Vec3::Zero(), Vec3::Zero(), st);
   EXPECT_LT((st.R - R).norm(), 1e-15);
 }
 
@@ -461,7 +462,7 @@ TEST(LieAlgebra, ExactAtZero) {
   auto map = builtin().create("lie_algebra");
   const Vec3 ds(0.3, -0.7, 1.1), dds(-0.2, 0.5, 0.9);
   AttitudeState st;
-  map->forward(Vec3::Zero(), ds, dds, st);
+  forward2(*map, Vec3::Zero(), ds, dds, st);
   EXPECT_EQ(st.q, Vec4(1, 0, 0, 0));
   EXPECT_EQ(st.R, Mat3::Identity());
   EXPECT_LT((st.omega - ds).norm(), 1e-16);
@@ -471,7 +472,7 @@ TEST(LieAlgebra, ExactAtZero) {
     const Vec3 axis = Vec3(2, -1, 3).normalized();
     Vec4 expected;
     expected << std::cos(theta / 2), std::sin(theta / 2) * axis;
-    map->forward(theta * axis, ds, dds, st);
+    forward2(*map, theta * axis, ds, dds, st);
     EXPECT_LT((st.q - expected).norm(), 1e-15) << theta;
   }
 }

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "attitude_calls.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
 
@@ -95,7 +96,7 @@ TEST(InitialGuess, BodyIsTurnedToFitTheSlotAtTheOverlapJoints) {
   AttitudeState a;
   for (int j : joints) {
     // The joint between the free space and the slot: the body must fit in the slot there.
-    m.attitude->forward(points.row(j).tail<3>().transpose(), Vec3::Zero(), Vec3::Zero(), a);
+    forward2(*m.attitude, points.row(j).tail<3>().transpose(), Vec3::Zero(), Vec3::Zero(), a);
     const Vec3 p = points.row(j).head<3>().transpose();
     for (const Vec3& v : m.spec.vehicle.shape)
       EXPECT_LE(m.corridor.given[1].signed_distance(p + a.R * v), 1e-9) << "joint " << j;

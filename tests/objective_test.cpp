@@ -143,13 +143,13 @@ class UnboundedStereographic final : public AttitudeMap {
  public:
   std::string name() const override { return "test_unbounded_stereographic"; }
   std::string description() const override { return "stereographic without a bound"; }
-  void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
-               AttitudeState& out) const override {
-    inner_->forward(s, ds, dds, out);
+  void forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
+               AttitudeCache* cache) const override {
+    inner_->forward(jet, order, out, cache);
   }
-  void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR, const Vec3& gw,
-                const Vec3& gdw, Vec3& g_s, Vec3& g_ds, Vec3& g_dds) const override {
-    inner_->backward(s, ds, dds, gR, gw, gdw, g_s, g_ds, g_dds);
+  void backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& adjoint,
+                const AttitudeCache* cache, SigmaJet& out) const override {
+    inner_->backward(jet, order, adjoint, cache, out);
   }
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override {
     return inner_->from_quaternion(q, near);

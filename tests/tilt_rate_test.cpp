@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "attitude_calls.hpp"
 #include "penalties/body_wrench.hpp"
 #include "penalties/penalty.hpp"
 #include "penalties/tilt_rate.hpp"
@@ -74,7 +75,7 @@ struct Flight {
     s.a = derivative(pc, t, 2);
     s.j = derivative(pc, t, 3);
     AttitudeState a;
-    map_.forward_jerk(derivative(sc, t, 0), derivative(sc, t, 1), derivative(sc, t, 2),
+    forward3(map_, derivative(sc, t, 0), derivative(sc, t, 1), derivative(sc, t, 2),
                       derivative(sc, t, 3), a, s.omega_ddot);
     s.q = a.q;
     s.R = a.R;
@@ -242,7 +243,7 @@ TEST(TiltRate, ARollWhileHoveringByHand) {
 }
 
 // The plugin authors' checker on random flat points through each map's third order: the state
-// gradient, the gradient through backward_jerk (sigma .. sigma'''), the residual rows, and the
+// gradient, the gradient through the third-order backward (sigma .. sigma'''), the residual rows, and the
 // contract (including that nothing beyond needs() is read).
 TEST(TiltRate, PassesTheGradientCheckerThroughEveryMap) {
   const Fixture fx;

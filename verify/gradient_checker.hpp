@@ -4,7 +4,7 @@
 // parameter and their derivatives, as the core samples them):
 //  - its state gradient, field by field (p, v, a, j, R as a free 3x3 matrix, omega,
 //    omega_dot, omega_ddot), against central differences of its value;
-//  - the same gradient pushed through the chosen attitude map's backward() (backward_jerk()
+//  - the same gradient pushed through the chosen attitude map's backward() (at the third order
 //    for a term that reads omega_ddot), against central differences in sigma, sigma', sigma''
 //    (and sigma''') (this also catches a term that reads q, which has no gradient);
 //  - its residual rows (the hard-constrained form), if it has residuals;
@@ -250,14 +250,16 @@ inline SampleState state_at(const FlatPoint& x, const AttitudeMap& map) {
   s.a = x.a;
   s.j = x.j;
   AttitudeState att;
-  map.forward(x.sigma, x.dsigma, x.ddsigma, att);
+  const SigmaJet jet{x.sigma, x.dsigma, x.ddsigma, x.dddsigma};
+  map.forward(jet, AttitudeOrder::second, att, nullptr);
   s.q = att.q;
   s.R = att.R;
   s.omega = att.omega;
   s.omega_dot = att.omega_dot;
   if (map.has_angular_jerk()) {
     AttitudeState third;
-    map.forward_jerk(x.sigma, x.dsigma, x.ddsigma, x.dddsigma, third, s.omega_ddot);
+    map.forward(jet, AttitudeOrder::third, third, nullptr);
+    s.omega_ddot = third.omega_ddot;
   } else {
     s.omega_ddot.setConstant(std::numeric_limits<double>::quiet_NaN());  // the map lacks it
   }
@@ -469,14 +471,16 @@ inline TermCheck check_term(const std::string& name, const Penalty& term, const 
 
     // Through the attitude map: what the planner actually differentiates.
     if (needs & kNeedAttitude) {
-      Vec3 gs = Vec3::Zero(), gds = Vec3::Zero(), gdds = Vec3::Zero(), gddds = Vec3::Zero();
       const bool third = (needs & kNeedAngularJerk) != 0;  // the planner refuses it otherwise
-      if (third)
-        map.backward_jerk(x.sigma, x.dsigma, x.ddsigma, x.dddsigma, g.R / scale, g.omega / scale,
-                          g.omega_dot / scale, g.omega_ddot / scale, gs, gds, gdds, gddds);
-      else
-        map.backward(x.sigma, x.dsigma, x.ddsigma, g.R / scale, g.omega / scale,
-                     g.omega_dot / scale, gs, gds, gdds);
+      AttitudeAdjoint adjoint;
+      adjoint.R = g.R / scale;
+      adjoint.omega = g.omega / scale;
+      adjoint.omega_dot = g.omega_dot / scale;
+      if (third) adjoint.omega_ddot = g.omega_ddot / scale;
+      SigmaJet back;
+      map.backward({x.sigma, x.dsigma, x.ddsigma, x.dddsigma},
+                   third ? AttitudeOrder::third : AttitudeOrder::second, adjoint, nullptr, back);
+      const Vec3 &gs = back.s, &gds = back.ds, &gdds = back.dds, &gddds = back.ddds;
       std::vector<double> a9 = {gs[0], gs[1], gs[2], gds[0], gds[1], gds[2], gdds[0], gdds[1], gdds[2]};
       if (third) a9.insert(a9.end(), {gddds[0], gddds[1], gddds[2]});
       const int inputs = static_cast<int>(a9.size());

@@ -106,7 +106,7 @@ ObjectiveCase make_case(const std::string& map, int pieces, int threads) {
   for (int j = 0; j + 1 < L.pieces; ++j) {
     const Vec3 sigma = c.x.segment<3>(L.sigma_offset + 3 * j);
     AttitudeState a;
-    m.attitude->forward(sigma, Vec3::Zero(), Vec3::Zero(), a);
+    m.attitude->forward({sigma}, AttitudeOrder::second, a, nullptr);
     Vec3 turn;
     for (int k = 0; k < 3; ++k) turn[k] = turn_noise(rng);
     const Eigen::Quaterniond q =

@@ -40,14 +40,14 @@ class RenamedMap final : public omnitraj::AttitudeMap {
   RenamedMap() : inner_(omnitraj::attitude_maps().create("stereographic")) {}
   std::string name() const override { return "plugin_stereographic"; }
   std::string description() const override { return "stereographic, from a plugin"; }
-  void forward(const Vec3& s, const Vec3& ds, const Vec3& dds,
-               omnitraj::AttitudeState& out) const override {
-    inner_->forward(s, ds, dds, out);
+  void forward(const omnitraj::SigmaJet& jet, omnitraj::AttitudeOrder order,
+               omnitraj::AttitudeState& out, omnitraj::AttitudeCache* cache) const override {
+    inner_->forward(jet, order, out, cache);
   }
-  void backward(const Vec3& s, const Vec3& ds, const Vec3& dds, const omnitraj::Mat3& gR,
-                const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                Vec3& g_dds) const override {
-    inner_->backward(s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
+  void backward(const omnitraj::SigmaJet& jet, omnitraj::AttitudeOrder order,
+                const omnitraj::AttitudeAdjoint& adjoint, const omnitraj::AttitudeCache* cache,
+                omnitraj::SigmaJet& out) const override {
+    inner_->backward(jet, order, adjoint, cache, out);
   }
   Vec3 from_quaternion(const omnitraj::Vec4& q, const Vec3& near) const override {
     return inner_->from_quaternion(q, near);
