@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "attitude/map_passes.hpp"
 #include "attitude/quaternion_jet.hpp"
 #include "attitude/quaternion_jet3.hpp"
 
@@ -108,35 +109,6 @@ void backward_from(const Forward& fw, const Vec3& ds, const Vec3& dds, const Mat
 
 }  // namespace
 
-static void forward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                          AttitudeState& out) {
-  Forward fw;
-  forward_into(s, ds, dds, fw, out);
-}
-
-static void backward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
-                           const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                           Vec3& g_dds) {
-  Forward fw;
-  AttitudeState unused;
-  forward_into(s, ds, dds, fw, unused);
-  backward_from(fw, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
-}
-
-static void forward_cached_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                 AttitudeState& out, AttitudeCache& cache) {
-  Forward fw;
-  forward_into(s, ds, dds, fw, out);
-  cache.put(fw);
-}
-
-static void backward_cached_impl(const AttitudeCache& cache, const Vec3& /*s*/, const Vec3& ds,
-                                  const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
-                                  const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                                  Vec3& g_dds) {
-  backward_from(cache.get<Forward>(), ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
-}
-
 namespace {
 
 // The same rotations and products to third order, for the angular jerk (recomputed in the
@@ -165,36 +137,6 @@ void forward3_into(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& d
 }
 
 }  // namespace
-
-static void forward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds, const Vec3& ddds,
-                               AttitudeState& out, Vec3& omega_ddot) {
-  Forward3 fw;
-  forward3_into(s, ds, dds, ddds, fw);
-  jet3::to_state(fw.q, out, omega_ddot);
-}
-
-static void backward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
-                                const Vec3& g_omega_dot, const Vec3& g_omega_ddot, Vec3& g_s,
-                                Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) {
-  Forward3 fw;
-  forward3_into(s, ds, dds, ddds, fw);
-  jet3::Quat gq, gzy, ge[3];
-  jet3::to_state_backward(fw.q, gR, g_omega, g_omega_dot, g_omega_ddot, gq);
-  jet3::qmul_backward(fw.zy, fw.e[0], gq, gzy, ge[0]);
-  jet3::qmul_backward(fw.e[2], fw.e[1], gzy, ge[2], ge[1]);
-  for (int axis = 0; axis < 3; ++axis) {
-    const jet3::Quat& g = ge[axis];
-    jet3::Scalar gh;
-    jet3::compose_backward(fw.cos_h[axis], fw.h[axis], {g.v[0], g.d[0], g.dd[0], g.ddd[0]}, gh);
-    jet3::compose_backward(fw.sin_h[axis], fw.h[axis],
-                           {g.v[axis + 1], g.d[axis + 1], g.dd[axis + 1], g.ddd[axis + 1]}, gh);
-    g_s[axis] += 0.5 * gh.v;
-    g_ds[axis] += 0.5 * gh.d;
-    g_dds[axis] += 0.5 * gh.dd;
-    g_ddds[axis] += 0.5 * gh.ddd;
-  }
-}
 
 double EulerZyxMap::angular_speed_bound(const Vec3& /*s*/, const Vec3& ds) const {
   return ds.lpNorm<1>();
@@ -242,28 +184,55 @@ std::string EulerZyxMap::singularity_note() const {
   return "|cos(pitch)|: below the threshold pitch is within 10 deg of +-90 deg (gimbal lock)";
 }
 
-// The six passes above behind the interface's two: the cache at the second order, the
-// third order recomputed in the reverse pass (the terms that need it are few).
+namespace {
+
+// The passes behind the interface (attitude/map_passes.hpp).
+struct Passes {
+  using Second = Forward;
+  static void forward2(const SigmaJet& j, Forward& fw, AttitudeState& out) {
+    forward_into(j.s, j.ds, j.dds, fw, out);
+  }
+  static void backward2(const Forward& fw, const SigmaJet& j, const AttitudeAdjoint& g,
+                        SigmaJet& out) {
+    backward_from(fw, j.ds, j.dds, g.R, g.omega, g.omega_dot, out.s, out.ds, out.dds);
+  }
+  static void forward3(const SigmaJet& j, AttitudeState& out) {
+    Forward3 fw;
+    forward3_into(j.s, j.ds, j.dds, j.ddds, fw);
+    jet3::to_state(fw.q, out, out.omega_ddot);
+  }
+  static void backward3(const SigmaJet& j, const AttitudeAdjoint& a, SigmaJet& out) {
+    Forward3 fw;
+    forward3_into(j.s, j.ds, j.dds, j.ddds, fw);
+    jet3::Quat gq, gzy, ge[3];
+    jet3::to_state_backward(fw.q, a.R, a.omega, a.omega_dot, a.omega_ddot, gq);
+    jet3::qmul_backward(fw.zy, fw.e[0], gq, gzy, ge[0]);
+    jet3::qmul_backward(fw.e[2], fw.e[1], gzy, ge[2], ge[1]);
+    for (int axis = 0; axis < 3; ++axis) {
+      const jet3::Quat& g = ge[axis];
+      jet3::Scalar gh;
+      jet3::compose_backward(fw.cos_h[axis], fw.h[axis], {g.v[0], g.d[0], g.dd[0], g.ddd[0]}, gh);
+      jet3::compose_backward(fw.sin_h[axis], fw.h[axis],
+                             {g.v[axis + 1], g.d[axis + 1], g.dd[axis + 1], g.ddd[axis + 1]}, gh);
+      out.s[axis] += 0.5 * gh.v;
+      out.ds[axis] += 0.5 * gh.d;
+      out.dds[axis] += 0.5 * gh.dd;
+      out.ddds[axis] += 0.5 * gh.ddd;
+    }
+  }
+};
+
+}  // namespace
+
 void EulerZyxMap::forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
-                      AttitudeCache* cache) const {
-  if (order == AttitudeOrder::third)
-    forward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, out, out.omega_ddot);
-  else if (cache)
-    forward_cached_impl(jet.s, jet.ds, jet.dds, out, *cache);
-  else
-    forward_impl(jet.s, jet.ds, jet.dds, out);
+                          AttitudeCache* cache) const {
+  forward_passes<Passes>(jet, order, out, cache);
 }
 
-void EulerZyxMap::backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& g,
-                       const AttitudeCache* cache, SigmaJet& out) const {
-  if (order == AttitudeOrder::third)
-    backward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, g.R, g.omega, g.omega_dot,
-                       g.omega_ddot, out.s, out.ds, out.dds, out.ddds);
-  else if (cache)
-    backward_cached_impl(*cache, jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s,
-                         out.ds, out.dds);
-  else
-    backward_impl(jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s, out.ds, out.dds);
+void EulerZyxMap::backward(const SigmaJet& jet, AttitudeOrder order,
+                           const AttitudeAdjoint& adjoint, const AttitudeCache* cache,
+                           SigmaJet& out) const {
+  backward_passes<Passes>(jet, order, adjoint, cache, out);
 }
 
 }  // namespace omnitraj

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "attitude/map_passes.hpp"
 #include "attitude/quaternion_jet3.hpp"
 
 namespace omnitraj {
@@ -103,56 +104,6 @@ void forward_into(const Vec3& s, const Vec3& ds, const Vec3& dds, jet::RadialPas
 
 }  // namespace
 
-static void forward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                            AttitudeState& out) {
-  jet::RadialPass fw;
-  forward_into(s, ds, dds, fw);
-  jet::to_state(fw.q, out);
-}
-
-static void backward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
-                             const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                             Vec3& g_ds, Vec3& g_dds) {
-  jet::RadialPass fw;
-  forward_into(s, ds, dds, fw);
-  jet::radial_pass_backward(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
-}
-
-static void forward_cached_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                   AttitudeState& out, AttitudeCache& cache) {
-  jet::RadialPass fw;
-  forward_into(s, ds, dds, fw);
-  jet::to_state(fw.q, out);
-  cache.put(fw);
-}
-
-static void backward_cached_impl(const AttitudeCache& cache, const Vec3& s, const Vec3& ds,
-                                    const Vec3& dds, const Mat3& gR, const Vec3& g_omega,
-                                    const Vec3& g_omega_dot, Vec3& g_s, Vec3& g_ds,
-                                    Vec3& g_dds) {
-  jet::radial_pass_backward(cache.get<jet::RadialPass>(), s, ds, dds, gR, g_omega, g_omega_dot,
-                            g_s, g_ds, g_dds);
-}
-
-static void forward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                 const Vec3& ddds, AttitudeState& out, Vec3& omega_ddot) {
-  jet3::Taylor4 f, g;
-  LieAlgebraMap::scalars4(s.squaredNorm(), f, g);
-  jet3::to_state(jet3::radial(f, g, s, ds, dds, ddds), out, omega_ddot);
-}
-
-static void backward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                  const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
-                                  const Vec3& g_omega_dot, const Vec3& g_omega_ddot, Vec3& g_s,
-                                  Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) {
-  jet3::Taylor4 f, g;
-  LieAlgebraMap::scalars4(s.squaredNorm(), f, g);
-  jet3::Quat gq;
-  jet3::to_state_backward(jet3::radial(f, g, s, ds, dds, ddds), gR, g_omega, g_omega_dot,
-                          g_omega_ddot, gq);
-  jet3::radial_backward(f, g, s, ds, dds, ddds, gq, g_s, g_ds, g_dds, g_ddds);
-}
-
 double LieAlgebraMap::angular_speed_bound(const Vec3& /*s*/, const Vec3& ds) const {
   return ds.norm();
 }
@@ -180,28 +131,46 @@ Vec3 LieAlgebraMap::from_quaternion(const Vec4& q_in, const Vec3& near) const {
   return axis * (theta + k * two_pi);
 }
 
-// The six passes above behind the interface's two: the cache at the second order, the
-// third order recomputed in the reverse pass (the terms that need it are few).
+namespace {
+
+// The passes behind the interface (attitude/map_passes.hpp).
+struct Passes {
+  using Second = jet::RadialPass;
+  static void forward2(const SigmaJet& j, jet::RadialPass& fw, AttitudeState& out) {
+    forward_into(j.s, j.ds, j.dds, fw);
+    jet::to_state(fw.q, out);
+  }
+  static void backward2(const jet::RadialPass& fw, const SigmaJet& j, const AttitudeAdjoint& g,
+                        SigmaJet& out) {
+    jet::radial_pass_backward(fw, j.s, j.ds, j.dds, g.R, g.omega, g.omega_dot, out.s, out.ds,
+                              out.dds);
+  }
+  static void forward3(const SigmaJet& j, AttitudeState& out) {
+    jet3::Taylor4 f, g;
+    LieAlgebraMap::scalars4(j.s.squaredNorm(), f, g);
+    jet3::to_state(jet3::radial(f, g, j.s, j.ds, j.dds, j.ddds), out, out.omega_ddot);
+  }
+  static void backward3(const SigmaJet& j, const AttitudeAdjoint& a, SigmaJet& out) {
+    jet3::Taylor4 f, g;
+    LieAlgebraMap::scalars4(j.s.squaredNorm(), f, g);
+    jet3::Quat gq;
+    jet3::to_state_backward(jet3::radial(f, g, j.s, j.ds, j.dds, j.ddds), a.R, a.omega,
+                            a.omega_dot, a.omega_ddot, gq);
+    jet3::radial_backward(f, g, j.s, j.ds, j.dds, j.ddds, gq, out.s, out.ds, out.dds, out.ddds);
+  }
+};
+
+}  // namespace
+
 void LieAlgebraMap::forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
-                      AttitudeCache* cache) const {
-  if (order == AttitudeOrder::third)
-    forward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, out, out.omega_ddot);
-  else if (cache)
-    forward_cached_impl(jet.s, jet.ds, jet.dds, out, *cache);
-  else
-    forward_impl(jet.s, jet.ds, jet.dds, out);
+                            AttitudeCache* cache) const {
+  forward_passes<Passes>(jet, order, out, cache);
 }
 
-void LieAlgebraMap::backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& g,
-                       const AttitudeCache* cache, SigmaJet& out) const {
-  if (order == AttitudeOrder::third)
-    backward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, g.R, g.omega, g.omega_dot,
-                       g.omega_ddot, out.s, out.ds, out.dds, out.ddds);
-  else if (cache)
-    backward_cached_impl(*cache, jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s,
-                         out.ds, out.dds);
-  else
-    backward_impl(jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s, out.ds, out.dds);
+void LieAlgebraMap::backward(const SigmaJet& jet, AttitudeOrder order,
+                             const AttitudeAdjoint& adjoint, const AttitudeCache* cache,
+                             SigmaJet& out) const {
+  backward_passes<Passes>(jet, order, adjoint, cache, out);
 }
 
 }  // namespace omnitraj

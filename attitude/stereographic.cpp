@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "attitude/map_passes.hpp"
 #include "attitude/quaternion_jet.hpp"
 #include "attitude/quaternion_jet3.hpp"
 
@@ -79,35 +80,6 @@ void backward_from(const Forward& fw, const Vec3& s, const Vec3& ds, const Vec3&
 
 }  // namespace
 
-static void forward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                               AttitudeState& out) {
-  Forward fw;
-  forward_into(s, ds, dds, fw, out);
-}
-
-static void backward_impl(const Vec3& s, const Vec3& ds, const Vec3& dds, const Mat3& gR,
-                                const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                                Vec3& g_ds, Vec3& g_dds) {
-  Forward fw;
-  AttitudeState unused;
-  forward_into(s, ds, dds, fw, unused);
-  backward_from(fw, s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
-}
-
-static void forward_cached_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                      AttitudeState& out, AttitudeCache& cache) {
-  Forward fw;
-  forward_into(s, ds, dds, fw, out);
-  cache.put(fw);
-}
-
-static void backward_cached_impl(const AttitudeCache& cache, const Vec3& s,
-                                       const Vec3& ds, const Vec3& dds, const Mat3& gR,
-                                       const Vec3& g_omega, const Vec3& g_omega_dot, Vec3& g_s,
-                                       Vec3& g_ds, Vec3& g_dds) {
-  backward_from(cache.get<Forward>(), s, ds, dds, gR, g_omega, g_omega_dot, g_s, g_ds, g_dds);
-}
-
 namespace {
 
 // scalars() one derivative further: g'''' = 48 a^5.
@@ -119,26 +91,6 @@ void scalars4(const Vec3& s, jet3::Taylor4& f, jet3::Taylor4& g) {
 }
 
 }  // namespace
-
-static void forward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                    const Vec3& ddds, AttitudeState& out,
-                                    Vec3& omega_ddot) {
-  jet3::Taylor4 f, g;
-  scalars4(s, f, g);
-  jet3::to_state(jet3::radial(f, g, s, ds, dds, ddds), out, omega_ddot);
-}
-
-static void backward_jerk_impl(const Vec3& s, const Vec3& ds, const Vec3& dds,
-                                     const Vec3& ddds, const Mat3& gR, const Vec3& g_omega,
-                                     const Vec3& g_omega_dot, const Vec3& g_omega_ddot,
-                                     Vec3& g_s, Vec3& g_ds, Vec3& g_dds, Vec3& g_ddds) {
-  jet3::Taylor4 f, g;
-  scalars4(s, f, g);
-  jet3::Quat gq;
-  jet3::to_state_backward(jet3::radial(f, g, s, ds, dds, ddds), gR, g_omega, g_omega_dot,
-                          g_omega_ddot, gq);
-  jet3::radial_backward(f, g, s, ds, dds, ddds, gq, g_s, g_ds, g_dds, g_ddds);
-}
 
 double StereographicMap::angular_speed_bound(const Vec3& s, const Vec3& ds) const {
   return 4.0 * ds.norm() / (1.0 + s.squaredNorm());
@@ -175,28 +127,44 @@ Vec3 StereographicMap::from_quaternion(const Vec4& q_in, const Vec3& near) const
   return (a - near).squaredNorm() <= (b - near).squaredNorm() ? a : b;
 }
 
-// The six passes above behind the interface's two: the cache at the second order, the
-// third order recomputed in the reverse pass (the terms that need it are few).
+namespace {
+
+// The passes behind the interface (attitude/map_passes.hpp).
+struct Passes {
+  using Second = Forward;
+  static void forward2(const SigmaJet& j, Forward& fw, AttitudeState& out) {
+    forward_into(j.s, j.ds, j.dds, fw, out);
+  }
+  static void backward2(const Forward& fw, const SigmaJet& j, const AttitudeAdjoint& g,
+                        SigmaJet& out) {
+    backward_from(fw, j.s, j.ds, j.dds, g.R, g.omega, g.omega_dot, out.s, out.ds, out.dds);
+  }
+  static void forward3(const SigmaJet& j, AttitudeState& out) {
+    jet3::Taylor4 f, g;
+    scalars4(j.s, f, g);
+    jet3::to_state(jet3::radial(f, g, j.s, j.ds, j.dds, j.ddds), out, out.omega_ddot);
+  }
+  static void backward3(const SigmaJet& j, const AttitudeAdjoint& a, SigmaJet& out) {
+    jet3::Taylor4 f, g;
+    scalars4(j.s, f, g);
+    jet3::Quat gq;
+    jet3::to_state_backward(jet3::radial(f, g, j.s, j.ds, j.dds, j.ddds), a.R, a.omega,
+                            a.omega_dot, a.omega_ddot, gq);
+    jet3::radial_backward(f, g, j.s, j.ds, j.dds, j.ddds, gq, out.s, out.ds, out.dds, out.ddds);
+  }
+};
+
+}  // namespace
+
 void StereographicMap::forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
-                      AttitudeCache* cache) const {
-  if (order == AttitudeOrder::third)
-    forward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, out, out.omega_ddot);
-  else if (cache)
-    forward_cached_impl(jet.s, jet.ds, jet.dds, out, *cache);
-  else
-    forward_impl(jet.s, jet.ds, jet.dds, out);
+                               AttitudeCache* cache) const {
+  forward_passes<Passes>(jet, order, out, cache);
 }
 
-void StereographicMap::backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& g,
-                       const AttitudeCache* cache, SigmaJet& out) const {
-  if (order == AttitudeOrder::third)
-    backward_jerk_impl(jet.s, jet.ds, jet.dds, jet.ddds, g.R, g.omega, g.omega_dot,
-                       g.omega_ddot, out.s, out.ds, out.dds, out.ddds);
-  else if (cache)
-    backward_cached_impl(*cache, jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s,
-                         out.ds, out.dds);
-  else
-    backward_impl(jet.s, jet.ds, jet.dds, g.R, g.omega, g.omega_dot, out.s, out.ds, out.dds);
+void StereographicMap::backward(const SigmaJet& jet, AttitudeOrder order,
+                                const AttitudeAdjoint& adjoint, const AttitudeCache* cache,
+                                SigmaJet& out) const {
+  backward_passes<Passes>(jet, order, adjoint, cache, out);
 }
 
 }  // namespace omnitraj

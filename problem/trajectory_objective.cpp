@@ -31,40 +31,40 @@ bool reads_attitude(unsigned needs) {
 TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
     : model_(model), pool_(model.spec.settings.threads), balance_(pool_) {
   const int s = model.spec.settings.order, M = model.layout.pieces;
-  minco_.configure(s, M, 6);
-  minco_.set_boundary(model.head, model.tail);
-  points_.resize(M - 1, 6);
-  gc_.resize(2 * s * M, 6);
-  gq_.resize(M - 1, 6);
-  T_.resize(M);
-  gT_.resize(M);
-  parts_.terms.assign(model.terms.size(), 0.0);
-  piece_terms_.assign(model.terms.size() * static_cast<std::size_t>(M), 0.0);
-  piece_energy_.resize(M);
-  joint_regulariser_.assign(static_cast<std::size_t>(std::max(M - 1, 0)), 0.0);
-  start_.resize(M);
+  data_.minco.configure(s, M, 6);
+  data_.minco.set_boundary(model.head, model.tail);
+  data_.points.resize(M - 1, 6);
+  data_.gc.resize(2 * s * M, 6);
+  data_.gq.resize(M - 1, 6);
+  data_.T.resize(M);
+  data_.gT.resize(M);
+  data_.parts.terms.assign(model.terms.size(), 0.0);
+  data_.piece_terms.assign(model.terms.size() * static_cast<std::size_t>(M), 0.0);
+  data_.piece_energy.resize(M);
+  data_.joint_regulariser.assign(static_cast<std::size_t>(std::max(M - 1, 0)), 0.0);
+  data_.start.resize(M);
   // Terms may be enabled after construction (Planner::set_enabled), so what is fixed here
   // covers every term, enabled or not; each evaluation asks which are enabled.
-  deriv_ = 2;
-  term_reads_attitude_.assign(model.terms.size(), false);
+  fixed_.deriv = 2;
+  fixed_.term_reads_attitude.assign(model.terms.size(), false);
   for (std::size_t k = 0; k < model.terms.size(); ++k) {
     const unsigned needs = model.terms[k].penalty->needs();
-    if (needs & (kNeedJerk | kNeedAngularJerk)) deriv_ = 3;  // omega_ddot reads sigma'''
+    if (needs & (kNeedJerk | kNeedAngularJerk)) fixed_.deriv = 3;  // omega_ddot reads sigma'''
     if (!reads_attitude(needs)) continue;
-    term_reads_attitude_[k] = true;
-    attitude_terms_.push_back(k);
+    fixed_.term_reads_attitude[k] = true;
+    carry_.culling.push_back(k);
   }
   // One sampler and scratch per thread; z up to the highest derivative the terms read.
   // Each Scratch, and each sampler's buffers, sit on cache lines of their own
   // (core/cache_line.hpp): a thread never writes to a line that another one uses.
-  scratch_.resize(static_cast<std::size_t>(pool_.threads()));
-  for (Scratch& sc : scratch_) {
-    sc.sampler.configure(s, model.spec.settings.samples_per_piece, deriv_);
+  data_.scratch.resize(static_cast<std::size_t>(pool_.threads()));
+  for (Scratch& sc : data_.scratch) {
+    sc.sampler.configure(s, model.spec.settings.samples_per_piece, fixed_.deriv);
     sc.state.j.setZero();  // stays 0 when no term reads the jerk (it is not sampled then)
     sc.refused.fill(0);
     sc.terms.assign(model.terms.size(), 0.0);
   }
-  refused_.assign(model.terms.size(), 0);
+  carry_.refused.assign(model.terms.size(), 0);
   reset_multipliers();
 }
 
@@ -74,11 +74,12 @@ void TrajectoryObjective::set_multiplier(std::size_t term, int piece, double fac
     throw std::invalid_argument(fmt::format(
         "set_multiplier({}, {}, {}): needs a term < {}, a piece < {} and a positive factor", term,
         piece, factor, model_.terms.size(), model_.layout.pieces));
-  multipliers_[term * static_cast<std::size_t>(model_.layout.pieces) + piece] = factor;
+  carry_.multipliers[term * static_cast<std::size_t>(model_.layout.pieces) + piece] = factor;
 }
 
 void TrajectoryObjective::reset_multipliers() {
-  multipliers_.assign(model_.terms.size() * static_cast<std::size_t>(model_.layout.pieces), 1.0);
+  carry_.multipliers.assign(
+      model_.terms.size() * static_cast<std::size_t>(model_.layout.pieces), 1.0);
 }
 
 void TrajectoryObjective::decode(const VecX& x, Minco::RowMat& points, VecX& durations) const {
@@ -86,47 +87,49 @@ void TrajectoryObjective::decode(const VecX& x, Minco::RowMat& points, VecX& dur
 }
 
 const Minco& TrajectoryObjective::trajectory_of(const VecX& x) {
-  decode(x, points_, T_);
-  minco_.generate(points_, T_);
-  return minco_;
+  Data& d = data_;
+  decode(x, d.points, d.T);
+  d.minco.generate(d.points, d.T);
+  return d.minco;
 }
 
 double TrajectoryObjective::evaluate(const VecX& x, VecX& g) {
+  Data& d = data_;
   const DecisionLayout& L = model_.layout;
   const Settings& S = model_.spec.settings;
   const int M = L.pieces;
-  L.decode(x, points_, T_);
+  L.decode(x, d.points, d.T);
   // MINCO stays on this thread. Its six columns could be solved three on each thread (the
   // same bits), but that measured slower with 2 threads: in place the two threads write
   // the same cache lines on every row, and in a buffer of their own each half still cost
   // more than half of the six-column sweep (bench/README.md, "The pool on a virtual
   // machine").
-  minco_.generate(points_, T_);
+  d.minco.generate(d.points, d.T);
 
-  parts_.time = S.time_weight * T_.sum();
-  gT_.setConstant(S.time_weight);
-  add_pieces();  // the energy and the terms (each piece zeroes its rows of gc_ first)
-  minco_.begin_propagate(gc_);
-  minco_.propagate_columns(0, static_cast<int>(gc_.cols()));
-  minco_.joint_gradient(gq_);
+  d.parts.time = S.time_weight * d.T.sum();
+  d.gT.setConstant(S.time_weight);
+  add_pieces();  // the energy and the terms (each piece zeroes its rows of gc first)
+  d.minco.begin_propagate(d.gc);
+  d.minco.propagate_columns(0, static_cast<int>(d.gc.cols()));
+  d.minco.joint_gradient(d.gq);
 
   // The durations' and the joints' gradients, by pieces (joint j is the end of piece j).
   g.setZero();
   pool_.run(M, [&](int begin, int end) {
-    minco_.propagate_durations(begin, end, gT_);
-    L.pull_back(x, gq_, gT_, S.waypoint_norm_weight, g, joint_regulariser_.data(), begin, end);
+    d.minco.propagate_durations(begin, end, d.gT);
+    L.pull_back(x, d.gq, d.gT, S.waypoint_norm_weight, g, d.joint_regulariser.data(), begin, end);
   });
-  parts_.regulariser = 0.0;  // in joint order: the same bits for any thread count
-  for (int j = 0; j + 1 < M; ++j) parts_.regulariser += joint_regulariser_[j];
+  d.parts.regulariser = 0.0;  // in joint order: the same bits for any thread count
+  for (int j = 0; j + 1 < M; ++j) d.parts.regulariser += d.joint_regulariser[j];
 
-  parts_.total = parts_.energy + parts_.time + parts_.regulariser;
-  for (double t : parts_.terms) parts_.total += t;
-  return parts_.total;
+  d.parts.total = d.parts.energy + d.parts.time + d.parts.regulariser;
+  for (double t : d.parts.terms) d.parts.total += t;
+  return d.parts.total;
 }
 
 std::size_t TrajectoryObjective::samples_without_attitude() const {
   std::size_t n = 0;
-  for (const Scratch& sc : scratch_) n += sc.without_attitude;
+  for (const Scratch& sc : data_.scratch) n += sc.without_attitude;
   return n;
 }
 
@@ -136,37 +139,38 @@ std::size_t TrajectoryObjective::samples_without_attitude() const {
 void TrajectoryObjective::order_culling_tests() {
   const std::size_t K = model_.terms.size();
   for (std::size_t k = 0; k < K; ++k) {
-    refused_[k] = 0;
+    carry_.refused[k] = 0;
     if (k < Scratch::kCounted)
-      for (Scratch& sc : scratch_) refused_[k] += sc.refused[k], sc.refused[k] = 0;
+      for (Scratch& sc : data_.scratch) carry_.refused[k] += sc.refused[k], sc.refused[k] = 0;
   }
-  for (std::size_t a = 1; a < attitude_terms_.size(); ++a)
-    for (std::size_t b = a; b > 0 && refused_[attitude_terms_[b]] > refused_[attitude_terms_[b - 1]];
-         --b)
-      std::swap(attitude_terms_[b], attitude_terms_[b - 1]);
+  std::vector<std::size_t>& order = carry_.culling;
+  for (std::size_t a = 1; a < order.size(); ++a)
+    for (std::size_t b = a; b > 0 && carry_.refused[order[b]] > carry_.refused[order[b - 1]]; --b)
+      std::swap(order[b], order[b - 1]);
 }
 
 void TrajectoryObjective::add_pieces() {
+  Data& d = data_;
   const int M = model_.layout.pieces;
   // Piece start times in order, as one loop would add them, so that every thread count
   // sees the same t.
   double t0 = 0.0;
-  for (int i = 0; i < M; ++i) start_[i] = t0, t0 += T_[i];
+  for (int i = 0; i < M; ++i) d.start[i] = t0, t0 += d.T[i];
   order_culling_tests();
-  for (Scratch& sc : scratch_) sc.without_attitude = 0;
+  for (Scratch& sc : d.scratch) sc.without_attitude = 0;
   const Eigen::Index rows = 2 * model_.spec.settings.order;
   pool_.run(M, balance_, [&](int begin, int end, int worker) {
-    gc_.middleRows(rows * begin, rows * (end - begin)).setZero();
-    for (int i = begin; i < end; ++i) piece_energy_[i] = minco_.add_piece_energy(i, gc_, gT_);
+    d.gc.middleRows(rows * begin, rows * (end - begin)).setZero();
+    for (int i = begin; i < end; ++i) d.piece_energy[i] = d.minco.add_piece_energy(i, d.gc, d.gT);
     add_penalties(begin, end, worker);
   });
   // The reductions in piece order: the same bits for any thread count.
   const std::size_t K = model_.terms.size();
-  parts_.energy = 0.0;
-  std::fill(parts_.terms.begin(), parts_.terms.end(), 0.0);
+  d.parts.energy = 0.0;
+  std::fill(d.parts.terms.begin(), d.parts.terms.end(), 0.0);
   for (int i = 0; i < M; ++i) {
-    parts_.energy += piece_energy_[i];
-    for (std::size_t k = 0; k < K; ++k) parts_.terms[k] += piece_terms_[i * K + k];
+    d.parts.energy += d.piece_energy[i];
+    for (std::size_t k = 0; k < K; ++k) d.parts.terms[k] += d.piece_terms[i * K + k];
   }
 }
 
@@ -176,24 +180,25 @@ void TrajectoryObjective::add_pieces() {
 //   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
 //   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
 // The sampler (piece_sampler.hpp) does the sums over the basis, sample_chain.hpp the step
-// between z and the state. Pieces [begin, end): writes only their rows of gc_, their gT_ and
-// their piece_terms_.
+// between z and the state. Pieces [begin, end): writes only their rows of gc, their gT and
+// their piece_terms.
 void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
+  Data& d = data_;
   const int n = 2 * model_.spec.settings.order, kappa = model_.spec.settings.samples_per_piece;
   const std::size_t nterms = model_.terms.size();
-  Scratch& sc = scratch_[static_cast<std::size_t>(worker)];
+  Scratch& sc = d.scratch[static_cast<std::size_t>(worker)];
   for (int i = begin; i < end; ++i) {
     // The piece's integrals sum in this thread's own memory and are stored once at the end:
-    // piece_terms_ is shared with the other threads' pieces.
+    // piece_terms is shared with the other threads' pieces.
     std::fill(sc.terms.begin(), sc.terms.end(), 0.0);
     sc.state.piece = i;
     sc.state.polytope = model_.layout.piece_polytope[i];
-    sc.sampler.sample(minco_.coefficients().data() + static_cast<size_t>(n) * 6 * i, T_[i]);
+    sc.sampler.sample(d.minco.coefficients().data() + static_cast<size_t>(n) * 6 * i, d.T[i]);
     double gTi = 0.0;
     for (int j = 0; j <= kappa; ++j) gTi += add_sample(i, j, sc);
-    gTi += sc.sampler.add_adjoint(gc_.data() + static_cast<size_t>(n) * 6 * i);
-    gT_[i] += gTi;
-    std::copy(sc.terms.begin(), sc.terms.end(), piece_terms_.data() + i * nterms);
+    gTi += sc.sampler.add_adjoint(d.gc.data() + static_cast<size_t>(n) * 6 * i);
+    d.gT[i] += gTi;
+    std::copy(sc.terms.begin(), sc.terms.end(), d.piece_terms.data() + i * nterms);
   }
 }
 
@@ -201,14 +206,14 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
 // the adjoint into the sampler; returns the sample's part of d/dT_i through its weight.
 double TrajectoryObjective::add_sample(int i, int j, Scratch& sc) {
   const int kappa = model_.spec.settings.samples_per_piece;
-  const double T = T_[i];
+  const double T = data_.T[i];
   const double w = ((j == 0 || j == kappa) ? 0.5 : 1.0) * T / kappa;
   SampleState& st = sc.state;
   const PieceSampler& sampler = sc.sampler;
-  st.t = start_[i] + sampler.alpha(j) * T;
+  st.t = data_.start[i] + sampler.alpha(j) * T;
   const SampleRows z = {sampler.z(0).row(j).data(), sampler.z(1).row(j).data(),
                         sampler.z(2).row(j).data(),
-                        deriv_ >= 3 ? sampler.z(3).row(j).data() : nullptr};
+                        fixed_.deriv >= 3 ? sampler.z(3).row(j).data() : nullptr};
   const SigmaJet jet = assemble_state(z, st);
   const bool attitude = attitude_here(jet, sc);
   const AttitudeOrder order =
@@ -217,12 +222,12 @@ double TrajectoryObjective::add_sample(int i, int j, Scratch& sc) {
 
   sc.grad.setZero();
   double F = 0.0;
-  const double* mult = multipliers_.data() + i;  // mult[k * pieces]: term k on this piece
+  const double* mult = carry_.multipliers.data() + i;  // mult[k * pieces]: term k on this piece
   const std::size_t stride = static_cast<std::size_t>(model_.layout.pieces);
   for (std::size_t k = 0; k < model_.terms.size(); ++k) {
     const Term& term = model_.terms[k];
     // Without the attitude, the terms that read it are known to be 0 here.
-    if (!term.enabled || (!attitude && term_reads_attitude_[k])) continue;
+    if (!term.enabled || (!attitude && fixed_.term_reads_attitude[k])) continue;
     // weight * 1.0 == weight exactly: unit multipliers leave every bit as it was.
     const double W = term.weight * mult[k * stride];
     const double f = term.penalty->evaluate(st, W * w, sc.grad);
@@ -244,7 +249,7 @@ bool TrajectoryObjective::attitude_here(const SigmaJet& jet, Scratch& sc) {
   if (!reads_attitude(model_.needs)) return false;
   const BoundInput in{model_.attitude.get(), &jet.s, &jet.ds};
   const AttitudeBounds bounds(&angular_speed_of, &in);
-  for (std::size_t k : attitude_terms_)
+  for (std::size_t k : carry_.culling)
     if (model_.terms[k].enabled &&
         !model_.terms[k].penalty->inactive_for_any_attitude(sc.state, bounds)) {
       if (k < Scratch::kCounted) ++sc.refused[k];

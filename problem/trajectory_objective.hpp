@@ -36,7 +36,7 @@ class TrajectoryObjective final : public Objective {
   // Builds the trajectory coefficients for x (no gradient).
   const Minco& trajectory_of(const VecX& x);
 
-  const CostParts& parts() const { return parts_; }  // of the last evaluate()
+  const CostParts& parts() const { return data_.parts; }  // of the last evaluate()
   // How many samples of the last evaluate() skipped the attitude map because every term that
   // reads it was shown inactive there (AttitudeMap::angular_speed_bound,
   // Penalty::inactive_for_any_attitude). 0 when no term reads the attitude.
@@ -47,7 +47,7 @@ class TrajectoryObjective final : public Objective {
   // unless set, so that the objective is then bit-identical to the unweighted one.
   // multiplier(k, i): term k (ProblemModel::terms order), piece i.
   double multiplier(std::size_t term, int piece) const {
-    return multipliers_[term * static_cast<std::size_t>(model_.layout.pieces) + piece];
+    return carry_.multipliers[term * static_cast<std::size_t>(model_.layout.pieces) + piece];
   }
   void set_multiplier(std::size_t term, int piece, double factor);  // > 0, finite
   void reset_multipliers();
@@ -61,16 +61,16 @@ class TrajectoryObjective final : public Objective {
   double add_sample(int piece, int sample, Scratch& scratch);
   bool attitude_here(const SigmaJet& jet, Scratch& scratch);
 
+  // The objective in three parts (after Crocoddyl's split of a model from its data): what is
+  // fixed at construction, what one evaluation writes, and what carries from one evaluation to
+  // the next.
   const ProblemModel& model_;
-  Minco minco_;
-  Minco::RowMat points_, gc_, gq_;
-  VecX T_, gT_;
-  CostParts parts_;
-  std::vector<double> multipliers_;  // terms x pieces, row-major by term
-  // Of every term, enabled or not (Planner::set_enabled may change that between evaluations):
-  int deriv_ = 2;  // highest state derivative a term reads (3 when one reads jerk)
-  std::vector<bool> term_reads_attitude_;   // per term
-  std::vector<std::size_t> attitude_terms_;  // the terms that read it, in culling order
+  // Fixed: what follows from every term, enabled or not (Planner::set_enabled remakes the
+  // objective when that changes).
+  struct Fixed {
+    int deriv = 2;  // highest state derivative a term reads (3 when one reads jerk)
+    std::vector<bool> term_reads_attitude;  // per term
+  } fixed_;
   // Per thread (PiecePool worker index): the sampler and the per-sample state, on cache lines
   // of its own (core/cache_line.hpp).
   struct alignas(kCacheLine) Scratch {
@@ -84,18 +84,32 @@ class TrajectoryObjective final : public Objective {
     LineVector<double> terms;  // the piece's integral of each term, while it is sampled
     PieceSampler sampler;
   };
-  std::vector<std::size_t> refused_;  // their sums over the threads
+  // Written by each evaluation: MINCO's state, the gradients on the way back, the pieces' sums
+  // and the threads' scratch.
+  struct Data {
+    Minco minco;
+    Minco::RowMat points, gc, gq;
+    VecX T, gT;
+    CostParts parts;
+    std::vector<double> piece_terms;  // pieces x terms
+    VecX piece_energy;
+    std::vector<double> joint_regulariser;  // per joint, summed in joint order
+    VecX start;  // start time of each piece
+    std::vector<Scratch> scratch;
+  } data_;
+  // Carried between evaluations: the feasibility loop's factors, and the culling's statistics
+  // (they order its tests and change no result).
+  struct Carry {
+    std::vector<double> multipliers;     // terms x pieces, row-major by term
+    std::vector<std::size_t> culling;    // the terms that read the attitude, in culling order
+    std::vector<std::size_t> refused;    // per term, summed over the threads
+  } carry_;
   void order_culling_tests();
-  std::vector<Scratch> scratch_;
   // settings.threads: the pieces' energy and terms and the durations' and joints' gradients
   // are evaluated in parallel blocks (piece_pool.hpp), each piece's integrals kept apart and
   // summed in piece order. MINCO's factorisation and solves stay on the calling thread.
   PiecePool pool_;
   PiecePool::Balance balance_;  // the pieces' partition follows their measured cost
-  std::vector<double> piece_terms_;  // pieces x terms
-  VecX piece_energy_;
-  std::vector<double> joint_regulariser_;  // per joint, summed in joint order
-  VecX start_;  // start time of each piece
 };
 
 }  // namespace omnitraj

@@ -33,6 +33,7 @@ endfunction()
 
 omnitraj_test(attitude_maps_test LIBS omnitraj_attitude)
 omnitraj_test(attitude_jerk_test LIBS omnitraj_attitude)
+omnitraj_test(legacy_attitude_map_test LIBS omnitraj_attitude)
 omnitraj_test(actuators_test LIBS omnitraj_state)
 omnitraj_test(actuators_io_test LIBS omnitraj)
 omnitraj_test(actuators_plan_test LIBS omnitraj)
