@@ -52,5 +52,17 @@ void to_state_backward(const Quat& q, const Mat3& gR, const Vec3& g_omega,
   jet::twice_vec_times_conj_backward(q.dd, q.d, g_omega_ddot, gq.dd, gq.d);
 }
 
+void radial_forward3(const Taylor4& f, const Taylor4& g, const SigmaJet& j, AttitudeState& out) {
+  to_state(radial(f, g, j.s, j.ds, j.dds, j.ddds), out, out.omega_ddot);
+}
+
+void radial_backward3(const Taylor4& f, const Taylor4& g, const SigmaJet& j,
+                      const AttitudeAdjoint& a, SigmaJet& out) {
+  Quat gq;
+  to_state_backward(radial(f, g, j.s, j.ds, j.dds, j.ddds), a.R, a.omega, a.omega_dot,
+                    a.omega_ddot, gq);
+  radial_backward(f, g, j.s, j.ds, j.dds, j.ddds, gq, out.s, out.ds, out.dds, out.ddds);
+}
+
 }  // namespace jet3
 }  // namespace omnitraj

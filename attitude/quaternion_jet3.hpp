@@ -98,5 +98,12 @@ void to_state(const Quat& q, AttitudeState& out, Vec3& omega_ddot);
 void to_state_backward(const Quat& q, const Mat3& gR, const Vec3& g_omega,
                        const Vec3& g_omega_dot, const Vec3& g_omega_ddot, Quat& gq);
 
+// A radial map's third-order passes (AttitudeMap::forward and backward at
+// AttitudeOrder::third) from the jets of its scalars f and g: radial() then to_state(), and
+// back (ADDING into out).
+void radial_forward3(const Taylor4& f, const Taylor4& g, const SigmaJet& jet, AttitudeState& out);
+void radial_backward3(const Taylor4& f, const Taylor4& g, const SigmaJet& jet,
+                      const AttitudeAdjoint& adjoint, SigmaJet& out);
+
 }  // namespace jet3
 }  // namespace omnitraj

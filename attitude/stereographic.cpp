@@ -142,15 +142,12 @@ struct Passes {
   static void forward3(const SigmaJet& j, AttitudeState& out) {
     jet3::Taylor4 f, g;
     scalars4(j.s, f, g);
-    jet3::to_state(jet3::radial(f, g, j.s, j.ds, j.dds, j.ddds), out, out.omega_ddot);
+    jet3::radial_forward3(f, g, j, out);
   }
   static void backward3(const SigmaJet& j, const AttitudeAdjoint& a, SigmaJet& out) {
     jet3::Taylor4 f, g;
     scalars4(j.s, f, g);
-    jet3::Quat gq;
-    jet3::to_state_backward(jet3::radial(f, g, j.s, j.ds, j.dds, j.ddds), a.R, a.omega,
-                            a.omega_dot, a.omega_ddot, gq);
-    jet3::radial_backward(f, g, j.s, j.ds, j.dds, j.ddds, gq, out.s, out.ds, out.dds, out.ddds);
+    jet3::radial_backward3(f, g, j, a, out);
   }
 };
 

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "forwarding_map.hpp"
 #include "attitude/attitude_map.hpp"
 #include "core/error.hpp"
 #include "io/problem_reader.hpp"
@@ -106,32 +107,13 @@ INSTANTIATE_TEST_SUITE_P(EveryMap, AngularJerkChain,
                          ::testing::Values("stereographic", "euler_zyx", "lie_algebra"),
                          [](const auto& info) { return info.param; });
 
-// A map of a user's that gives no third order: the stereographic map's second order only.
-class SecondOrderOnly final : public AttitudeMap {
- public:
-  std::string name() const override { return "second_order_only"; }
-  std::string description() const override { return "test: no angular jerk"; }
-  void forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
-               AttitudeCache* cache) const override {
-    inner_->forward(jet, order, out, cache);
-  }
-  void backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& adjoint,
-                const AttitudeCache* cache, SigmaJet& out) const override {
-    inner_->backward(jet, order, adjoint, cache, out);
-  }
-  Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override {
-    return inner_->from_quaternion(q, near);
-  }
-
- private:
-  std::unique_ptr<AttitudeMap> inner_ = attitude_maps().create("stereographic");
-};
-
+// A map of a user's that gives no third order (ForwardingMap says only the second).
 TEST(AngularJerk, AMapWithoutItIsRefusedForTheTermEvenDisabled) {
   register_builtins();
   if (!attitude_maps().contains("second_order_only"))
     attitude_maps().add(
-        "second_order_only", [] { return std::unique_ptr<AttitudeMap>(new SecondOrderOnly); },
+        "second_order_only",
+        [] { return std::make_unique<ForwardingMap>("second_order_only", "stereographic"); },
         "test");
   ProblemSpec spec = tilt_rate_problem("second_order_only", 4);
   try {

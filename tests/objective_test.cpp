@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "forwarding_map.hpp"
 #include "attitude/attitude_map.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
@@ -139,30 +140,11 @@ TEST_P(ObjectiveGradient, EachTermAloneMatchesCentralDifferences) {
 // out and nothing is culled) gives the same value and
 // gradient, at a point where the corridor and angular-velocity terms are active at some samples
 // and culled at others.
-class UnboundedStereographic final : public AttitudeMap {
- public:
-  std::string name() const override { return "test_unbounded_stereographic"; }
-  std::string description() const override { return "stereographic without a bound"; }
-  void forward(const SigmaJet& jet, AttitudeOrder order, AttitudeState& out,
-               AttitudeCache* cache) const override {
-    inner_->forward(jet, order, out, cache);
-  }
-  void backward(const SigmaJet& jet, AttitudeOrder order, const AttitudeAdjoint& adjoint,
-                const AttitudeCache* cache, SigmaJet& out) const override {
-    inner_->backward(jet, order, adjoint, cache, out);
-  }
-  Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override {
-    return inner_->from_quaternion(q, near);
-  }
-
- private:
-  std::unique_ptr<AttitudeMap> inner_ = attitude_maps().create("stereographic");
-};
-
 TEST(ObjectiveCulling, SkippingTheAttitudeChangesNothing) {
   if (!attitude_maps().contains("test_unbounded_stereographic"))
-    attitude_maps().add("test_unbounded_stereographic",
-                        [] { return std::make_unique<UnboundedStereographic>(); }, "test");
+    attitude_maps().add("test_unbounded_stereographic", [] {
+      return std::make_unique<ForwardingMap>("test_unbounded_stereographic", "stereographic");
+    }, "test");
   ProblemSpec spec = scenario("slot");
   Planner culled(spec);
   spec.settings.attitude_map = "test_unbounded_stereographic";
