@@ -96,7 +96,7 @@ target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nloh
 target_link_libraries(omnitraj PRIVATE SQLite::SQLite3)
 
 add_subdirectory(app)
-include(${PROJECT_SOURCE_DIR}/plugins/in_tree.cmake)
+include(${PROJECT_SOURCE_DIR}/cmake/omnitrajInTreePlugins.cmake)
 if(EXISTS ${PROJECT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
@@ -115,11 +115,3 @@ endif()
 
 # Installation and the CMake package for plugins and outside projects.
 include(${PROJECT_SOURCE_DIR}/cmake/omnitrajInstall.cmake)
-# The plugin and check tests load the plugins built in plugins/.
-if(TARGET omnitraj_test_plugins)
-  foreach(t plugin_test check_test)
-    if(TARGET ${t})
-      add_dependencies(${t} omnitraj_test_plugins)
-    endif()
-  endforeach()
-endif()

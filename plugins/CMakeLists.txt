@@ -1,4 +1,4 @@
 # The plugin layer: the plugin API (the one header a plugin includes), the loader and the
-# registration of the built-ins. The subfolders are example and test plugins, built as outside
-# projects would build them (in_tree.cmake, included once libomnitraj exists).
+# registration of the built-ins. The example plugins are outside projects in examples/plugins/,
+# the test plugins are in tests/plugins/.
 omnitraj_layer(plugins DEPENDS core attitude penalties solvers)

@@ -42,7 +42,7 @@
 // penalty.hpp, attitude_map.hpp, solver.hpp, registry.hpp, params.hpp, the PluginHost or the
 // info struct below after its first member). Every omnitraj minor release may change it.
 // (3: the Vehicle holds its actuators; 4: attitude maps may give the angular jerk, and the
-// sampled state carries it. plugins/in_tree.cmake reads the number off the next line.)
+// sampled state carries it. tests/plugins/CMakeLists.txt reads the number off the next line.)
 #define OMNITRAJ_PLUGIN_ABI_VERSION 4
 
 // The symbol the loader looks up.

@@ -84,6 +84,11 @@ add_dependencies(study_command_test omnitraj_cli)
 omnitraj_test(study_report_test LIBS omnitraj)
 add_dependencies(study_report_test omnitraj_cli)
 
+# The test plugins (tests/plugins/); the plugin and check tests load them and the examples.
+add_subdirectory(plugins)
+add_dependencies(plugin_test omnitraj_test_plugins)
+add_dependencies(check_test omnitraj_test_plugins)
+
 # These run the real program.
 foreach(t scenario_test cli_test pipeline_test bench_command_test plugin_test check_test actuators_io_test
           simulate_test determinism_test failure_handling_test)

@@ -99,7 +99,7 @@ TEST(CheckCommand, BuiltInTermsPassWithEveryMap) {
 
 TEST(CheckCommand, ExamplePluginsAndTheOmavLimitsPass) {
   // The clearance example plus every OMAV limit, in one problem.
-  json j = json::parse(slurp(source_dir() / "plugins" / "clearance" / "problem.json"));
+  json j = json::parse(slurp(source_dir() / "examples" / "plugins" / "clearance" / "problem.json"));
   for (const json& t : json::array({{{"type", "jerk"}, {"max", 1.0}},
                                     {{"type", "angular_acceleration"}, {"max", 0.5}},
                                     {{"type", "body_force"}, {"max", {3.0, 3.0, 25.0}}},
@@ -125,14 +125,14 @@ TEST(CheckCommand, ExamplePluginsAndTheOmavLimitsPass) {
     }
   }
   fs::remove(file);
-  const std::string camera = (source_dir() / "plugins" / "camera_target" / "problem.json").string();
+  const std::string camera = (source_dir() / "examples" / "plugins" / "camera_target" / "problem.json").string();
   const CliRun r = omnitraj("check " + quote(camera) + " --plugin " + quote(plugin("camera_target")),
                             scratch("camera"));
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 
 TEST(CheckCommand, CatchesAPluginsWrongGradient) {
-  json j = json::parse(slurp(source_dir() / "plugins" / "clearance" / "problem.json"));
+  json j = json::parse(slurp(source_dir() / "examples" / "plugins" / "clearance" / "problem.json"));
   j["penalties"].back()["type"] = "bad_clearance";
   j["plugins"] = {plugin("test_extras")};
   const std::string file = scratch("bad") + ".json";

@@ -1,5 +1,5 @@
 // Plugins: loading (and refusing, with one clear error naming the file) shared libraries built
-// in plugins/ (the examples and the test plugins of plugins/testing), through the library and
+// from examples/plugins/ and tests/plugins/ (the test plugins), through the library and
 // through the real program: a missing file, a library that is no plugin, another ABI, another
 // omnitraj version, another type layout, a clashing name (a plugin is refused as a whole);
 // "plugins" in a problem file relative to it; --plugin on every command; a plugin's
@@ -39,7 +39,7 @@ using nlohmann::json;
 // ---------------------------------------------------------------- files and the program
 
 fs::path bin_dir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
-// The plugins plugins/CMakeLists.txt builds, in <build>/plugins.
+// The plugins cmake/omnitrajInTreePlugins.cmake and tests/plugins/ build, in <build>/plugins.
 std::string plugin(const std::string& name) {
   return (bin_dir().parent_path() / "plugins" / ("lib" + name + ".so")).string();
 }
@@ -73,7 +73,7 @@ CliRun omnitraj(const TempDir& dir, const std::string& args) {
 }
 
 json example(const std::string& name) {
-  return json::parse(slurp(source_dir() / "plugins" / name / "problem.json"));
+  return json::parse(slurp(source_dir() / "examples" / "plugins" / name / "problem.json"));
 }
 void put(const std::string& path, const json& j) { std::ofstream(path) << j.dump(2); }
 
@@ -137,7 +137,7 @@ TEST(PluginLoader, RefusesWhatIsNotAPluginNamingTheFile) {
 
 TEST(PluginLoader, RefusesAPluginBuiltForAnotherOmnitraj) {
   const std::string abi = load_error(plugin("test_other_abi"));
-  // The foreign build's ABI is ours + 100 (plugins/in_tree.cmake).
+  // The foreign build's ABI is ours + 100 (tests/plugins/CMakeLists.txt).
   const int ours = OMNITRAJ_PLUGIN_ABI_VERSION;
   EXPECT_NE(abi.find("it was built for omnitraj plugin ABI " + std::to_string(ours + 100) +
                      ", but this omnitraj (0.1.0) has plugin ABI " + std::to_string(ours) +

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The plugin examples as an outside user builds them: installs omnitraj from a finished build
-# to a temporary prefix, then for every plugins/<name>/ (a standalone CMake project that uses
+# to a temporary prefix, then for every examples/plugins/<name>/ (a standalone CMake project that uses
 # find_package(omnitraj) and builds lib<name>.so):
 #   - configures and builds it against the INSTALLED package only, and runs its own tests;
 #   - `omnitraj list --plugin` must show it, `omnitraj plan --plugin` must plan its
@@ -23,10 +23,9 @@ omnitraj="$work/prefix/bin/omnitraj"
 "$omnitraj" --version
 
 count=0
-for dir in plugins/*/; do
+for dir in examples/plugins/*/; do
   dir=${dir%/}
   name=$(basename "$dir")
-  [ -f "$dir/CMakeLists.txt" ] || continue  # e.g. plugins/testing: built in-tree only
   out="$work/$name"
   step "$name: building against the installed package"
   cmake -S "$dir" -B "$out" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
