@@ -1,5 +1,6 @@
-# `cmake --install` puts the library, the program, the headers (under include/omnitraj/<folder>,
-# so that #include "planner/planner.hpp" works with include dir <prefix>/include/omnitraj) and
+# `cmake --install` puts the library, the program, the public headers (under
+# include/omnitraj/<folder>, so that #include "planner/planner.hpp" works with include dir
+# <prefix>/include/omnitraj; cmake/omnitrajPublicHeaders.cmake says which) and
 # the CMake package lib/cmake/omnitraj, for plugins and other outside projects:
 #   find_package(omnitraj 0.1 REQUIRED)
 #   omnitraj_add_plugin(my_terms my_terms.cpp)      # or: target_link_libraries(x omnitraj::omnitraj)
@@ -32,14 +33,14 @@ install(TARGETS omnitraj omnitraj_cli EXPORT omnitrajTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   INCLUDES DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR})
 
-# Every layer's headers (docs/architecture.md), the verify layer's gradient checker among them
-# (for plugins' own tests: #include "verify/gradient_checker.hpp"). The backends' own headers
-# need their libraries' headers; they are installed as well (harmless unless included).
-foreach(folder core math state attitude penalties solvers plugins problem planner io frontend
-               verify sim bench study)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
-          DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR}/${folder}
-          FILES_MATCHING PATTERN "*.hpp" PATTERN "corpus" EXCLUDE)
+# The public headers and what they include (cmake/omnitrajPublicHeaders.cmake), each in its
+# folder; no other header of any layer.
+include(${PROJECT_SOURCE_DIR}/cmake/omnitrajPublicHeaders.cmake)
+omnitraj_header_closure(installed_headers ${OMNITRAJ_PUBLIC_HEADERS})
+foreach(header ${installed_headers})
+  get_filename_component(folder ${header} DIRECTORY)
+  install(FILES ${PROJECT_SOURCE_DIR}/${header}
+          DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR}/${folder})
 endforeach()
 
 install(EXPORT omnitrajTargets NAMESPACE omnitraj:: DESTINATION ${OMNITRAJ_INSTALL_CMAKEDIR})

@@ -7,6 +7,8 @@
 #     problem.json (exit 0) and `omnitraj check --plugin` must pass;
 #   - plans the problem once more with the plugin named in the file's "plugins" instead, as a
 #     path relative to the problem file.
+# Before that, the installed headers (tests/installed/, an outside project): no internal header is
+# installed, and every installed one compiles alone.
 # Usage: bash tools/ci-plugins.sh [BUILD_DIR]   (default: build, already built)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,11 +18,17 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/omnitraj-ci-plugins.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
 step() { echo "ci-plugins: $*"; }
+fail() { echo "ci-plugins: $*" >&2; exit 1; }
 
 step "installing $build to a temporary prefix"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
 omnitraj="$work/prefix/bin/omnitraj"
 "$omnitraj" --version
+
+headers="$work/installed"
+step "the installed headers: no internal one, each compiles alone"
+cmake -S tests/installed -B "$headers" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$headers" -j"$jobs" --target headers_alone >/dev/null
 
 count=0
 for dir in examples/plugins/*/; do
@@ -31,14 +39,14 @@ for dir in examples/plugins/*/; do
   cmake -S "$dir" -B "$out" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$out" -j"$jobs" >/dev/null
   plugin="$out/lib$name.so"
-  [ -f "$plugin" ] || { echo "ci-plugins: $name did not build $plugin" >&2; exit 1; }
+  [ -f "$plugin" ] || fail "$name did not build $plugin"
   if [ -f "$out/CTestTestfile.cmake" ]; then
     step "$name: its own tests"
     (cd "$out" && ctest --output-on-failure)
   fi
   step "$name: omnitraj list / plan / check with --plugin"
   "$omnitraj" list --plugin "$plugin" | grep -q "\[plugin $name\]" ||
-    { echo "ci-plugins: 'omnitraj list --plugin' does not show $name" >&2; exit 1; }
+    fail "'omnitraj list --plugin' does not show $name"
   "$omnitraj" plan "$dir/problem.json" -o "$out/trajectory.json" --plugin "$plugin"
   "$omnitraj" check "$dir/problem.json" --plugin "$plugin"
   step "$name: plan with \"plugins\": [\"lib$name.so\"] in the problem file"
@@ -46,7 +54,7 @@ for dir in examples/plugins/*/; do
   "$omnitraj" plan "$out/problem.json" -o "$out/trajectory2.json" -q
   count=$((count + 1))
 done
-[ "$count" -gt 0 ] || { echo "ci-plugins: no plugin examples found" >&2; exit 1; }
+[ "$count" -gt 0 ] || fail "no plugin examples found"
 # The Python module, where it was built: importable from the installed prefix alone.
 if [ -d "$build/python/omnitraj" ]; then
   step "the Python module from the installed prefix"
