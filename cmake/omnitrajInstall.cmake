@@ -42,6 +42,9 @@ foreach(header ${installed_headers})
   install(FILES ${PROJECT_SOURCE_DIR}/${header}
           DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR}/${folder})
 endforeach()
+# The plugin API's earlier path, forwarding with a deprecation warning.
+install(FILES ${PROJECT_SOURCE_DIR}/plugins/deprecated/core/plugin_api.hpp
+        DESTINATION ${OMNITRAJ_INSTALL_INCLUDEDIR}/core)
 
 install(EXPORT omnitrajTargets NAMESPACE omnitraj:: DESTINATION ${OMNITRAJ_INSTALL_CMAKEDIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/omnitrajConfig.cmake.in

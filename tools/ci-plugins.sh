@@ -8,7 +8,9 @@
 #   - plans the problem once more with the plugin named in the file's "plugins" instead, as a
 #     path relative to the problem file.
 # Before that, the installed headers (tests/installed/, an outside project): no internal header is
-# installed, and every installed one compiles alone.
+# installed, every installed one compiles alone, and a plugin that includes the plugin API by
+# its earlier path (core/plugin_api.hpp) builds with a deprecation warning and loads, while one
+# that includes plugins/plugin_api.hpp builds without any warning.
 # Usage: bash tools/ci-plugins.sh [BUILD_DIR]   (default: build, already built)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,6 +31,18 @@ headers="$work/installed"
 step "the installed headers: no internal one, each compiles alone"
 cmake -S tests/installed -B "$headers" -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$headers" -j"$jobs" --target headers_alone >/dev/null
+step "a plugin with core/plugin_api.hpp builds with the deprecation warning, one with plugins/plugin_api.hpp without"
+for api in old new; do
+  cmake --build "$headers" --target ${api}_include >"$headers/$api.log" 2>&1 ||
+    { cat "$headers/$api.log" >&2; fail "the plugin ${api}_include did not build"; }
+  "$omnitraj" list --plugin "$headers/lib${api}_include.so" | grep -q "\[plugin ${api}_include\]" ||
+    fail "'omnitraj list --plugin' does not show ${api}_include"
+done
+grep -q "warning: .*core/plugin_api.hpp is deprecated" "$headers/old.log" ||
+  { cat "$headers/old.log" >&2; fail "including core/plugin_api.hpp showed no deprecation warning"; }
+if grep -qi "warning" "$headers/new.log"; then
+  cat "$headers/new.log" >&2; fail "including plugins/plugin_api.hpp showed a warning"
+fi
 
 count=0
 for dir in examples/plugins/*/; do
