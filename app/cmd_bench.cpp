@@ -69,9 +69,9 @@ int run_bench(const Args& a) {
                                  a.target_gap));
   if (!a.jsonl.empty()) check_output_path(a.jsonl, "--jsonl");
   if (!a.csv.empty()) check_output_path(a.csv, "--csv");
-  const std::vector<std::string> solver_names = names_from(a.solvers, solvers(), "--solvers", "solver");
+  const std::vector<std::string> solver_names = names_from(a.solvers, solvers(), "--solvers");
   const std::vector<std::string> map_names =
-      names_from(a.maps, attitude_maps(), "--attitude-maps", "attitude map");
+      names_from(a.maps, attitude_maps(), "--attitude-maps");
   std::vector<Sweep> sweeps;
   for (const std::string& s : a.sets) sweeps.push_back(parse_sweep(s));
 

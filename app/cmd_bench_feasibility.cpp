@@ -121,7 +121,7 @@ Run add_bench_feasibility_command(CLI::App& bench) {
       throw InputError("", "--family", e.what());
     }
     const std::vector<std::string> maps =
-        names_from({a->maps}, attitude_maps(), "--maps", "attitude map");
+        names_from({a->maps}, attitude_maps(), "--maps");
     if (!a->jsonl.empty()) check_output_path(a->jsonl, "--jsonl");
 
     std::vector<SuiteProblem> suite;

@@ -189,8 +189,7 @@ Run add_bench_paper_command(CLI::App& bench) {
     if (a->random.cylinders < 0) throw InputError("", "--cylinders", "must be >= 0");
     if (a->random.rings < 0) throw InputError("", "--rings", "must be >= 0");
     if (!a->solver.empty() && !solvers().contains(a->solver))
-      throw InputError("", "--solver", fmt::format("unknown solver '{}' (known: {})", a->solver,
-                                                   solvers().known()));
+      throw InputError("", "--solver", solvers().unknown(a->solver));
     if (!a->attitude_map.empty() && !attitude_maps().contains(a->attitude_map))
       throw InputError("", "--attitude-map", fmt::format("unknown attitude map '{}' (known: {})",
                                                          a->attitude_map, attitude_maps().known()));

@@ -141,8 +141,7 @@ Run add_bench_robustness_command(CLI::App& bench) {
     if (a->family != "all" && a->family != "map" && a->family != "slot")
       throw InputError("", "--family", "must be map, slot or all (got '" + a->family + "')");
     if (!solvers().contains(a->solver))
-      throw InputError("", "--solver", fmt::format("unknown solver '{}' (known: {})", a->solver,
-                                                   solvers().known()));
+      throw InputError("", "--solver", solvers().unknown(a->solver));
     if (!(a->time_limit > 0.0 && a->time_limit <= 3600.0))
       throw InputError("", "--time-limit", "must be in (0, 3600] s");
     if (!(a->feasibility_time > 0.0 && a->feasibility_time <= 1e6))

@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -28,10 +27,11 @@ inline std::vector<std::string> split(const std::string& text, char sep) {
 }
 
 // The names in `args`, each checked against `known`, in order without repeats; an unknown
-// one is InputError("", flag, "unknown <what> 'x' (known: ...)").
+// one is InputError("", flag, known.unknown(name)): "unknown <kind> 'x' (known: ...)", or that
+// it is not built in.
 template <class Registry>
 std::vector<std::string> names_from(const std::vector<std::string>& args, const Registry& known,
-                                    const char* flag, const char* what) {
+                                    const char* flag) {
   std::vector<std::string> out;
   for (const std::string& arg : args)
     for (const std::string& name : split(arg, ',')) {
@@ -40,9 +40,7 @@ std::vector<std::string> names_from(const std::vector<std::string>& args, const 
           if (std::find(out.begin(), out.end(), e.name) == out.end()) out.push_back(e.name);
         continue;
       }
-      if (!known.contains(name))
-        throw InputError("", flag,
-                         fmt::format("unknown {} '{}' (known: {})", what, name, known.known()));
+      if (!known.contains(name)) throw InputError("", flag, known.unknown(name));
       if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
     }
   return out;

@@ -555,10 +555,8 @@ void check_registered_names(const ProblemSpec& spec) {
     r.fail("settings.attitude_map", "unknown attitude map '" + spec.settings.attitude_map +
                                         "' (known: " + attitude_maps().known() + ")");
   }
-  if (!solvers().contains(spec.settings.solver)) {
-    r.fail("settings.solver", "unknown solver '" + spec.settings.solver +
-                                  "' (known: " + solvers().known() + ")");
-  }
+  if (!solvers().contains(spec.settings.solver))
+    r.fail("settings.solver", solvers().unknown(spec.settings.solver));
 }
 
 ProblemSpec parse_problem(const json& doc, const std::string& source_name,

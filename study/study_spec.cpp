@@ -255,7 +255,7 @@ void read_variant_block(std::vector<StudyVariant>& out, const json& j, const Rea
   r.object(j, field);
   r.only_keys(j, field, {"solver", "solvers", "attitude_map", "attitude_maps", "settings", "terms"});
   const json terms = j.contains("terms") ? read_terms(j["terms"], r, field + ".terms") : json::array();
-  const auto list = [&](const char* one, const char* many, const auto& registry, const char* what) {
+  const auto list = [&](const char* one, const char* many, const auto& registry) {
     if (j.contains(one) && j.contains(many)) r.fail(field, fmt::format("give either {} or {}", one, many));
     std::vector<std::string> names = {""};
     std::string f = field;
@@ -273,12 +273,12 @@ void read_variant_block(std::vector<StudyVariant>& out, const json& j, const Rea
     }
     for (std::size_t i = 0; i < names.size(); ++i)
       if (!names[i].empty() && !registry.contains(names[i]))
-        r.fail(f, fmt::format("unknown {} '{}' (known: {})", what, names[i], registry.known()));
+        r.fail(f, registry.unknown(names[i]));
     return names;
   };
-  const std::vector<std::string> solver_names = list("solver", "solvers", solvers(), "solver");
+  const std::vector<std::string> solver_names = list("solver", "solvers", solvers());
   const std::vector<std::string> map_names =
-      list("attitude_map", "attitude_maps", attitude_maps(), "attitude map");
+      list("attitude_map", "attitude_maps", attitude_maps());
   std::vector<std::vector<bench::Setting>> combos(1);
   if (j.contains("settings"))
     for (const auto& [key, values] : read_sweeps(j["settings"], r, field + ".settings", true)) {

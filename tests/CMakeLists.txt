@@ -59,6 +59,7 @@ endforeach()
 omnitraj_test(solver_conformance_test LIBS omnitraj_solvers)
 omnitraj_test(objective_alloc_test LIBS omnitraj)
 omnitraj_test(cache_line_test LIBS omnitraj_core)
+omnitraj_test(registry_test LIBS omnitraj_core)
 omnitraj_test(mesh_worlds_test LIBS omnitraj)
 add_dependencies(mesh_worlds_test omnitraj_cli)  # its command tests run the program
 # An object layer brings its own objects only: the frontend's, and those of every layer below it
