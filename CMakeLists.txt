@@ -45,18 +45,27 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(SQLite3 REQUIRED)  # the studies' results databases (study/)
+# NLopt, Ipopt, Ceres and SQLite: OMNITRAJ_WITH_NLOPT, _IPOPT, _CERES, _SQLITE (default ON).
+include(${PROJECT_SOURCE_DIR}/cmake/omnitrajOptionalDeps.cmake)
 
 # The layers (docs/architecture.md): every top-level folder is one library, omnitraj_<folder>,
 # that links the folders below it and nothing else. tools/check_layers reads these calls and
 # the includes, and fails on an include of a folder that is not listed or on a cycle.
-#   omnitraj_layer(<folder> [DEPENDS <folder>...])
+#   omnitraj_layer(<folder> [DEPENDS <folder>...] [LEAVE_OUT <file.cpp>...])
 # A folder with .cpp files is an OBJECT library (tests link just the layers they exercise, and
 # the shared library libomnitraj is their union); a folder of headers only is INTERFACE.
+# LEAVE_OUT names sources of the folder that this build does not compile (those of an optional
+# library that is not built in).
 function(omnitraj_layer folder)
-  cmake_parse_arguments(L "" "" "DEPENDS" ${ARGN})
+  cmake_parse_arguments(L "" "" "DEPENDS;LEAVE_OUT" ${ARGN})
   set(name omnitraj_${folder})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  foreach(file ${L_LEAVE_OUT})
+    if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+      message(FATAL_ERROR "omnitraj_layer(${folder} ... LEAVE_OUT ${file}): no such file")
+    endif()
+    list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+  endforeach()
   if(sources)
     add_library(${name} OBJECT ${sources})
     set(scope PUBLIC)
@@ -66,7 +75,9 @@ function(omnitraj_layer folder)
     add_library(${name} INTERFACE)
     set(scope INTERFACE)
   endif()
-  target_include_directories(${name} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  # The generated headers (core/build_config.hpp) are under the build tree's generated/.
+  target_include_directories(${name} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                             $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
   target_link_libraries(${name} ${scope} Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
   foreach(dep ${L_DEPENDS})
     target_link_libraries(${name} ${scope} omnitraj_${dep})
@@ -86,14 +97,17 @@ foreach(l ${object_layers})
   list(APPEND layer_objects $<TARGET_OBJECTS:${l}>)
 endforeach()
 add_library(omnitraj SHARED ${layer_objects})
-target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 # The backends' libraries are the shared library's own business: the installed package
 # (cmake/omnitrajInstall.cmake) exports only what its headers need.
 target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:omnitraj_solver_deps> $<BUILD_INTERFACE:omnitraj_math_deps>
   $<BUILD_INTERFACE:omnitraj_io_deps> $<BUILD_INTERFACE:omnitraj_frontend_deps>
   ${CMAKE_DL_LIBS})
-target_link_libraries(omnitraj PRIVATE SQLite::SQLite3)
+if(OMNITRAJ_WITH_SQLITE)
+  target_link_libraries(omnitraj PRIVATE SQLite::SQLite3)
+endif()
 
 add_subdirectory(app)
 include(${PROJECT_SOURCE_DIR}/cmake/omnitrajInTreePlugins.cmake)

@@ -1,10 +1,12 @@
-// omnitraj list [--json]: every registered penalty, attitude map and solver.
+// omnitraj list [--json]: every registered penalty, attitude map and solver, the solvers this
+// build leaves out, and what it was built with of the optional libraries.
 #include <algorithm>
 #include <iostream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/build_info.hpp"
 #include "app/commands.hpp"
 #include "attitude/attitude_map.hpp"
 #include "penalties/penalty.hpp"
@@ -38,14 +40,24 @@ Run add_list_command(CLI::App& app) {
   cmd->add_flag("--json", *json, "print the lists as JSON");
   return [json]() {
     if (*json) {
+      nlohmann::json left_out = nlohmann::json::array();
+      for (const auto& [name, what_it_takes] : solvers().left_out())
+        left_out.push_back({{"name", name}, {"what_it_takes", what_it_takes}});
       nlohmann::json j{{"penalties", entries_json(penalties())},
                        {"attitude_maps", entries_json(attitude_maps())},
-                       {"solvers", entries_json(solvers())}};
+                       {"solvers", entries_json(solvers())},
+                       {"solvers_not_built_in", left_out}};
+      j.update(built_with_json());
       std::cout << j.dump(2) << "\n";
     } else {
       print_entries("penalties", penalties());
       print_entries("attitude maps", attitude_maps());
       print_entries("solvers", solvers());
+      std::string left_out;
+      for (const auto& entry : solvers().left_out())
+        left_out += (left_out.empty() ? "" : ", ") + entry.first;
+      if (!left_out.empty()) std::cout << "solvers not built in: " << left_out << "\n";
+      std::cout << built_with_text() << "\n";
     }
     return 0;
   };

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/build_info.hpp"
 #include "app/commands.hpp"
 #include "plugins/builtins.hpp"
 #include "core/error.hpp"
@@ -35,13 +36,28 @@ std::vector<std::pair<CLI::App*, Run>> add_subcommands_of(const std::string& par
   }
   return out;
 }
+
+namespace {
+// The command word: the first argument that is neither an option nor --plugin's value.
+std::string command_word(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--plugin") {
+      ++i;
+    } else if (arg.empty() || arg[0] != '-') {
+      return arg;
+    }
+  }
+  return "";
+}
+}  // namespace
 }  // namespace omnitraj::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"omnitraj: collision-free 6-DoF trajectory generation for omnidirectional "
                "multirotor aerial vehicles"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "omnitraj 0.1.0");
+  app.set_version_flag("--version", "omnitraj 0.1.0\n" + omnitraj::cli::built_with_text());
   // --plugin is global and may follow any subcommand (`omnitraj plan p.json --plugin x.so`):
   // fallthrough lets a subcommand hand options it does not know to this app. Subcommands
   // inherit the setting when they are created, so it is set before the commands are added.
@@ -69,6 +85,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // A command this build leaves out is not unknown: say why it is missing.
+    const std::string missing =
+        omnitraj::cli::left_out_command(omnitraj::cli::command_word(argc, argv));
+    if (!missing.empty()) {
+      std::cerr << "omnitraj: error: " << missing << "\n";
+      return 2;
+    }
     app.exit(e);
     return 2;  // usage errors are bad input
   }

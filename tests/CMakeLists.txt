@@ -69,7 +69,9 @@ omnitraj_test(octomap_test LIBS omnitraj_frontend omnitraj_io omnitraj_planner o
               omnitraj_state omnitraj_math omnitraj_core)
 omnitraj_test(piece_pool_test LIBS omnitraj)
 omnitraj_test(piece_sampler_test LIBS omnitraj)
-omnitraj_test(ipopt_threads_test LIBS omnitraj)
+if(OMNITRAJ_WITH_IPOPT)  # the one Ipopt lock: nothing to test without Ipopt
+  omnitraj_test(ipopt_threads_test LIBS omnitraj)
+endif()
 # The PCD point-cloud reader and its LZF decompressor, against the test's own writer. The
 # layers are OBJECT libraries, whose objects are not passed on to what links them, so the
 # front end's layers are listed (not the whole library: the test builds without the rest).
@@ -78,12 +80,14 @@ omnitraj_test(pcd_reader_test LIBS omnitraj_frontend omnitraj_io omnitraj_planne
               omnitraj_attitude omnitraj_state omnitraj_math omnitraj_core)
 
 # Studies (study/, `omnitraj study`): the statistics against hand-computed values, and the
-# command through the real program.
+# command through the real program (which needs the results database: SQLite).
 omnitraj_test(study_statistics_test LIBS omnitraj)
-omnitraj_test(study_command_test LIBS omnitraj)
-add_dependencies(study_command_test omnitraj_cli)
-omnitraj_test(study_report_test LIBS omnitraj)
-add_dependencies(study_report_test omnitraj_cli)
+if(OMNITRAJ_WITH_SQLITE)
+  omnitraj_test(study_command_test LIBS omnitraj)
+  add_dependencies(study_command_test omnitraj_cli)
+  omnitraj_test(study_report_test LIBS omnitraj)
+  add_dependencies(study_report_test omnitraj_cli)
+endif()
 
 # The test plugins (tests/plugins/); the plugin and check tests load them and the examples.
 add_subdirectory(plugins)
@@ -104,12 +108,15 @@ add_test(NAME check_layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers
 omnitraj_test(terms_api_test LIBS omnitraj)
 
 # The README's "library in 20 lines" is examples/library.cpp: built, run on the slot with
-# ipopt_constrained (it must plan a verified trajectory), and compared with the README's text.
+# ipopt_constrained (it must plan a verified trajectory; so only with Ipopt), and compared with
+# the README's text.
 add_executable(library_example ${PROJECT_SOURCE_DIR}/examples/library.cpp)
 target_link_libraries(library_example PRIVATE omnitraj)
-add_test(NAME library_example
-         COMMAND library_example ${PROJECT_SOURCE_DIR}/examples/slot.json
-                 ${CMAKE_CURRENT_BINARY_DIR}/library_example.traj.json)
+if(OMNITRAJ_WITH_IPOPT)
+  add_test(NAME library_example
+           COMMAND library_example ${PROJECT_SOURCE_DIR}/examples/slot.json
+                   ${CMAKE_CURRENT_BINARY_DIR}/library_example.traj.json)
+endif()
 add_test(NAME readme_library_is_the_example
          COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
                  -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/library.cpp
@@ -129,8 +136,9 @@ add_dependencies(feasibility_test omnitraj_cli)
 omnitraj_test(suite_verified_test LIBS omnitraj)
 if(OMNITRAJ_SANITIZE OR OMNITRAJ_FUZZ)  # about 10 times slower: a share of the suite
   target_compile_definitions(suite_verified_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
-  # ... and studies of short runs
-  target_compile_definitions(study_command_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
+  if(TARGET study_command_test)  # ... and studies of short runs
+    target_compile_definitions(study_command_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
+  endif()
 endif()
 omnitraj_test(independent_check_test LIBS omnitraj_verify)
 # GJK against FCL: the test needs FCL's own headers and library.

@@ -19,6 +19,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/optional_solvers.hpp"
+
 namespace omnitraj {
 namespace {
 
@@ -106,6 +108,7 @@ const std::set<std::string> kStatuses = {"converged", "max_iterations", "time_li
                                          "failed", "error"};
 
 TEST_F(BenchCommand, TwoProblemsGiveTheCompleteTableRowsAndCsv) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("nlopt_slsqp_constrained");
   const Result r = run("bench " + problems() +
                        " --solvers lbfgs,nlopt_slsqp_constrained --attitude-maps "
                        "stereographic,lie_algebra --set samples_per_piece=3,4 --set time_limit=0.5"
@@ -219,6 +222,7 @@ TEST_F(BenchCommand, FailuresBecomeRows) {
   // A problem the planner rejects (its start lies outside the corridor) and runs cut short
   // after one iteration (the feasibility loop off: each round would get its iteration anew):
   // every case still has its row, and the bench exits 0.
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained");
   json doc = json::parse(slurp(file("open_space.json")));
   doc["start"]["position"] = {100.0, 100.0, 100.0};
   std::ofstream(file("outside.json")) << doc.dump(1);
@@ -275,6 +279,7 @@ TEST_F(BenchCommand, BadInputIsRefusedBeforeAnyWork) {
 TEST_F(BenchCommand, PlotsFromTheJsonLines) {
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib (Debian: python3-matplotlib)";
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("nlopt_mma");
   const Result r = run("bench " + problems() +
                        " --solvers lbfgs,nlopt_mma --attitude-maps stereographic,euler_zyx -q"
                        " --set samples_per_piece=4,8 --jsonl " + quote(file("rows.jsonl")));

@@ -22,6 +22,7 @@
 
 #include "problem/scenarios.hpp"
 #include "io/problem_writer.hpp"
+#include "support/optional_solvers.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 
@@ -125,6 +126,55 @@ TEST_F(CliTest, ListJsonHasEveryBuiltIn) {
     for (const auto& name : *set) EXPECT_NE(text.out.find(name), std::string::npos) << name;
 }
 
+// What the program says it was built with (the optional libraries, OMNITRAJ_WITH_*) agrees
+// with what it has: --version and list name the same libraries, a solver this build left out
+// is refused by name with exit 2 and what it takes, and so are the study commands without
+// SQLite.
+TEST_F(CliTest, VersionAndListSayWhatWasBuiltIn) {
+  const CliRun version = run_omnitraj("--version");
+  ASSERT_EQ(version.exit_code, 0) << version.err;
+  const CliRun list = run_omnitraj("list --json");
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  const json j = json::parse(list.out);
+  ASSERT_TRUE(j.contains("built_with") && j["built_with"].is_object()) << list.out;
+  ASSERT_TRUE(j.contains("without") && j["without"].is_array()) << list.out;
+  EXPECT_EQ(j["built_with"].size() + j["without"].size(), 4u) << list.out;
+  const CliRun text = run_omnitraj("list");
+  for (const auto& [name, v] : j["built_with"].items()) {
+    const std::string with = name + " " + v.get<std::string>();
+    EXPECT_NE(version.out.find(with), std::string::npos) << with << "\n" << version.out;
+    EXPECT_NE(text.out.find(with), std::string::npos) << with << "\n" << text.out;
+  }
+  std::string without;
+  for (const json& name : j["without"])
+    without += (without.empty() ? "" : ", ") + name.get<std::string>();
+  if (!without.empty()) {
+    EXPECT_NE(version.out.find("without: " + without + "\n"), std::string::npos) << version.out;
+  } else {
+    EXPECT_EQ(version.out.find("without"), std::string::npos) << version.out;
+  }
+
+  TempDir dir;
+  const std::string slot = quote((source_dir() / "examples" / "slot.json").string());
+  for (const json& e : j["solvers_not_built_in"]) {
+    const std::string name = e["name"];
+    EXPECT_EQ(text.out.find("  " + name + " "), std::string::npos) << name << " is listed";
+    const CliRun plan = run_omnitraj("plan " + slot + " --solver " + name + " -q -o " +
+                                     quote(dir.file("t.json")));
+    EXPECT_EQ(plan.exit_code, 2) << name;
+    EXPECT_NE(plan.err.find("not built in"), std::string::npos) << plan.err;
+    EXPECT_NE(plan.err.find(e["what_it_takes"].get<std::string>()), std::string::npos) << plan.err;
+  }
+  const CliRun study = run_omnitraj("study " + quote(dir.file("absent.json")));
+  EXPECT_EQ(study.exit_code, 2);
+  if (j["built_with"].contains("sqlite")) {
+    EXPECT_NE(study.err.find("absent.json"), std::string::npos) << study.err;
+  } else {
+    EXPECT_NE(study.err.find("the study commands are not built in"), std::string::npos) << study.err;
+    EXPECT_NE(study.err.find("-DOMNITRAJ_WITH_SQLITE=ON"), std::string::npos) << study.err;
+  }
+}
+
 // ---------------------------------------------------------------- examples and settings
 
 // examples/SCENARIO.json are the built-in scenarios exactly (regenerate them with
@@ -193,6 +243,7 @@ TEST_F(CliTest, FileSettingsAndOverrides) {
 // A solver that takes constraints gets the hard-constrained form through `plan` too, not the
 // penalty objective (its message says how many constraints it saw).
 TEST_F(CliTest, PlanGivesConstrainedSolversTheConstraints) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained");
   TempDir dir;
   json p = problem_to_json(open_space_problem());
   p["settings"]["samples_per_piece"] = 2;

@@ -18,6 +18,7 @@
 #include "verify/finite_difference.hpp"
 
 #include "support/dense_jacobian.hpp"
+#include "support/optional_solvers.hpp"
 
 namespace omnitraj {
 namespace {
@@ -291,6 +292,7 @@ TEST(ConstrainedForm, TermWithoutResidualsIsAbsent) {
   ASSERT_EQ(problem.absent_terms().size(), 1u);
   EXPECT_EQ(problem.absent_terms()[0], "test_no_residuals");
   // And a constrained solve says so in its message.
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained");
   spec.settings.solver = "ipopt_constrained";
   spec.settings.samples_per_piece = 2;
   spec.settings.max_iterations = 2;
@@ -353,6 +355,7 @@ ConstrainedHandle constrained_solver(const std::string& name) {
 }
 
 TEST(ConstrainedBackends, ReachTheConstrainedMinimum) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained", "nlopt_slsqp_constrained");
   for (const char* name : kConstrainedSolvers) {
     Disc f;
     VecX x(2);
@@ -371,6 +374,7 @@ TEST(ConstrainedBackends, ReachTheConstrainedMinimum) {
 }
 
 TEST(ConstrainedBackends, ReportAnInfeasibleProblem) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained", "nlopt_slsqp_constrained");
   for (const char* name : kConstrainedSolvers) {
     Disc f(/*shift=*/2.0);  // x >= 2 and x^2 + y^2 <= 1
     VecX x = VecX::Zero(2);
@@ -383,6 +387,7 @@ TEST(ConstrainedBackends, ReportAnInfeasibleProblem) {
 }
 
 TEST(ConstrainedBackends, HonourIterationLimitAndCallback) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained", "nlopt_slsqp_constrained");
   for (const char* name : kConstrainedSolvers) {
     Disc f;
     VecX x(2);
@@ -409,6 +414,7 @@ TEST(ConstrainedBackends, HonourIterationLimitAndCallback) {
 }
 
 TEST(ConstrainedBackends, ExceptionsPropagateAndNanStartIsReported) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained", "nlopt_slsqp_constrained");
   for (const char* name : kConstrainedSolvers) {
     Disc f;
     f.throw_after = 3;
@@ -428,7 +434,7 @@ TEST(ConstrainedBackends, ExceptionsPropagateAndNanStartIsReported) {
   }
 }
 
-// Which registered solvers take the constrained form: exactly the two *_constrained ones, and
+// Which registered solvers take the constrained form: exactly the *_constrained ones, and
 // their constrained interface is the solver itself.
 TEST(ConstrainedBackends, OnlyTheConstrainedBackendsOfferTheInterface) {
   register_builtins();
@@ -442,12 +448,15 @@ TEST(ConstrainedBackends, OnlyTheConstrainedBackendsOfferTheInterface) {
       ++constrained;
     }
   }
-  EXPECT_EQ(constrained, 2);
+  int built = 0;  // of the two, those this build has
+  for (const char* name : kConstrainedSolvers) built += solvers().contains(name);
+  EXPECT_EQ(constrained, built);
 }
 
 // A ConstrainedObjective handed to solve() is solved with its constraints (the same run as
 // solve_constrained); a plain Objective is solved without any (ipopt_constrained as ipopt).
 TEST(ConstrainedBackends, SolveOfAConstrainedObjectiveKeepsItsConstraints) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained", "nlopt_slsqp_constrained");
   for (const char* name : kConstrainedSolvers) {
     Disc a, b;
     VecX xa(2), xb(2);
@@ -473,6 +482,7 @@ class DiscCostOnly final : public Objective {
 };
 
 TEST(ConstrainedBackends, SolveOfAPlainObjectiveIgnoresConstraints) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained", "nlopt_slsqp_constrained", "ipopt");
   register_builtins();
   for (const char* name : kConstrainedSolvers) {
     DiscCostOnly f;
@@ -498,6 +508,7 @@ TEST(ConstrainedBackends, SolveOfAPlainObjectiveIgnoresConstraints) {
 // short time limit: whatever the outcome, the result is complete (a trajectory, a check, the
 // penalty cost parts) and says which form was solved.
 TEST(ConstrainedBackends, PlanWithAnySolverOnTheSlot) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("ipopt_constrained", "nlopt_slsqp_constrained");
   register_builtins();
   for (const char* name : kConstrainedSolvers) {
     ProblemSpec spec = slot_problem();

@@ -16,6 +16,7 @@
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
 #include "io/problem_writer.hpp"
+#include "support/optional_solvers.hpp"
 #include "support/run_binary.hpp"
 
 namespace omnitraj {
@@ -61,6 +62,7 @@ class PlanDeterminism : public ::testing::TestWithParam<Case> {};
 TEST_P(PlanDeterminism, SameFileOnEveryRunAndThreadSetting) {
   register_builtins();
   const Case c = GetParam();
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS(c.solver);
   TempDir dir;
   // Only the solver's own criteria may stop it: a wall-clock time limit (reached by a slow
   // build, e.g. under the sanitizers) would end the runs at different iterations.

@@ -6,12 +6,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "core/build_config.hpp"
 #include "solvers/external_solvers.hpp"
 #include "solvers/solver.hpp"
 
@@ -401,14 +404,34 @@ INSTANTIATE_TEST_SUITE_P(AllRegistered, SolverConformance, ::testing::ValuesIn(s
                            return info.param;
                          });
 
-// The external backends' own promises.
-TEST(ExternalSolvers, AllAreRegisteredWithDescriptions) {
+// The external backends' own promises: each is registered, with a description, when its
+// library is built in (core/build_config.hpp), and otherwise left out, so that asking for it
+// says that it is not built in and what it takes; never both.
+TEST(ExternalSolvers, RegisteredWhenBuiltInAndOtherwiseSaySo) {
   SolverRegistry registry("solver");
   register_external_solvers(registry);
-  for (const char* name : {"nlopt_lbfgs", "nlopt_tnewton", "nlopt_mma", "ipopt", "ceres_lbfgs"}) {
-    ASSERT_TRUE(registry.contains(name)) << name;
-    EXPECT_EQ(registry.create(name)->name(), name);
+  const std::pair<const char*, const build::OptionalLibrary*> backends[] = {
+      {"nlopt_lbfgs", &build::kNlopt},     {"nlopt_tnewton", &build::kNlopt},
+      {"nlopt_mma", &build::kNlopt},       {"nlopt_slsqp_constrained", &build::kNlopt},
+      {"ipopt", &build::kIpopt},           {"ipopt_constrained", &build::kIpopt},
+      {"ceres_lbfgs", &build::kCeres}};
+  for (const auto& [name, library] : backends) {
+    EXPECT_EQ(registry.contains(name), library->built_in) << name;
+    EXPECT_EQ(registry.left_out().count(name), library->built_in ? 0u : 1u) << name;
+    if (library->built_in) {
+      EXPECT_EQ(registry.create(name)->name(), name);
+      continue;
+    }
+    try {
+      registry.create(name);
+      ADD_FAILURE() << name << " was made";
+    } catch (const UnknownNameError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                std::string("solver '") + name + "' is not built in: " + library->what_it_takes);
+    }
+    EXPECT_NE(registry.known().find(name), std::string::npos) << registry.known();
   }
+  EXPECT_EQ(registry.entries().size() + registry.left_out().size(), std::size(backends));
   for (const auto& e : registry.entries()) EXPECT_FALSE(e.description.empty()) << e.name;
   EXPECT_THROW(register_external_solvers(registry), std::runtime_error);
 }
@@ -428,6 +451,7 @@ class Throws : public Rosenbrock {
 TEST(ExternalSolvers, ObjectiveExceptionsPropagate) {
   SolverRegistry registry("solver");
   register_external_solvers(registry);
+  if (registry.entries().empty()) GTEST_SKIP() << "no external solver is built in";
   for (const auto& e : registry.entries()) {
     Throws f;
     VecX x = Rosenbrock::start(2);
@@ -441,6 +465,7 @@ TEST(ExternalSolvers, ObjectiveExceptionsPropagate) {
 TEST(ExternalSolvers, ZeroIterationsReturnsTheStart) {
   SolverRegistry registry("solver");
   register_external_solvers(registry);
+  if (registry.entries().empty()) GTEST_SKIP() << "no external solver is built in";
   for (const auto& e : registry.entries()) {
     Rosenbrock f(2);
     VecX x = Rosenbrock::start(2);

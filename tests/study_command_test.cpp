@@ -17,6 +17,7 @@
 #include "study/results_db.hpp"
 #include "study/sqlite.hpp"
 #include "support/limited_run.hpp"
+#include "support/optional_solvers.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 
@@ -358,13 +359,14 @@ TEST(StudyCommand, AVariantAddsATerm) {
 TEST(StudyCommand, TheExampleStudiesRead) {
   TempDir dir;
   const std::string root = source_dir() + "/examples/studies/";
-  const CliRun big = run_omnitraj(dir, "study " + shell_quote(root + "attitude-ablation.json") + " --dry-run");
-  ASSERT_EQ(big.exit_code, 0) << big.err;
-  EXPECT_NE(big.out.find("60 problems x 6 variants x 3 repeats = 1080 runs"), std::string::npos) << big.out;
   const CliRun quick = run_omnitraj(dir, "study " + shell_quote(root + "quick.json") + " --dry-run --shard 2/3");
   ASSERT_EQ(quick.exit_code, 0) << quick.err;
   EXPECT_NE(quick.out.find("= 12 runs, shard 2/3 holds 4"), std::string::npos) << quick.out;
   EXPECT_NE(quick.out.find("  run 1 slot-s1-0|lbfgs/lie_algebra|0\n"), std::string::npos) << quick.out;
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("nlopt_lbfgs");  // attitude-ablation.json compares with it
+  const CliRun big = run_omnitraj(dir, "study " + shell_quote(root + "attitude-ablation.json") + " --dry-run");
+  ASSERT_EQ(big.exit_code, 0) << big.err;
+  EXPECT_NE(big.out.find("60 problems x 6 variants x 3 repeats = 1080 runs"), std::string::npos) << big.out;
 }
 
 }  // namespace

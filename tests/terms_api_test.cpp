@@ -17,6 +17,7 @@
 #include "plugins/plugin_loader.hpp"
 #include "problem/scenarios.hpp"
 #include "solvers/solver.hpp"
+#include "support/optional_solvers.hpp"
 #include "support/temp_dir.hpp"
 
 namespace omnitraj {
@@ -224,6 +225,7 @@ TEST(Plugins, ReadingAProblemLoadsNothingLoadingIsExplicit) {
 }
 
 TEST(PlanReportsTheSolverThatRan, PlanAndPlanWith) {
+  OMNITRAJ_SKIP_WITHOUT_SOLVERS("nlopt_slsqp_constrained");
   ProblemSpec spec = scenario("open_space");
   spec.settings.samples_per_piece = 6;
   spec.settings.max_iterations = 3;

@@ -165,7 +165,14 @@ def test_errors_carry_the_cli_text_and_their_parts(tmp_path):
     assert "no_such_term" in str(e.value)
 
 
+def skip_without_solver(name):
+    """A test of a solver from an optional library skips in a build that leaves it out."""
+    if name not in {e["name"] for e in omnitraj.solvers()}:
+        pytest.skip(f"the solver {name} is not built in")
+
+
 def test_problem_api_terms_settings_arrays(tmp_path):
+    skip_without_solver("nlopt_lbfgs")
     p = omnitraj.Problem.from_file(example("slot"))
     assert p.term_names() == ["velocity", "acceleration", "angular_velocity", "corridor"]
     assert p.add_term("velocity", 50.0, max=0.5) == "velocity_2"

@@ -219,6 +219,8 @@ def test_residuals_are_checked_and_used_by_the_constrained_form():
     assert not report["terms"]["wrong_constraints"]["ok"]
     # The hard-constrained form takes the term as constraints: a ceiling held by SLSQP (two
     # pieces per polytope and 4 samples per piece keep the dense solve to a second or two).
+    if "nlopt_slsqp_constrained" not in {e["name"] for e in omnitraj.solvers()}:
+        pytest.skip("the solver nlopt_slsqp_constrained is not built in")
     problem = omnitraj.Problem.from_file(os.path.join(EXAMPLES, "slot.json"))
     problem.set(min_pieces_per_polytope=2, piece_length=5.0)
     free = omnitraj.plan(problem)
