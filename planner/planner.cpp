@@ -57,8 +57,7 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
   }
   if (!solvers().contains(m.spec.settings.solver))
     throw InputError(file, "settings.solver",
-                     fmt::format("unknown solver '{}' (known: {}){}", m.spec.settings.solver,
-                                 solvers().known(), plugin_hint));
+                     solvers().unknown(m.spec.settings.solver) + plugin_hint);
 
   m.corridor = build_corridor(m.spec);
   const PenaltyContext context{m.spec.vehicle, m.spec.gravity, m.corridor.given,
@@ -309,11 +308,9 @@ void override_solver_and_map(ProblemSpec& spec, const std::string& solver,
                              const std::string& attitude_map, const std::string& solver_field,
                              const std::string& map_field) {
   if (!solver.empty() && !solvers().contains(solver))
-    throw InputError("", solver_field,
-                     fmt::format("unknown solver '{}' (known: {})", solver, solvers().known()));
+    throw InputError("", solver_field, solvers().unknown(solver));
   if (!attitude_map.empty() && !attitude_maps().contains(attitude_map))
-    throw InputError("", map_field, fmt::format("unknown attitude map '{}' (known: {})",
-                                                attitude_map, attitude_maps().known()));
+    throw InputError("", map_field, attitude_maps().unknown(attitude_map));
   if (!solver.empty()) spec.settings.solver = solver;
   if (!attitude_map.empty()) spec.settings.attitude_map = attitude_map;
 }
