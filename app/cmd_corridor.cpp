@@ -37,7 +37,9 @@ Run add_corridor_command(CLI::App& app) {
     bool quiet = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("map", a->map, "omnitraj-map/1 file, or a point cloud (.ply, .pcd, x y z text)")
+  cmd->add_option("map", a->map,
+                  "a world: omnitraj-map/1, a mesh (assimp), an OctoMap (.bt, .ot) or a point "
+                  "cloud (.ply, .pcd, x y z text)")
       ->required();
   cmd->add_option("-o,--output", a->output, "problem file to write (omnitraj-problem/1)")
       ->required();

@@ -10,6 +10,7 @@
 #include "app/build_info.hpp"
 #include "app/commands.hpp"
 #include "plugins/builtins.hpp"
+#include "plugins/plugin_api.hpp"  // OMNITRAJ_VERSION_STRING
 #include "core/error.hpp"
 #include "plugins/plugin_loader.hpp"
 
@@ -57,7 +58,8 @@ int main(int argc, char** argv) {
   CLI::App app{"omnitraj: collision-free 6-DoF trajectory generation for omnidirectional "
                "multirotor aerial vehicles"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "omnitraj 0.1.0\n" + omnitraj::cli::built_with_text());
+  app.set_version_flag("--version", std::string("omnitraj ") + OMNITRAJ_VERSION_STRING + "\n" +
+                                        omnitraj::cli::built_with_text());
   // --plugin is global and may follow any subcommand (`omnitraj plan p.json --plugin x.so`):
   // fallthrough lets a subcommand hand options it does not know to this app. Subcommands
   // inherit the setting when they are created, so it is set before the commands are added.
