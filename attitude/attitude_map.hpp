@@ -39,12 +39,6 @@ struct AttitudeState {
 struct AttitudeAdjoint {
   Mat3 R = Mat3::Zero();
   Vec3 omega = Vec3::Zero(), omega_dot = Vec3::Zero(), omega_ddot = Vec3::Zero();
-  // backward() is linear in the adjoint: where it is zero it would add only zeros.
-  bool is_zero(AttitudeOrder order) const {
-    return (R.array() == 0.0).all() && (omega.array() == 0.0).all() &&
-           (omega_dot.array() == 0.0).all() &&
-           (order == AttitudeOrder::second || (omega_ddot.array() == 0.0).all());
-  }
 };
 
 // Scratch that a map fills in forward() and reads back in backward() at the same sample, so

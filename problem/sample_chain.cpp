@@ -34,19 +34,24 @@ void pull_back_state(const StateGradient& grad, const AttitudeMap* map, const Si
   gz[1] << grad.v.transpose(), 0.0, 0.0, 0.0;
   gz[2] << grad.a.transpose(), 0.0, 0.0, 0.0;
   gz[3] << grad.j.transpose(), 0.0, 0.0, 0.0;
-  if (!map) return;
+  const bool third = order == AttitudeOrder::third;
+  // The map's backward is linear in the adjoint: where the attitude's part is zero (only terms
+  // on p, v, a or j are active here) it would add only zeros.
+  if (!map || ((grad.R.array() == 0.0).all() && (grad.omega.array() == 0.0).all() &&
+               (grad.omega_dot.array() == 0.0).all() &&
+               (!third || (grad.omega_ddot.array() == 0.0).all())))
+    return;
   AttitudeAdjoint adjoint;
   adjoint.R = grad.R;
   adjoint.omega = grad.omega;
   adjoint.omega_dot = grad.omega_dot;
-  if (order == AttitudeOrder::third) adjoint.omega_ddot = grad.omega_ddot;
-  if (adjoint.is_zero(order)) return;
+  if (third) adjoint.omega_ddot = grad.omega_ddot;
   SigmaJet g;
   map->backward(jet, order, adjoint, cache, g);
   gz[0].tail<3>() = g.s.transpose();
   gz[1].tail<3>() = g.ds.transpose();
   gz[2].tail<3>() = g.dds.transpose();
-  if (order == AttitudeOrder::third) gz[3].tail<3>() = g.ddds.transpose();
+  if (third) gz[3].tail<3>() = g.ddds.transpose();
 }
 
 }  // namespace omnitraj

@@ -187,6 +187,9 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
   const int n = 2 * model_.spec.settings.order, kappa = model_.spec.settings.samples_per_piece;
   const std::size_t nterms = model_.terms.size();
   Scratch& sc = d.scratch[static_cast<std::size_t>(worker)];
+  // Of the terms enabled now, once for the block.
+  sc.needs_attitude = reads_attitude(model_.needs);
+  sc.order = (model_.needs & kNeedAngularJerk) ? AttitudeOrder::third : AttitudeOrder::second;
   for (int i = begin; i < end; ++i) {
     // The piece's integrals sum in this thread's own memory and are stored once at the end:
     // piece_terms is shared with the other threads' pieces.
@@ -216,9 +219,7 @@ double TrajectoryObjective::add_sample(int i, int j, Scratch& sc) {
                         fixed_.deriv >= 3 ? sampler.z(3).row(j).data() : nullptr};
   const SigmaJet jet = assemble_state(z, st);
   const bool attitude = attitude_here(jet, sc);
-  const AttitudeOrder order =
-      (model_.needs & kNeedAngularJerk) ? AttitudeOrder::third : AttitudeOrder::second;
-  if (attitude) assemble_attitude(*model_.attitude, jet, order, &sc.cache, st);
+  if (attitude) assemble_attitude(*model_.attitude, jet, sc.order, &sc.cache, st);
 
   sc.grad.setZero();
   double F = 0.0;
@@ -237,7 +238,8 @@ double TrajectoryObjective::add_sample(int i, int j, Scratch& sc) {
   }
   if (F == 0.0) return 0.0;
   PieceSampler::Row6 gz[PieceSampler::kMaxDerivative];
-  pull_back_state(sc.grad, attitude ? model_.attitude.get() : nullptr, jet, order, &sc.cache, gz);
+  pull_back_state(sc.grad, attitude ? model_.attitude.get() : nullptr, jet, sc.order, &sc.cache,
+                  gz);
   sc.sampler.set_adjoint(j, gz);
   return F * w / T;
 }
@@ -246,7 +248,7 @@ double TrajectoryObjective::add_sample(int i, int j, Scratch& sc) {
 // |omega| with the position does not show every such term inactive (they would return 0
 // there, so skipping the map changes no result).
 bool TrajectoryObjective::attitude_here(const SigmaJet& jet, Scratch& sc) {
-  if (!reads_attitude(model_.needs)) return false;
+  if (!sc.needs_attitude) return false;
   const BoundInput in{model_.attitude.get(), &jet.s, &jet.ds};
   const AttitudeBounds bounds(&angular_speed_of, &in);
   for (std::size_t k : carry_.culling)

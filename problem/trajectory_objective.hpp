@@ -77,6 +77,8 @@ class TrajectoryObjective final : public Objective {
     SampleState state;
     StateGradient grad;
     AttitudeCache cache;
+    bool needs_attitude = false;  // an enabled term reads the attitude (set per block)
+    AttitudeOrder order = AttitudeOrder::second;  // how far the map goes for them
     std::size_t without_attitude = 0;  // samples of the last evaluate() that skipped it
     // Per term (the first kCounted): samples where it stopped the culling.
     static constexpr std::size_t kCounted = 32;
