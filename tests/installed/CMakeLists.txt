@@ -3,9 +3,10 @@
 #   - internal headers are not installed (checked here, at configure time);
 #   - every installed header compiles alone, twice in a row, with nothing but the prefix and
 #     the package's dependencies on the include path (target headers_alone; the deprecated
-#     core/plugin_api.hpp is the first include of old_include.cpp instead);
+#     core/plugin_api.hpp is the first include of the old_include plugin instead);
 #   - a plugin that includes the plugin API by its earlier path (core/plugin_api.hpp) and one
-#     that includes plugins/plugin_api.hpp both build (old_include, new_include); the script
+#     that includes plugins/plugin_api.hpp both build (old_include, new_include: one source,
+#     include_path_plugin.cpp, built both ways); the script
 #     builds each on its own and reads the warnings.
 cmake_minimum_required(VERSION 3.16)
 project(omnitraj_installed_headers LANGUAGES CXX)
@@ -28,7 +29,7 @@ file(GLOB_RECURSE headers RELATIVE ${OMNITRAJ_INCLUDE_DIR} ${OMNITRAJ_INCLUDE_DI
 if(NOT headers)
   message(FATAL_ERROR "no header installed under ${OMNITRAJ_INCLUDE_DIR}")
 endif()
-# old_include.cpp includes this one first, alone, and its warning is the subject there.
+# The old_include plugin includes this one first, alone, and its warning is the subject there.
 list(REMOVE_ITEM headers core/plugin_api.hpp)
 set(sources "")
 foreach(header ${headers})
@@ -42,5 +43,7 @@ add_library(headers_alone OBJECT ${sources})
 target_link_libraries(headers_alone PRIVATE omnitraj::omnitraj)
 target_compile_features(headers_alone PRIVATE cxx_std_17)
 
-omnitraj_add_plugin(old_include old_include.cpp)
-omnitraj_add_plugin(new_include new_include.cpp)
+omnitraj_add_plugin(old_include include_path_plugin.cpp)
+target_compile_definitions(old_include PRIVATE OMNITRAJ_TEST_OLD_INCLUDE PLUGIN_NAME="old_include")
+omnitraj_add_plugin(new_include include_path_plugin.cpp)
+target_compile_definitions(new_include PRIVATE PLUGIN_NAME="new_include")

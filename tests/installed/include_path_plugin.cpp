@@ -1,9 +1,14 @@
-// A plugin that includes the plugin API by its earlier path, core/plugin_api.hpp: it must still
-// build against the installed package and load, and its build must show the deprecation
-// warning (tools/ci-plugins.sh looks for it).
+// One plugin built twice (CMakeLists.txt): as old_include it includes the plugin API by its
+// earlier path, core/plugin_api.hpp, and must still build against the installed package, load,
+// and show the deprecation warning; as new_include it includes plugins/plugin_api.hpp and must
+// build without it (tools/ci-plugins.sh reads both builds). PLUGIN_NAME names the build.
 #include <memory>
 
+#if defined(OMNITRAJ_TEST_OLD_INCLUDE)
 #include "core/plugin_api.hpp"
+#else
+#include "plugins/plugin_api.hpp"
+#endif
 
 namespace {
 
@@ -24,12 +29,12 @@ class AboveGround final : public omnitraj::Penalty {
 
 }  // namespace
 
-OMNITRAJ_PLUGIN("old_include", host) {
+OMNITRAJ_PLUGIN(PLUGIN_NAME, host) {
   host.add_penalty(
-      "old_include_above_ground",
+      PLUGIN_NAME "_above_ground",
       [](const omnitraj::Params& p, const omnitraj::PenaltyContext&) {
         p.allow_only({});
         return std::unique_ptr<omnitraj::Penalty>(new AboveGround());
       },
-      "p_z >= 0 (m), from a plugin that includes core/plugin_api.hpp");
+      "p_z >= 0 (m), from the plugin " PLUGIN_NAME);
 }
