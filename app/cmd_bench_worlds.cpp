@@ -2,7 +2,9 @@
 // goal, each run in its own process: the world made and written as a mesh file, then read back
 // (assimp), the grid, the path search, the corridor, the plan, and the obstacle check of the
 // result against the mesh itself (FCL), every stage timed. Runs the pairs the generator labels
-// passable by default.
+// passable by default. With --ompl-reference, OMPL's own RRT-Connect (bench/ompl_reference.hpp)
+// runs on the same pair in the same process, its time to a simplified geometric path beside
+// ours to a verified trajectory.
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,11 +20,13 @@
 #include <nlohmann/json.hpp>
 
 #include "app/body_options.hpp"
+#include "app/front_end_options.hpp"
 #include "app/bench_timing.hpp"
 #include "app/commands.hpp"
 #include "app/isolated_run.hpp"
 #include "app/name_list.hpp"
 #include "app/output_path.hpp"
+#include "core/build_config.hpp"
 #include "core/error.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/mesh_worlds.hpp"
@@ -32,6 +36,9 @@
 #include "io/mesh_reader.hpp"
 #include "io/trajectory_writer.hpp"
 #include "planner/planner.hpp"
+#if OMNITRAJ_WITH_OMPL
+#include "bench/ompl_reference.hpp"
+#endif
 #include "verify/independent_check.hpp"
 
 namespace omnitraj::cli {
@@ -46,6 +53,9 @@ struct WorldsArgs {
   std::uint64_t seed = 1;
   double timeout = 120.0;
   FrontendOptions front;
+  FrontEndArgs front_end;
+  bool ompl_reference = false;
+  double ompl_budget = 30.0;
   BodyOptions body_files;
   Body body;  // resolved in the parent, before the children are forked
   bool quiet = false;
@@ -139,10 +149,23 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
     row["t_corridor_ms" + suffix] = f.fr.t_corridor_ms;
     row["t_frontend_ms" + suffix] = f.read_ms + f.fr.frontend_ms() + f.fr.t_corridor_ms;
     row["t_opt_ms" + suffix] = opt_ms[static_cast<std::size_t>(run)];
+    row["t_se3_ms" + suffix] = f.fr.t_se3_ms;
   }
   const FrontendResult& fr = runs[0].fr;
+  row["front_end"] = fr.front_end;
+  if (!fr.grid_failure.empty()) row["grid_failure"] = fr.grid_failure;
   row["polytopes"] = fr.corridor.polytopes.size();
-  row["path_length"] = polyline_length(fr.path);
+  row["path_length"] = fr.path_length();
+  row["turns"] = fr.turns();
+  if (fr.se3) {
+    row["se3_planner"] = fr.se3->planner;
+    row["se3_guided"] = fr.se3->guided;
+    row["se3_checks"] = fr.se3->checks;
+    row["t_se3_guide_ms"] = fr.se3->t_guide_ms;
+    row["t_se3_search_ms"] = fr.se3->t_search_ms;
+    row["t_se3_simplify_ms"] = fr.se3->t_simplify_ms;
+    row["se3_rotation_deg"] = fr.se3->rotation * 180.0 / M_PI;
+  }
   t = Clock::now();
   const MapChecker checker(world.map, spec.vehicle.shape, MapCheckOptions{});
   const MapCheckReport report = checker.check(result.trajectory);
@@ -164,6 +187,18 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   row["dense_collision_free"] = dense.collision_free;
   row["false_claim"] =
       row["verified"].get<bool>() && (!dense.collision_free || !row["independent_ok"].get<bool>());
+#if OMNITRAJ_WITH_OMPL
+  if (a.ompl_reference) {
+    const bench::OmplReference ref = bench::ompl_rrt_connect_reference(
+        world.map, spec.vehicle.shape, pair.start, spec.start.attitude, pair.goal,
+        spec.goal.attitude, a.ompl_budget);
+    row["ompl_solved"] = ref.solved;
+    row["t_ompl_solve_ms"] = ref.t_solve_ms;
+    row["t_ompl_simplify_ms"] = ref.t_simplify_ms;
+    row["t_ompl_ms"] = ref.total_ms();
+    row["ompl_length"] = ref.length;
+  }
+#endif
   return row.dump();
 }
 
@@ -184,6 +219,12 @@ Run add_bench_worlds_command(CLI::App& bench) {
   cmd->add_option("--resolution", a->front.resolution, "grid cell edge, m")->capture_default_str();
   cmd->add_option("--clearance", a->front.clearance, "m the path keeps from obstacles")
       ->capture_default_str();
+  add_front_end_options(cmd, a->front_end, a->front);
+  cmd->add_flag("--ompl-reference", a->ompl_reference,
+                "also time OMPL's own RRT-Connect to a simplified geometric path on each pair "
+                "(OMPL.app's setup: no margin, uniform samples), in the same process");
+  cmd->add_option("--ompl-budget", a->ompl_budget, "s the reference RRT-Connect may take")
+      ->capture_default_str();
   cmd->add_option("--jobs", a->jobs, "runs at once (each in its own process)")
       ->capture_default_str();
   cmd->add_option("--timeout", a->timeout, "s after which a run is killed and counted as hung")
@@ -194,6 +235,10 @@ Run add_bench_worlds_command(CLI::App& bench) {
   return [a]() {
     a->body = resolve_body(a->body_files);
     apply_body(a->body, a->front);
+    resolve_front_end(a->front_end, a->front);
+    if (a->ompl_reference && !build::kOmpl.built_in)
+      throw InputError("", "--ompl-reference", build::kOmpl.what_it_takes);
+    if (!(a->ompl_budget > 0.0)) throw InputError("", "--ompl-budget", "must be > 0");
     const std::vector<std::string> kinds = split(a->kinds, ',');
     for (const std::string& k : kinds)
       if (std::find(world_kinds().begin(), world_kinds().end(), k) == world_kinds().end())
@@ -225,9 +270,9 @@ Run add_bench_worlds_command(CLI::App& bench) {
     std::vector<std::function<std::string()>> jobs;
     for (const RunSpec& r : runs) jobs.push_back([a, r]() { return run_pair(*a, r); });
     std::cout << fmt::format("omnitraj bench worlds: {} runs ({} pairs; kinds {}; seeds {}..{}), "
-                             "{} at once; {}\n",
+                             "{} at once; {}; front end {}\n",
                              runs.size(), a->labels, a->kinds, a->seed, a->seed + a->seeds - 1,
-                             a->jobs, a->body.describe());
+                             a->jobs, a->body.describe(), a->front_end.front_end);
     std::vector<json> rows(runs.size());
     const auto outcomes = run_isolated(jobs, a->jobs, a->timeout, [&](int i, const IsolatedOutcome& o) {
       json row;
@@ -251,13 +296,19 @@ Run add_bench_worlds_command(CLI::App& bench) {
       std::cout << fmt::format(
           "  {:<10} seed {:<3} pair {:<2} {:<10} {}\n", r.kind, r.seed, r.pair,
           row.value("label", ""),
-          planned ? fmt::format("front {:7.1f} ms  opt {:7.1f} ms  check {:6.1f} ms  {}  {}",
+          planned ? fmt::format("{:<4} front {:7.1f} ms  opt {:7.1f} ms  check {:6.1f} ms  {}  {}{}",
+                                row.value("front_end", std::string()),
                                 row["t_frontend_ms"].get<double>(), row["t_opt_ms"].get<double>(),
                                 row["t_map_check_ms"].get<double>(),
                                 row["status"].get<std::string>(),
                                 row["verified"].get<bool>() ? "verified"
                                 : row["collision_free"].get<bool>() ? "LIMITS EXCEEDED"
-                                                                    : "COLLISION")
+                                                                    : "COLLISION",
+                                row.contains("t_ompl_ms")
+                                    ? fmt::format("  (OMPL RRT-Connect {:.1f} ms{})",
+                                                  row["t_ompl_ms"].get<double>(),
+                                                  row["ompl_solved"].get<bool>() ? "" : ", no path")
+                                    : std::string())
                   : fmt::format("{}: {}", row["status"].get<std::string>(),
                                 row.value("error", std::string())));
     });
@@ -267,7 +318,10 @@ Run add_bench_worlds_command(CLI::App& bench) {
     std::map<std::string, std::pair<int, int>> per_kind;
     std::vector<double> front, opt, check, front_warm, opt_warm;
     int verified = 0, statuses_failed = 0, false_claims = 0;
-    std::map<std::string, int> failures;
+    std::map<std::string, int> failures, used;
+    // To a verified trajectory (front end + optimisation) beside OMPL's reference, per run.
+    std::vector<double> ours, ours_warm, ompl;
+    int ompl_solved = 0, ours_faster = 0, paired = 0;
     std::string text;
     for (const json& row : rows) {
       text += row.dump() + "\n";
@@ -283,6 +337,20 @@ Run add_bench_worlds_command(CLI::App& bench) {
         check.push_back(row["t_map_check_ms"].get<double>());
         front_warm.push_back(row["t_frontend_ms_warm"].get<double>());
         opt_warm.push_back(row["t_opt_ms_warm"].get<double>());
+        ++used[row.value("front_end", std::string("?"))];
+      }
+      if (row.contains("t_ompl_ms")) {
+        ompl.push_back(row["t_ompl_ms"].get<double>());
+        ompl_solved += row["ompl_solved"].get<bool>();
+      }
+      if (ok) {
+        ours.push_back(row["t_frontend_ms"].get<double>() + row["t_opt_ms"].get<double>());
+        ours_warm.push_back(row["t_frontend_ms_warm"].get<double>() +
+                            row["t_opt_ms_warm"].get<double>());
+        if (row.contains("t_ompl_ms")) {
+          ++paired;
+          ours_faster += ours_warm.back() < row["t_ompl_ms"].get<double>();
+        }
       }
     }
     std::string kinds_text, failure_text;
@@ -301,6 +369,20 @@ Run add_bench_worlds_command(CLI::App& bench) {
         verified, n, n ? 100.0 * verified / n : 0.0, kinds_text, false_claims,
         failure_text.empty() ? " none" : failure_text, median(front), median(opt),
         median(check), median(front_warm), median(opt_warm));
+    std::string used_text;
+    for (const auto& [f, c] : used) used_text += fmt::format(" {} {}", f, c);
+    std::cout << fmt::format("  front end that served (of the runs that reached the optimiser):{}\n",
+                             used_text.empty() ? " none" : used_text);
+    if (!ompl.empty())
+      std::cout << fmt::format(
+          "  to a verified trajectory (front end + optimisation, verified runs): median {:.1f} "
+          "ms fresh, {:.1f} ms warm\n"
+          "  OMPL RRT-Connect to a simplified geometric path (same pairs, same processes): "
+          "median {:.1f} ms, {} of {} solved\n"
+          "  ratio of medians (warm / OMPL): {:.2f}; runs where the verified trajectory came "
+          "first: {} of {}\n",
+          median(ours), median(ours_warm), median(ompl), ompl_solved, ompl.size(),
+          median(ours_warm) / median(ompl), ours_faster, paired);
     if (!a->jsonl.empty()) {
       write_file_atomically(a->jsonl, text);
       std::cout << "  rows written to " << a->jsonl << "\n";

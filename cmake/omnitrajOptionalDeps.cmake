@@ -1,10 +1,12 @@
-# The optional libraries: NLopt, Ipopt and Ceres (solver backends, solvers/) and SQLite (the
-# studies' results database, study/, and the `omnitraj study` commands).
+# The optional libraries: NLopt, Ipopt and Ceres (solver backends, solvers/), SQLite (the
+# studies' results database, study/, and the `omnitraj study` commands) and OMPL (the SE(3)
+# front end, frontend/se3_search.cpp: `--front-end se3|auto`).
 #   -DOMNITRAJ_WITH_<NAME>=ON   (the default) the library is required: configuring fails, saying
 #                               how to install it or turn it off, when it is not found;
 #   -DOMNITRAJ_WITH_<NAME>=OFF  omnitraj is built without it: its solvers are not registered
 #                               (asking for one by name says it is not built in and how to
-#                               have it), or there are no study commands.
+#                               have it), or there are no study commands, or no SE(3) front
+#                               end (asking for it says so).
 # ON rather than "when found", so that a build never lacks a backend by accident.
 # `omnitraj --version` and `omnitraj list` say what was built in; core/build_config.hpp (written
 # from core/build_config.hpp.in into the build tree) tells the code.
@@ -12,6 +14,7 @@ option(OMNITRAJ_WITH_NLOPT "Build the NLopt backends (nlopt_*)" ON)
 option(OMNITRAJ_WITH_IPOPT "Build the Ipopt backends (ipopt, ipopt_constrained)" ON)
 option(OMNITRAJ_WITH_CERES "Build the Ceres backend (ceres_lbfgs)" ON)
 option(OMNITRAJ_WITH_SQLITE "Build the studies' results database and the study commands" ON)
+option(OMNITRAJ_WITH_OMPL "Build the SE(3) front end (OMPL's planners)" ON)
 
 function(omnitraj_require_found name found option debian_package)
   if(NOT found)
@@ -47,8 +50,14 @@ if(OMNITRAJ_WITH_SQLITE)
   set(OMNITRAJ_SQLITE_VERSION ${SQLite3_VERSION})
 endif()
 
+if(OMNITRAJ_WITH_OMPL)
+  find_package(ompl QUIET)
+  omnitraj_require_found(OMPL "${ompl_FOUND}" OMNITRAJ_WITH_OMPL libompl-dev)
+  set(OMNITRAJ_OMPL_VERSION ${OMPL_VERSION})
+endif()
+
 set(without "")
-foreach(name NLOPT IPOPT CERES SQLITE)
+foreach(name NLOPT IPOPT CERES SQLITE OMPL)
   if(NOT OMNITRAJ_WITH_${name})
     string(TOLOWER ${name} lower)
     list(APPEND without ${lower})

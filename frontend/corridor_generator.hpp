@@ -39,6 +39,7 @@ struct CorridorOptions {
 struct Corridor {
   std::vector<ConvexPolytope> polytopes;  // one per path segment, in order
   std::vector<Vec3> path;                 // the polyline the polytopes were grown from
+  std::vector<Vec4> attitudes;            // the body's at each path point (SE(3) paths only)
   std::vector<BodyFit> joints;            // where and how the body fits in each overlap
   int obstacles_considered = 0;           // convex solids tested (sum over polytopes)
 };

@@ -20,6 +20,9 @@ std::shared_ptr<fcl::Convexd> fcl_hull(const std::vector<Vec3>& shape);
 std::shared_ptr<fcl::CollisionGeometryd> fcl_geometry(const ConvexObstacle& solid,
                                                       fcl::Transform3d& T);
 
+// A mesh's triangles in one bounding volume hierarchy (OBB + RSS).
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> fcl_mesh(const TriangleMesh& mesh);
+
 inline fcl::Transform3d fcl_pose(const Vec3& p, const Mat3& R) {
   fcl::Transform3d T = fcl::Transform3d::Identity();
   T.linear() = R;

@@ -39,6 +39,20 @@ std::shared_ptr<fcl::CollisionGeometryd> fcl_geometry(const ConvexObstacle& o, f
   return nullptr;
 }
 
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> fcl_mesh(const TriangleMesh& mesh) {
+  auto out = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.faces.size());
+  for (const auto& f : mesh.faces)
+    triangles.emplace_back(static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]),
+                           static_cast<std::size_t>(f[2]));
+  out->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  out->addSubModel(vertices, triangles);
+  out->endModel();
+  return out;
+}
+
 struct FclMeshDistance::Impl {
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> mesh;
   std::shared_ptr<fcl::Convexd> body;
@@ -47,16 +61,7 @@ struct FclMeshDistance::Impl {
 
 FclMeshDistance::FclMeshDistance(const TriangleMesh& mesh, const std::vector<Vec3>& shape)
     : impl_(std::make_unique<Impl>()) {
-  impl_->mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.faces.size());
-  for (const auto& f : mesh.faces)
-    triangles.emplace_back(static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]),
-                           static_cast<std::size_t>(f[2]));
-  impl_->mesh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  impl_->mesh->addSubModel(vertices, triangles);
-  impl_->mesh->endModel();
+  impl_->mesh = fcl_mesh(mesh);
 
   impl_->body = fcl_hull(shape);
   impl_->mesh_object = std::make_unique<fcl::CollisionObjectd>(impl_->mesh);

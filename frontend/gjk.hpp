@@ -16,6 +16,7 @@ struct GjkResult {
   double upper = 0.0;       // distance <= upper
   bool intersecting = false;
   int iterations = 0;
+  Vec3 nearest = Vec3::Zero();  // the last nearest point of A - B to the origin (a - b)
 };
 
 namespace gjk_detail {
@@ -63,6 +64,7 @@ GjkResult gjk_distance(const SupportA& support_a, const SupportB& support_b,
     if (next.squaredNorm() >= v.squaredNorm()) break;  // no progress: rounding
     v = next;
   }
+  r.nearest = v;
   r.upper = r.intersecting ? 0.0 : v.norm();
   r.lower = r.intersecting ? 0.0 : std::min(std::max(0.0, lower), r.upper);
   return r;

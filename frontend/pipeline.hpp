@@ -3,12 +3,15 @@
 #pragma once
 
 #include <array>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "problem/problem_spec.hpp"
 #include "frontend/corridor_generator.hpp"
 #include "frontend/obstacle_map.hpp"
 #include "frontend/path_search.hpp"
+#include "frontend/se3_search.hpp"
 
 namespace omnitraj {
 
@@ -19,6 +22,21 @@ namespace omnitraj {
 //    (about 16 x 87 s), and the last 80 % of the iterations at 1e-5 shorten the flight by about
 //    1.5 %. docs/frontend.md has the measurements.
 Settings corridor_problem_settings();
+
+// Which front end finds the path the corridor is grown around:
+//   grid  the occupancy grid inflated by `clearance`, its path search and today's corridor
+//         (generate_corridor); the optimiser finds the attitudes;
+//   se3   the whole body's path in SE(3) (frontend/se3_search.hpp, OMPL) and the corridor
+//         around the body swept along it (frontend/body_corridor.hpp); its attitudes start the
+//         optimiser's joints;
+//   automatic  the grid first; SE(3) where the grid finds no path or its corridor cannot hold
+//         the body.
+enum class FrontEnd { grid, se3, automatic };
+const char* front_end_name(FrontEnd f);  // "grid", "se3", "auto"
+// "grid", "se3" or "auto"; std::invalid_argument naming the choices otherwise.
+FrontEnd parse_front_end(const std::string& name);
+// Whether this build has the SE(3) front end (OMPL), and what it takes to have it.
+bool se3_front_end_built();
 
 struct FrontendOptions {
   double resolution = 0.2;  // m, grid cell
@@ -34,19 +52,36 @@ struct FrontendOptions {
   // The body's attitudes at start and goal ([w, x, y, z]): the corridor must hold the body
   // there at them, and the problem starts and ends at them.
   Vec4 start_attitude = Vec4(1, 0, 0, 0), goal_attitude = Vec4(1, 0, 0, 0);
+  FrontEnd front_end = FrontEnd::grid;
+  // The SE(3) front end: its search (the margin is raised to what the corridor needs: its
+  // clearance + joint margin + 0.01 m), the corridor's poses along the path
+  // (frontend/body_corridor.hpp) and the corridor's distance from the obstacles. That is less
+  // than the grid's corridor keeps (corridor.clearance), because the openings it is for leave
+  // the turned body a few centimetres: the body stays inside by the planner's safety margin,
+  // and the check against the map itself still decides.
+  Se3SearchOptions se3;
+  double sweep_step = 0.1;               // m
+  double se3_corridor_clearance = 0.02;  // m
 };
 
 struct FrontendResult {
-  GridPath grid_path;              // A* through cell centres
-  std::vector<Vec3> path;          // shortened: the corridor's seeds
+  std::string front_end = "grid";  // the one whose corridor the problem has: "grid" or "se3"
+  std::string grid_failure;        // automatic, when SE(3) served: why the grid did not
+  GridPath grid_path;              // A* through cell centres (grid)
+  std::vector<Vec3> path;          // the corridor's seeds: shortened grid path, or SE(3) path
+  std::optional<Se3Path> se3;      // the SE(3) search's path (se3)
   Corridor corridor;
   ProblemSpec problem;             // ready for Planner / `omnitraj plan`
   std::array<int, 3> grid_dims{0, 0, 0};
-  double t_grid_ms = 0.0, t_search_ms = 0.0, t_corridor_ms = 0.0;
-  double frontend_ms() const { return t_grid_ms + t_search_ms; }  // grid + A* + shortening
+  // Each stage's time; with `automatic` the grid's stages count also when they failed.
+  double t_grid_ms = 0.0, t_search_ms = 0.0, t_se3_ms = 0.0, t_corridor_ms = 0.0;
+  double frontend_ms() const { return t_grid_ms + t_search_ms + t_se3_ms; }  // to the path
+  double path_length() const { return se3 ? se3->length : polyline_length(path); }
+  int turns() const { return se3 ? se3->turns : 0; }  // joints turned by more than 10 degrees
 };
 
-// Throws PathNotFound or CorridorError (messages say what and where). `vehicle` gives the
+// Throws PathNotFound or CorridorError (messages say what and where; with `automatic`, the
+// SE(3) front end's, after the grid's reason). `vehicle` gives the
 // body, options.start_attitude and goal_attitude its attitudes at the ends.
 FrontendResult run_frontend(const ObstacleMap& map, const Vec3& start, const Vec3& goal,
                             const FrontendOptions& options, const Vehicle& vehicle);

@@ -371,6 +371,30 @@ std::vector<PolytopeSpec> read_corridor(const Reader& r, const json& doc) {
   return corridor;
 }
 
+std::vector<CorridorJoint> read_corridor_joints(const Reader& r, const json& doc) {
+  const json* v = Reader::find(doc, "corridor_joints");
+  if (!v) return {};
+  const std::string f = "corridor_joints";
+  r.expect_array(*v, f, "joint poses {\"position\": [x, y, z], \"attitude\": [w, x, y, z]}");
+  r.at_most(*v, f, kMaxPolytopes, "joints");
+  std::vector<CorridorJoint> joints;
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    const std::string fi = at_index(f, i);
+    const json& j = (*v)[i];
+    r.expect_object(j, fi);
+    r.only_known_keys(j, fi, {"position", "attitude"});
+    CorridorJoint c;
+    c.position = r.vector<3>(r.required(j, fi, "position"), join(fi, "position"));
+    const std::string fq = join(fi, "attitude");
+    const Vec4 raw = r.vector<4>(r.required(j, fi, "attitude"), fq);
+    const double n = raw.stableNorm();
+    if (!(n > 0.0)) r.fail(fq, "is a zero quaternion (it has no attitude to normalise)");
+    c.attitude = raw / n;
+    joints.push_back(c);
+  }
+  return joints;
+}
+
 // ---------------------------------------------------------------------------------------
 // penalties
 
@@ -577,7 +601,8 @@ ProblemSpec parse_problem(const json& doc, const std::string& source_name,
     }
   }
   r.only_known_keys(doc, "", {"format", "name", "description", "vehicle", "gravity", "start",
-                              "goal", "corridor", "penalties", "plugins", "settings"});
+                              "goal", "corridor", "corridor_joints", "penalties", "plugins",
+                              "settings"});
   for (const char* key : {"name", "description"})
     if (const json* x = Reader::find(doc, key)) r.text(*x, key, /*allow_empty=*/true);
 
@@ -588,6 +613,7 @@ ProblemSpec parse_problem(const json& doc, const std::string& source_name,
   spec.start = read_boundary(r, doc, "start");
   spec.goal = read_boundary(r, doc, "goal");
   spec.corridor = read_corridor(r, doc);
+  spec.corridor_joints = read_corridor_joints(r, doc);
   spec.penalties = read_penalties(r, doc);
   if (const json* p = Reader::find(doc, "plugins")) r.at_most(*p, "plugins", kMaxPlugins, "plugins");
   spec.plugins = read_plugins(r, doc, base_dir);

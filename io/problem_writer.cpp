@@ -50,6 +50,12 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
     corridor.push_back({{"A", A}, {"b", vec(p.b)}});
   }
   j["corridor"] = corridor;
+  if (!spec.corridor_joints.empty()) {
+    nlohmann::json joints = nlohmann::json::array();
+    for (const CorridorJoint& c : spec.corridor_joints)
+      joints.push_back({{"position", vec(c.position)}, {"attitude", vec(c.attitude)}});
+    j["corridor_joints"] = joints;
+  }
   nlohmann::json terms = nlohmann::json::array();
   for (const TermSpec& t : spec.penalties) {
     if (t.object || t.maker)

@@ -33,6 +33,16 @@ CorridorModel build_corridor(const ProblemSpec& spec) {
                                    i, model.margin, o.message));
     model.overlaps.push_back(std::move(*o.polytope));
   }
+  if (!spec.corridor_joints.empty() && spec.corridor_joints.size() != model.overlaps.size())
+    throw InputError(file, "corridor_joints",
+                     fmt::format("has {} entries; it needs one per overlap of consecutive "
+                                 "polytopes ({})", spec.corridor_joints.size(),
+                                 model.overlaps.size()));
+  for (size_t k = 0; k < spec.corridor_joints.size(); ++k)
+    if (!model.overlaps[k].contains(spec.corridor_joints[k].position))
+      throw InputError(file, fmt::format("corridor_joints[{}].position", k),
+                       fmt::format("is not inside the overlap of corridor[{}] and corridor[{}] "
+                                   "(after the {} m safety margin)", k, k + 1, model.margin));
   check_body_inside(spec, model.given.front(), 0, spec.start, "start");
   check_body_inside(spec, model.given.back(), static_cast<int>(model.given.size()) - 1,
                     spec.goal, "goal");

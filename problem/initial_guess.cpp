@@ -137,8 +137,12 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   const int N = static_cast<int>(C.given.size());
 
   // The initial path and its segments, one per polytope.
+  // A front end's joint poses (spec.corridor_joints), when given, replace the overlaps'
+  // centres and the slerp's attitudes there.
+  const std::vector<CorridorJoint>& hints = m.spec.corridor_joints;
   std::vector<Vec3> path{m.spec.start.position};
-  for (const auto& o : C.overlaps) path.push_back(o.centroid());
+  for (std::size_t k = 0; k < C.overlaps.size(); ++k)
+    path.push_back(hints.empty() ? C.overlaps[k].centroid() : hints[k].position);
   path.push_back(m.spec.goal.position);
   std::vector<int> pieces_in(N);
   for (int k = 0; k < N; ++k) {
@@ -151,6 +155,7 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   std::vector<HullMap> hulls;
   std::vector<Vec3> joints;
   std::vector<const ConvexPolytope*> joint_region;
+  std::vector<int> joint_hint;  // the index into hints of a joint at an overlap, else -1
   for (int k = 0; k < N; ++k) {
     for (int p = 0; p < pieces_in[k]; ++p) piece_polytope.push_back(k);
     for (int p = 1; p < pieces_in[k]; ++p) {
@@ -158,11 +163,13 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
       hulls.push_back(S.inner_waypoints == "hull" ? HullMap(C.shrunk[k].vertices)
                                                   : HullMap::free_point());
       joint_region.push_back(&C.shrunk[k]);
+      joint_hint.push_back(-1);
     }
     if (k + 1 < N) {
       joints.push_back(path[k + 1]);
       hulls.emplace_back(C.overlaps[k].vertices);
       joint_region.push_back(&C.overlaps[k]);
+      joint_hint.push_back(hints.empty() ? -1 : k);
     }
   }
   m.layout = DecisionLayout(std::move(piece_polytope), std::move(hulls));
@@ -181,9 +188,26 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   Vec3 previous = sigma_start;
   std::vector<Vec3> sigmas;
   std::vector<Vec4> q_at{m.spec.start.attitude.normalized()};
+  // The attitudes known along the path (start, the hinted joints, goal) at their arc lengths;
+  // every other joint's guess is the slerp between the two around it.
+  std::vector<std::pair<double, Vec4>> keys{{0.0, m.spec.start.attitude}};
+  for (int j = 0; j + 1 < M; ++j)
+    if (joint_hint[j] >= 0) keys.emplace_back(arc[j + 1], hints[joint_hint[j]].attitude);
+  keys.emplace_back(arc.back(), m.spec.goal.attitude);
+  auto guess_at = [&](int j) {
+    if (hints.empty()) {
+      const double u = arc.back() > 1e-12 ? arc[j + 1] / total : double(j + 1) / M;
+      return slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
+    }
+    if (joint_hint[j] >= 0) return Vec4(hints[joint_hint[j]].attitude.normalized());
+    std::size_t k = 1;
+    while (k + 1 < keys.size() && keys[k].first < arc[j + 1]) ++k;
+    const double span = keys[k].first - keys[k - 1].first;
+    const double u = span > 1e-12 ? (arc[j + 1] - keys[k - 1].first) / span : 0.5;
+    return slerp(keys[k - 1].second, keys[k].second, std::clamp(u, 0.0, 1.0));
+  };
   for (int j = 0; j + 1 < M; ++j) {
-    const double u = arc.back() > 1e-12 ? arc[j + 1] / total : double(j + 1) / M;
-    const Vec4 guess = slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
+    const Vec4 guess = guess_at(j);
     const Vec4 q = fitting_attitude(*joint_region[j], m.spec.vehicle.shape, joints[j], guess,
                                     q_at.back());
     const double out = protrusion(*joint_region[j], m.spec.vehicle.shape, joints[j], q);

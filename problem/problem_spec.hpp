@@ -26,6 +26,13 @@ struct BoundaryState {
   Vec3 angular_velocity = Vec3::Zero();      // world frame
 };
 
+// Where a front end's path crosses the overlap of two consecutive polytopes, and the body's
+// attitude there: the initial guess starts that joint at this pose.
+struct CorridorJoint {
+  Vec3 position = Vec3::Zero();
+  Vec4 attitude = Vec4(1.0, 0.0, 0.0, 0.0);  // [w, x, y, z]
+};
+
 // {p : A p <= b} exactly as given (rows need not be unit length).
 struct PolytopeSpec {
   Planes A;
@@ -109,6 +116,10 @@ struct ProblemSpec {
   double gravity = 9.81;
   BoundaryState start, goal;
   std::vector<PolytopeSpec> corridor;
+  // Optional (an SE(3) front end writes them): one per overlap of consecutive polytopes, in
+  // order. Without them the initial guess starts each overlap's joint at its centre and the
+  // attitudes on the slerp from start to goal, turned where the body does not fit.
+  std::vector<CorridorJoint> corridor_joints;
   // The terms, by default the paper's four; an empty list is a problem without terms (the
   // dense check still requires the body inside the corridor).
   std::vector<TermSpec> penalties = default_penalties();

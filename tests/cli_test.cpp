@@ -138,7 +138,7 @@ TEST_F(CliTest, VersionAndListSayWhatWasBuiltIn) {
   const json j = json::parse(list.out);
   ASSERT_TRUE(j.contains("built_with") && j["built_with"].is_object()) << list.out;
   ASSERT_TRUE(j.contains("without") && j["without"].is_array()) << list.out;
-  EXPECT_EQ(j["built_with"].size() + j["without"].size(), 4u) << list.out;
+  EXPECT_EQ(j["built_with"].size() + j["without"].size(), 5u) << list.out;
   const CliRun text = run_omnitraj("list");
   for (const auto& [name, v] : j["built_with"].items()) {
     const std::string with = name + " " + v.get<std::string>();

@@ -418,7 +418,7 @@ struct BadInput {
   bool prefix = false;  // problem ends with a computed number: compare up to it
 };
 
-std::string known_top = "corridor, description, format, goal, gravity, name, penalties, "
+std::string known_top = "corridor, corridor_joints, description, format, goal, gravity, name, penalties, "
                         "plugins, settings, start, vehicle";
 std::string known_boundary = "acceleration, angular_velocity, attitude, jerk, position, velocity";
 std::string known_settings =
@@ -445,6 +445,21 @@ std::vector<BadInput> bad_inputs() {
        "unknown key; did you mean 'vehicle'? (known: " + known_top + ")"},
       {"name not a string", [](json& j) { j["name"] = 5; }, "name",
        "must be a string (got number)"},
+      {"corridor_joints an object", [](json& j) { j["corridor_joints"] = json::object(); },
+       "corridor_joints",
+       "must be an array of joint poses {\"position\": [x, y, z], \"attitude\": [w, x, y, z]} "
+       "(got object)"},
+      {"corridor joint without attitude",
+       [](json& j) { j["corridor_joints"] = {{{"position", {0, 0, 1}}}}; },
+       "corridor_joints[0].attitude", "is required"},
+      {"corridor joint zero quaternion",
+       [](json& j) { j["corridor_joints"] = {{{"position", {0, 0, 1}}, {"attitude", {0, 0, 0, 0}}}}; },
+       "corridor_joints[0].attitude", "is a zero quaternion (it has no attitude to normalise)"},
+      {"corridor joint unknown key",
+       [](json& j) {
+         j["corridor_joints"] = {{{"position", {0, 0, 1}}, {"attitude", {1, 0, 0, 0}}, {"yaw", 0}}};
+       },
+       "corridor_joints[0].yaw", "unknown key (known: attitude, position)"},
       {"vehicle missing", [](json& j) { j.erase("vehicle"); }, "vehicle", "is required"},
       {"vehicle an array", [](json& j) { j["vehicle"] = json::array(); }, "vehicle",
        "must be an object (got array)"},

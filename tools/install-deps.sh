@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev
           libcli11-dev libgtest-dev libbenchmark-dev libnlopt-cxx-dev coinor-libipopt-dev
           libceres-dev libsqlite3-dev libassimp-dev liboctomap-dev libfcl-dev libccd-dev
-          libqhull-dev)
+          libqhull-dev libompl-dev)
 for arg in "$@"; do
   case "$arg" in
     --figures) packages+=(python3-matplotlib) ;;

@@ -1,0 +1,75 @@
+#include "bench/ompl_reference.hpp"
+
+#include <chrono>
+
+#include <ompl/base/spaces/SE3StateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include "frontend/fcl_body_world.hpp"
+
+namespace omnitraj::bench {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void set(ob::ScopedState<ob::SE3StateSpace>& s, const Vec3& p, const Vec4& q) {
+  s->setXYZ(p.x(), p.y(), p.z());
+  const Vec4 u = q.normalized();
+  s->rotation().w = u[0], s->rotation().x = u[1], s->rotation().y = u[2], s->rotation().z = u[3];
+}
+
+}  // namespace
+
+OmplReference ompl_rrt_connect_reference(const ObstacleMap& map, const std::vector<Vec3>& shape,
+                                         const Vec3& start, const Vec4& start_attitude,
+                                         const Vec3& goal, const Vec4& goal_attitude,
+                                         double time_budget) {
+  ompl::msg::noOutputHandler();
+  OmplReference out;
+  auto t0 = Clock::now();
+  const FclBodyWorld world(map, shape, 0.0);
+  auto space = std::make_shared<ob::SE3StateSpace>();
+  ob::RealVectorBounds bounds(3);
+  for (int a = 0; a < 3; ++a) bounds.setLow(a, map.lo[a]), bounds.setHigh(a, map.hi[a]);
+  space->setBounds(bounds);
+  og::SimpleSetup ss(space);
+  ss.setStateValidityChecker([&world](const ob::State* s) {
+    const auto* x = s->as<ob::SE3StateSpace::StateType>();
+    const auto& r = x->rotation();
+    return world.free(Vec3(x->getX(), x->getY(), x->getZ()),
+                      rotation_matrix(Vec4(r.w, r.x, r.y, r.z)));
+  });
+  ob::ScopedState<ob::SE3StateSpace> s0(space), s1(space);
+  set(s0, start, start_attitude);
+  set(s1, goal, goal_attitude);
+  ss.setStartAndGoalStates(s0, s1);
+  auto planner = std::make_shared<og::RRTConnect>(ss.getSpaceInformation());
+  ss.setPlanner(planner);
+  // Seeded as OMPL seeds itself (from the clock, once per process): the reference's time is
+  // a distribution over runs, not one run's.
+  const ob::PlannerStatus status = ss.solve(time_budget);
+  out.t_solve_ms = ms_since(t0);
+  out.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+  if (!out.solved) return out;
+  t0 = Clock::now();
+  ss.simplifySolution();
+  out.t_simplify_ms = ms_since(t0);
+  const og::PathGeometric& path = ss.getSolutionPath();
+  out.states = static_cast<int>(path.getStateCount());
+  for (std::size_t i = 1; i < path.getStateCount(); ++i) {
+    const auto* a = path.getState(i - 1)->as<ob::SE3StateSpace::StateType>();
+    const auto* b = path.getState(i)->as<ob::SE3StateSpace::StateType>();
+    out.length += (Vec3(a->getX(), a->getY(), a->getZ()) - Vec3(b->getX(), b->getY(), b->getZ())).norm();
+  }
+  return out;
+}
+
+}  // namespace omnitraj::bench
