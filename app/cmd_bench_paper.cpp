@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/body_options.hpp"
+#include "app/front_end_options.hpp"
 #include "app/bench_timing.hpp"
 #include "app/commands.hpp"
 #include "problem/piece_pool.hpp"
@@ -51,6 +52,7 @@ struct BenchArgs {
   std::string jsonl, solver, attitude_map;
   RandomMapOptions random;
   FrontendOptions front;
+  FrontEndArgs front_end;
   BodyOptions body_files;
   Body body;
   bool quiet = false;
@@ -85,7 +87,9 @@ nlohmann::json run_one(const BenchArgs& a, std::uint64_t seed) {
   row["t_grid_ms"] = fr.t_grid_ms;
   row["t_search_ms"] = fr.t_search_ms;
   row["t_corridor_ms"] = fr.t_corridor_ms;
-  row["path_length"] = polyline_length(fr.path);
+  row["front_end"] = fr.front_end;
+  if (fr.se3) row["t_se3_ms"] = fr.t_se3_ms, row["turns"] = fr.turns();
+  row["path_length"] = fr.path_length();
   row["polytopes"] = fr.corridor.polytopes.size();
   row["cells_expanded"] = fr.grid_path.expanded;
 
@@ -171,8 +175,10 @@ Run add_bench_paper_command(CLI::App& bench) {
   cmd->add_option("--solver", a->solver, "solver backend (default: the problem's, lbfgs)");
   cmd->add_option("--attitude-map", a->attitude_map, "attitude map (default: stereographic)");
   add_body_options(cmd, a->body_files);
+  add_front_end_options(cmd, a->front_end, a->front);
   cmd->add_flag("-q,--quiet", a->quiet, "print only the summary");
   return [a]() {
+    resolve_front_end(a->front_end, a->front);
     if (a->maps < 1) throw InputError("", "--maps", "must be >= 1");
     a->body = resolve_body(a->body_files);
     if (a->body.templ) {

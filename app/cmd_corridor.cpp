@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "app/body_options.hpp"
+#include "app/front_end_options.hpp"
 #include "app/commands.hpp"
 #include "app/output_path.hpp"
 #include "core/error.hpp"
@@ -32,6 +33,7 @@ Run add_corridor_command(CLI::App& app) {
   struct Args {
     std::string map, output, start, goal;
     FrontendOptions front;
+    FrontEndArgs front_end;
     BodyOptions body;
     CloudMapOptions world;
     bool quiet = false;
@@ -72,6 +74,7 @@ Run add_corridor_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--up-axis", a->world.up_axis, "meshes: the file's up axis (auto, x, y, z)")
       ->capture_default_str();
+  add_front_end_options(cmd, a->front_end, a->front);
   add_body_options(cmd, a->body);
   cmd->add_flag("-q,--quiet", a->quiet, "print nothing but errors");
   return [a, tolerance, margin]() {
@@ -98,6 +101,7 @@ Run add_corridor_command(CLI::App& app) {
     if (!(a->front.corridor.joint_margin >= 0.0))
       throw InputError("", "--joint-margin", "must be >= 0");
     if (!(a->world.voxel > 0.0)) throw InputError("", "--voxel", "must be > 0");
+    resolve_front_end(a->front_end, a->front);
     const ObstacleMap map = load_world(a->map, a->world);
     if (a->start.empty() && !map.start)
       throw InputError(a->map, "--start", "is required (the map suggests no start)");
@@ -118,7 +122,18 @@ Run add_corridor_command(CLI::App& app) {
     finish_problem(body, r.problem);
     r.problem.source = a->output;
     write_problem(a->output, r.problem);
-    if (!a->quiet) {
+    if (!a->quiet && r.front_end == "se3") {
+      std::cout << fmt::format(
+          "omnitraj corridor: {} ({} obstacles)\n{}"
+          "  path      {:8.1f} ms  {}\n"
+          "  corridor  {:8.1f} ms  {} polytopes around the swept body, every joint holds it "
+          "at the path's pose ({})\n"
+          "  wrote {}\n",
+          a->map, map.obstacle_count(),
+          r.grid_failure.empty() ? "" : fmt::format("  grid      no: {}\n", r.grid_failure),
+          r.frontend_ms(), describe_front_end(r), r.t_corridor_ms, r.corridor.polytopes.size(),
+          body.describe(), a->output);
+    } else if (!a->quiet) {
       std::cout << fmt::format(
           "omnitraj corridor: {} ({} obstacles)\n"
           "  path      {:8.1f} ms  jump point search on {} x {} x {} cells of {:g} m, clearance {:g} "

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "app/body_options.hpp"
+#include "app/front_end_options.hpp"
 #include "app/commands.hpp"
 #include "io/mesh_reader.hpp"
 #include "app/python_tools.hpp"
@@ -43,6 +44,8 @@ struct DemoArgs {
   bool figures = true;
   BodyOptions body_files;
   Body body;
+  FrontendOptions front;  // the front end's choice and the SE(3) search's options
+  FrontEndArgs front_end;
 };
 
 // Stage 6: figures (Python, when available) and the swept body (always).
@@ -133,7 +136,7 @@ int run_pipeline(const DemoArgs& a) {
   std::cout << fmt::format("  [1/{}] map      {:8.1f} ms  {} obstacles -> {}\n", N, ms_since(t0),
                            map.obstacle_count(), (dir / "map.json").string());
 
-  FrontendOptions options;
+  FrontendOptions options = a.front;
   apply_body(a.body, options);
   FrontendResult fr;
   try {
@@ -146,20 +149,31 @@ int run_pipeline(const DemoArgs& a) {
     return 1;
   }
   nlohmann::json path = {{"format", "omnitraj-path/1"}, {"clearance", options.clearance},
-                         {"resolution", options.resolution}};
+                         {"resolution", options.resolution}, {"front_end", fr.front_end}};
   for (const char* key : {"grid_path", "path"}) {
     nlohmann::json pts = nlohmann::json::array();
     for (const Vec3& p : key == std::string("path") ? fr.path : fr.grid_path.points)
       pts.push_back({p.x(), p.y(), p.z()});
     path[key] = pts;
   }
+  if (fr.se3) {  // the SE(3) path's attitudes, one per point of "path"
+    nlohmann::json qs = nlohmann::json::array();
+    for (const Vec4& q : fr.se3->attitudes) qs.push_back({q[0], q[1], q[2], q[3]});
+    path["attitudes"] = qs;
+  }
   write_file_atomically((dir / "path.json").string(), path.dump() + "\n");
-  std::cout << fmt::format(
-      "  [2/{}] path     {:8.1f} ms  jump point search on {} x {} x {} cells of {:g} m (clearance "
-      "{:g} m): {} jump points expanded, {:.1f} m in {} segments -> {}\n",
-      N, fr.frontend_ms(), fr.grid_dims[0], fr.grid_dims[1], fr.grid_dims[2], options.resolution,
-      options.clearance, fr.grid_path.expanded, polyline_length(fr.path), fr.path.size() - 1,
-      (dir / "path.json").string());
+  if (fr.front_end == "se3")
+    std::cout << fmt::format("  [2/{}] path     {:8.1f} ms  {}{} -> {}\n", N, fr.frontend_ms(),
+                             describe_front_end(fr),
+                             fr.grid_failure.empty() ? "" : " (the grid found none)",
+                             (dir / "path.json").string());
+  else
+    std::cout << fmt::format(
+        "  [2/{}] path     {:8.1f} ms  jump point search on {} x {} x {} cells of {:g} m (clearance "
+        "{:g} m): {} jump points expanded, {:.1f} m in {} segments -> {}\n",
+        N, fr.frontend_ms(), fr.grid_dims[0], fr.grid_dims[1], fr.grid_dims[2], options.resolution,
+        options.clearance, fr.grid_path.expanded, polyline_length(fr.path), fr.path.size() - 1,
+        (dir / "path.json").string());
 
   ProblemSpec spec = fr.problem;
   finish_problem(a.body, spec);
@@ -211,8 +225,10 @@ Run add_demo_command(CLI::App& app) {
   cmd->add_flag("--no-figures", [a](std::int64_t) { a->figures = false; },
                 "skip the matplotlib figures (the swept body mesh is still written)");
   add_body_options(cmd, a->body_files);
+  add_front_end_options(cmd, a->front_end, a->front);
   return [a]() {
     // Bad input is refused before anything is written.
+    resolve_front_end(a->front_end, a->front);
     a->body = resolve_body(a->body_files);
     if (!a->scenario.empty() && (!a->body_files.vehicle_file.empty() || !a->body_files.template_file.empty()))
       throw InputError("", "--scenario", "a built-in scenario has its own vehicle: give --scenario "

@@ -116,12 +116,13 @@ struct Guide {
     const std::vector<Vec4> candidates = upright_attitudes();
     double total = 0.0;
     for (const Vec3& p : points) {
-      spread.push_back(std::clamp(std::min(distance_to_obstacles(map, p),
-                                           std::min((p - map.lo).minCoeff(), (map.hi - p).minCoeff())),
-                                  0.05, max_spread));
+      const double d = std::min(distance_to_obstacles(map, p),
+                                std::min((p - map.lo).minCoeff(), (map.hi - p).minCoeff()));
+      spread.push_back(std::clamp(d, 0.05, max_spread));
       std::vector<Vec4> fits;
-      for (const Vec4& q : candidates)
-        if (world.free(p, rotation_matrix(q))) fits.push_back(q);
+      if (d < world.radius())  // farther, every attitude is free: not narrow
+        for (const Vec4& q : candidates)
+          if (world.free(p, rotation_matrix(q))) fits.push_back(q);
       const bool narrow = !fits.empty() && 3 * fits.size() <= candidates.size();
       if (!narrow) fits.clear();
       free_attitudes.push_back(std::move(fits));
@@ -462,7 +463,11 @@ Se3Path find_se3_path(const ObstacleMap& map, const std::vector<Vec3>& shape, co
   Guide guide;
   if (o.guide_share > 0.0) {
     try {
-      const OccupancyGrid grid(map, o.guide_resolution, body_half_thickness(shape));
+      // At most about two million cells: a large map gets a coarser guide.
+      const Vec3 extent = map.hi - map.lo;
+      const double resolution =
+          std::max(o.guide_resolution, std::cbrt(extent.prod() / 2e6));
+      const OccupancyGrid grid(map, resolution, body_half_thickness(shape));
       const std::vector<Vec3> route = shorten_path(grid, find_path(grid, start, goal).points);
       if (route.size() >= 2 && polyline_length(route) > 0.0) {
         guide = Guide(map, coarse_world, route, o.guide_spread);

@@ -38,7 +38,7 @@ struct Se3SearchOptions {
   double motion_step = 0.1;   // m: the most any body point moves between two checked states
   double guide_share = 0.8;   // of the samples, drawn around the guide when there is one
   double guide_spread = 0.4;  // m, standard deviation of a guided sample about the guide
-  double guide_resolution = 0.1;  // m, the guide grid's cell
+  double guide_resolution = 0.1;  // m, the guide grid's cell (coarser on maps above 2e6 cells)
 };
 
 struct Se3Path {

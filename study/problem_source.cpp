@@ -5,6 +5,7 @@
 #include "bench/hard_suite.hpp"
 #include "frontend/corridor_generator.hpp"
 #include "frontend/path_search.hpp"
+#include "frontend/mesh_worlds.hpp"
 #include "frontend/pipeline.hpp"
 #include "io/vehicle_file.hpp"
 #include "frontend/random_map.hpp"
@@ -49,9 +50,35 @@ BuiltProblem build_problem(const StudyProblem& source) {
                                   source.seed, source.map.cylinders, source.map.rings);
       try {
         const Vehicle vehicle = source.vehicle.empty() ? paper_vehicle() : read_vehicle_file(source.vehicle);
-        FrontendResult fr = run_frontend(*map, *map->start, *map->goal, FrontendOptions{}, vehicle);
+        FrontendOptions fo;
+        fo.front_end = parse_front_end(source.front_end);
+        FrontendResult fr = run_frontend(*map, *map->start, *map->goal, fo, vehicle);
         b.spec = std::move(fr.problem);
         b.spec.source = fmt::format("<study map seed {}>", source.seed);
+        b.map = std::move(map);
+        finish(b);
+      } catch (const PathNotFound& e) {
+        b.error = std::string("no path: ") + e.what();
+      } catch (const CorridorError& e) {
+        b.error = std::string("no corridor: ") + e.what();
+      }
+      return b;
+    }
+    case StudyProblem::Kind::world: {
+      try {
+        const Vehicle vehicle = source.vehicle.empty() ? paper_vehicle() : read_vehicle_file(source.vehicle);
+        const MeshWorld world = make_world(source.world_kind, source.seed, world_body_of(vehicle.shape));
+        const WorldPair& pair = world.pairs.at(static_cast<std::size_t>(source.index));
+        b.description = fmt::format("{} world seed {}, pair {} ({}), front end {}", source.world_kind,
+                                    source.seed, source.index, passage_name(pair.label),
+                                    source.front_end);
+        auto map = std::make_shared<ObstacleMap>(world.map);
+        FrontendOptions fo;
+        fo.front_end = parse_front_end(source.front_end);
+        FrontendResult fr = run_frontend(*map, pair.start, pair.goal, fo, vehicle);
+        b.spec = std::move(fr.problem);
+        b.spec.source = fmt::format("<study world {} seed {} pair {}>", source.world_kind,
+                                    source.seed, source.index);
         b.map = std::move(map);
         finish(b);
       } catch (const PathNotFound& e) {

@@ -9,15 +9,21 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "attitude/attitude_map.hpp"
 #include "bench/hard_suite.hpp"
 #include "bench/problem_variants.hpp"
+#include "core/build_config.hpp"
 #include "core/error.hpp"
+#include "frontend/mesh_worlds.hpp"
+#include "frontend/pipeline.hpp"
+#include "io/vehicle_file.hpp"
 #include "io/json_file.hpp"
 #include "penalties/penalty.hpp"
 #include "plugins/plugin_loader.hpp"
 #include "problem/problem_spec.hpp"
+#include "problem/scenarios.hpp"
 #include "solvers/solver.hpp"
 
 namespace omnitraj::study {
@@ -172,18 +178,71 @@ void read_problem_source(std::vector<StudyProblem>& out, const json& j, const Re
       }
     return;
   }
-  if (j.contains("maps")) {
-    r.only_keys(j, field, {"maps", "seed", "cylinders", "rings", "vehicle"});
-    // The body the maps' corridors are made for (a vehicle file, relative to the study's
-    // folder): part of the problems' identity through its bytes.
-    std::string vehicle, vehicle_hash;
-    if (j.contains("vehicle")) {
-      if (!j["vehicle"].is_string()) r.fail(field + ".vehicle", "must be a vehicle file's path");
-      vehicle = fs::path(r.path(j["vehicle"].get<std::string>())).lexically_normal().string();
-      std::error_code ec;
-      if (!fs::is_regular_file(vehicle, ec)) r.fail(field + ".vehicle", "no such file: " + vehicle);
-      vehicle_hash = stable_hash(file_bytes(vehicle));
+  // The body the maps' and worlds' corridors are made for (a vehicle file, relative to the
+  // study's folder): part of the problems' identity through its bytes.
+  std::string vehicle, vehicle_hash;
+  if ((j.contains("maps") || j.contains("worlds")) && j.contains("vehicle")) {
+    if (!j["vehicle"].is_string()) r.fail(field + ".vehicle", "must be a vehicle file's path");
+    vehicle = fs::path(r.path(j["vehicle"].get<std::string>())).lexically_normal().string();
+    std::error_code ec;
+    if (!fs::is_regular_file(vehicle, ec)) r.fail(field + ".vehicle", "no such file: " + vehicle);
+    vehicle_hash = stable_hash(file_bytes(vehicle));
+  }
+  // Which front end makes the corridors of maps and worlds.
+  std::string front_end = "grid";
+  if ((j.contains("maps") || j.contains("worlds")) && j.contains("front_end")) {
+    if (!j["front_end"].is_string()) r.fail(field + ".front_end", "must be grid, se3 or auto");
+    front_end = j["front_end"].get<std::string>();
+    if (front_end != "grid" && front_end != "se3" && front_end != "auto")
+      r.fail(field + ".front_end", fmt::format("unknown front end '{}' (known: grid, se3, auto)", front_end));
+    if (front_end != "grid" && !se3_front_end_built())
+      r.fail(field + ".front_end", build::kOmpl.what_it_takes);
+  }
+  if (j.contains("worlds")) {
+    r.only_keys(j, field, {"worlds", "seeds", "seed", "labels", "vehicle", "front_end"});
+    // The project's mesh worlds: each labelled start/goal pair of each world is a problem.
+    std::vector<std::string> kinds;
+    for (const std::string& k : r.names(j["worlds"], field + ".worlds")) {
+      if (std::find(world_kinds().begin(), world_kinds().end(), k) == world_kinds().end())
+        r.fail(field + ".worlds", fmt::format("unknown world kind '{}' (known: {})", k,
+                                              fmt::join(world_kinds(), ", ")));
+      kinds.push_back(k);
     }
+    const int seeds = j.contains("seeds") ? static_cast<int>(r.integer(j["seeds"], field + ".seeds", 1, 10000)) : 1;
+    const auto seed = static_cast<std::uint64_t>(
+        j.contains("seed") ? r.integer(j["seed"], field + ".seed", 0, 1LL << 52) : 1);
+    std::vector<std::string> labels{"passable"};
+    if (j.contains("labels")) labels = r.names(j["labels"], field + ".labels");
+    for (const std::string& l : labels)
+      if (l != "passable" && l != "needs_turn" && l != "blocked")
+        r.fail(field + ".labels", fmt::format("unknown label '{}' (known: passable, needs_turn, blocked)", l));
+    const WorldBody body = world_body_of(vehicle.empty() ? paper_vehicle().shape
+                                                          : read_vehicle_file(vehicle).shape);
+    for (const std::string& k : kinds)
+      for (int i = 0; i < seeds; ++i) {
+        const std::uint64_t s = seed + static_cast<std::uint64_t>(i);
+        const MeshWorld w = make_world(k, s, body);
+        for (std::size_t q = 0; q < w.pairs.size(); ++q) {
+          const std::string label = passage_name(w.pairs[q].label);
+          if (std::find(labels.begin(), labels.end(), label) == labels.end()) continue;
+          StudyProblem p;
+          p.kind = StudyProblem::Kind::world;
+          p.family = fmt::format("world-{}-{}-{}", k, label, front_end);
+          p.world_kind = k;
+          p.seed = s;
+          p.index = static_cast<int>(q);
+          p.vehicle = vehicle;
+          p.content_hash = vehicle_hash;
+          p.front_end = front_end;
+          p.name = front_end == "grid" ? fmt::format("{}-s{}-p{}", k, s, q)
+                                       : fmt::format("{}-s{}-p{}-{}", k, s, q, front_end);
+          add_problem(out, std::move(p), r, field);
+        }
+      }
+    return;
+  }
+  if (j.contains("maps")) {
+    r.only_keys(j, field, {"maps", "seed", "cylinders", "rings", "vehicle", "front_end"});
     const int count = static_cast<int>(r.integer(j["maps"], field + ".maps", 1, 100000));
     const auto seed = static_cast<std::uint64_t>(
         j.contains("seed") ? r.integer(j["seed"], field + ".seed", 0, 1LL << 52) : 1);
@@ -199,14 +258,16 @@ void read_problem_source(std::vector<StudyProblem>& out, const json& j, const Re
       p.map.seed = p.seed;
       p.vehicle = vehicle;
       p.content_hash = vehicle_hash;
+      p.front_end = front_end;
       const bool paper = o.cylinders == RandomMapOptions{}.cylinders && o.rings == RandomMapOptions{}.rings;
       p.name = paper ? fmt::format("map-s{}", p.seed)
                      : fmt::format("map-c{}-r{}-s{}", o.cylinders, o.rings, p.seed);
+      if (front_end != "grid") p.name += "-" + front_end;
       add_problem(out, std::move(p), r, field);
     }
     return;
   }
-  r.fail(field, "must be a file or folder path, or an object with file, folder, suite or maps");
+  r.fail(field, "must be a file or folder path, or an object with file, folder, suite, maps or worlds");
 }
 
 // A settings object {key: value or [values]} as the list of its sweeps, in file order.
@@ -391,6 +452,8 @@ StudySpec parse_study(const json& doc, const std::string& file, const std::strin
     if (p.kind == StudyProblem::Kind::file) q["content"] = p.content_hash;
     if (!p.vehicle.empty()) q["vehicle"] = p.content_hash;
     if (p.kind == StudyProblem::Kind::map) q["cylinders"] = p.map.cylinders, q["rings"] = p.map.rings;
+    if (p.kind == StudyProblem::Kind::world) q["world"] = p.world_kind;
+    if (p.front_end != "grid") q["front_end"] = p.front_end;  // (old studies keep their hash)
     problems_id.push_back(q);
   }
   json variants_id = json::array();

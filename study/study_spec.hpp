@@ -24,16 +24,21 @@ namespace omnitraj::study {
 inline constexpr const char* kStudyFormat = "omnitraj-study/1";
 
 struct StudyProblem {
-  enum class Kind { file, suite, map };
+  enum class Kind { file, suite, map, world };
   Kind kind = Kind::file;
-  std::string name;    // unique in the study: "<file path without .json>", "<family>-s<seed>-<i>", "map-s<seed>"
-  std::string family;  // "file", the suite family, or "map"
+  // Unique in the study: "<file path without .json>", "<family>-s<seed>-<i>", "map-s<seed>",
+  // "<world kind>-s<seed>-p<pair>"; maps and worlds with a front end other than the grid add
+  // "-<front end>".
+  std::string name;
+  std::string family;  // "file", the suite family, "map", or "world-<kind>-<label>-<front end>"
   std::uint64_t seed = 0;  // the generator's seed (suite, map); 0 for files
-  int index = 0;           // within its suite family
+  int index = 0;           // within its suite family; a world's start/goal pair
   std::string path;        // file: as resolved against the study file's folder
   std::string content_hash;  // file: of its bytes; map with a vehicle: of the vehicle file's
   RandomMapOptions map;      // map
-  std::string vehicle;       // map: the vehicle file (resolved), "" for the paper's vehicle
+  std::string vehicle;       // map, world: the vehicle file (resolved), "" for the paper's vehicle
+  std::string world_kind;    // world: frontend/mesh_worlds.hpp's kind
+  std::string front_end = "grid";  // map, world: frontend/pipeline.hpp's "grid", "se3", "auto"
 };
 
 struct StudyVariant {
