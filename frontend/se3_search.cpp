@@ -13,6 +13,8 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/informed/RejectionInfSampler.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
@@ -239,6 +241,18 @@ class Seeded : public P {
   }
 };
 
+// Path length, as the planners that optimise take by default, but with informed samples drawn
+// by rejection from our sampler (OMPL's direct informed sampler for SE(3) would draw around
+// the guide): BIT* then samples the guide too.
+class GuidedPathLength : public ob::PathLengthOptimizationObjective {
+ public:
+  using ob::PathLengthOptimizationObjective::PathLengthOptimizationObjective;
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& problem,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<ob::RejectionInfSampler>(problem, max_calls);
+  }
+};
+
 struct PlannerEntry {
   const char* name;
   bool deterministic;
@@ -249,7 +263,9 @@ const std::vector<PlannerEntry>& planners() {
   static const std::vector<PlannerEntry> list = {
       {"rrt_connect", true, [](auto si, std::uint32_t s) { return std::make_shared<Seeded<og::RRTConnect>>(si, s); }},
       {"rrt", true, [](auto si, std::uint32_t s) { return std::make_shared<Seeded<og::RRT>>(si, s); }},
-      {"prm", true, [](auto si, std::uint32_t s) { return std::make_shared<Seeded<og::PRM>>(si, s); }},
+      // PRM grows its roadmap in a thread of its own while another looks for a solution: what
+      // it holds when one is found depends on timing.
+      {"prm", false, [](auto si, std::uint32_t s) { return std::make_shared<Seeded<og::PRM>>(si, s); }},
       // LazyPRM draws only from the sampler.
       {"lazy_prm", true, [](auto si, std::uint32_t) { return std::make_shared<og::LazyPRM>(si); }},
       {"kpiece", true, [](auto si, std::uint32_t s) { return std::make_shared<Seeded<og::KPIECE1>>(si, s); }},
@@ -385,6 +401,10 @@ struct Attempt {
     to_state(s1.get(), goal, qg);
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     pdef->setStartAndGoalStates(s0, s1);
+    // Any path satisfies it: the planners that optimise stop at their first solution too.
+    auto objective = std::make_shared<GuidedPathLength>(si);
+    objective->setCostThreshold(objective->infiniteCost());
+    pdef->setOptimizationObjective(objective);
     ob::PlannerPtr planner = entry.make(si, derived_seed(o.seed, seed_offset));
     planner->setProblemDefinition(pdef);
     planner->setup();

@@ -14,7 +14,7 @@
 //
 // Deterministic per seed: every random number the search draws comes from generators seeded
 // from options.seed (our sampler's, the planner's own), except where a planner keeps one we
-// cannot reach (bit_star: se3_planner_deterministic()).
+// cannot reach (bit_star) or plans in two threads (prm): se3_planner_deterministic().
 #pragma once
 
 #include <cstdint>

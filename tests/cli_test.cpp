@@ -173,6 +173,17 @@ TEST_F(CliTest, VersionAndListSayWhatWasBuiltIn) {
     EXPECT_NE(study.err.find("the study commands are not built in"), std::string::npos) << study.err;
     EXPECT_NE(study.err.find("-DOMNITRAJ_WITH_SQLITE=ON"), std::string::npos) << study.err;
   }
+  // The SE(3) front end without OMPL: refused before anything is read or written.
+  if (!j["built_with"].contains("ompl")) {
+    for (const char* f : {"se3", "auto"}) {
+      const CliRun corridor = run_omnitraj("corridor " + quote(dir.file("absent.json")) + " -o " +
+                                           quote(dir.file("p.json")) + " --front-end " + f);
+      EXPECT_EQ(corridor.exit_code, 2) << f;
+      EXPECT_NE(corridor.err.find("--front-end"), std::string::npos) << corridor.err;
+      EXPECT_NE(corridor.err.find("-DOMNITRAJ_WITH_OMPL=ON"), std::string::npos) << corridor.err;
+      EXPECT_FALSE(fs::exists(dir.file("p.json")));
+    }
+  }
 }
 
 // ---------------------------------------------------------------- examples and settings
