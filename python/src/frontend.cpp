@@ -28,6 +28,7 @@ namespace omnitraj::python {
 namespace {
 
 using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using Rows4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
 
 std::vector<Vec3> points_of(const Rows3& m) {
   std::vector<Vec3> out;
@@ -125,7 +126,8 @@ void add_frontend(py::module_& m) {
   m.def(
       "corridor",
       [](const ObstacleMap& map, std::optional<Vec3> start, std::optional<Vec3> goal,
-         double resolution, double clearance, std::optional<std::string> vehicle_file) {
+         double resolution, double clearance, std::optional<std::string> vehicle_file,
+         const std::string& front_end, std::uint64_t seed) {
         if (!(resolution >= 0.01 && resolution <= 5.0))
           throw InputError("", "resolution", "must be in [0.01, 5] m");
         if (!(clearance >= 0.0)) throw InputError("", "clearance", "must be >= 0");
@@ -134,6 +136,14 @@ void add_frontend(py::module_& m) {
         FrontendOptions o;
         o.resolution = resolution;
         o.clearance = clearance;
+        try {
+          o.front_end = parse_front_end(front_end);
+        } catch (const std::invalid_argument& e) {
+          throw InputError("", "front_end", e.what());
+        }
+        if (o.front_end != FrontEnd::grid && !se3_front_end_built())
+          throw InputError("", "front_end", "this omnitraj was built without OMPL (-DOMNITRAJ_WITH_OMPL=ON)");
+        o.se3.seed = seed;
         const Vehicle vehicle = vehicle_file ? read_vehicle_file(*vehicle_file) : paper_vehicle();
         FrontendResult r;
         {
@@ -150,14 +160,25 @@ void add_frontend(py::module_& m) {
         info["grid_ms"] = r.t_grid_ms;
         info["search_ms"] = r.t_search_ms;
         info["corridor_ms"] = r.t_corridor_ms;
+        info["front_end"] = r.front_end;
+        info["se3_ms"] = r.t_se3_ms;
+        info["turns"] = r.turns();
+        if (r.se3) {
+          Rows4 q(r.se3->attitudes.size(), 4);
+          for (std::size_t i = 0; i < r.se3->attitudes.size(); ++i) q.row(i) = r.se3->attitudes[i];
+          info["attitudes"] = q;
+        }
         return py::make_tuple(r.problem, info);
       },
       py::arg("map"), py::arg("start") = py::none(), py::arg("goal") = py::none(),
       py::arg("resolution") = 0.2, py::arg("clearance") = 0.6, py::arg("vehicle") = py::none(),
-      "A* on the map and a corridor along the path, as `omnitraj corridor` does: returns "
-      "(Problem for the vehicle of the file `vehicle`, as `corridor --vehicle` takes it, or "
-      "for the paper's vehicle, {path, expanded, polytopes, grid_ms, search_ms, corridor_ms}). "
-      "Raises PathNotFound or CorridorError.");
+      py::arg("front_end") = "grid", py::arg("seed") = 1,
+      "A path on the map and a corridor along it, as `omnitraj corridor` does (front_end: "
+      "'grid', 'se3' or 'auto'; seed: the SE(3) search's): returns (Problem for the vehicle of "
+      "the file `vehicle`, as `corridor --vehicle` takes it, or for the paper's vehicle, {path, "
+      "expanded, polytopes, grid_ms, search_ms, corridor_ms, front_end, se3_ms, turns, and "
+      "attitudes (one row [w, x, y, z] per path point) when SE(3) served}). Raises "
+      "PathNotFound or CorridorError.");
 }
 
 }  // namespace omnitraj::python

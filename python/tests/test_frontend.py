@@ -35,6 +35,32 @@ def test_map_and_corridor_are_the_programs(tmp_path):
     assert made.distance(s["position"]).min() > 0.5
 
 
+def test_corridor_through_an_opening_that_needs_a_turn(tmp_path):
+    # A door narrower than the body's width: the grid finds no path, auto the body's in SE(3),
+    # the same corridor as `omnitraj corridor --front-end auto` writes.
+    subprocess.run([BINARY, "world", "rooms", "-o", str(tmp_path / "w.json"), "--pairs",
+                    str(tmp_path / "pairs.json"), "-q"], check=True)
+    pair = next(p for p in json.load(open(tmp_path / "pairs.json"))["pairs"]
+                if p["label"] == "needs_turn")
+    world = omnitraj.Map.from_file(str(tmp_path / "w.json"))
+    start, goal = np.array(pair["start"]), np.array(pair["goal"])
+    with pytest.raises(omnitraj.PathNotFound):
+        omnitraj.corridor(world, start=start, goal=goal)
+    problem, info = omnitraj.corridor(world, start=start, goal=goal, front_end="auto")
+    assert info["front_end"] == "se3" and info["turns"] >= 1
+    assert info["attitudes"].shape == (info["path"].shape[0], 4)
+    xyz = lambda v: ",".join(repr(float(x)) for x in v)
+    subprocess.run([BINARY, "corridor", str(tmp_path / "w.json"), "-o", str(tmp_path / "p.json"),
+                    "--start=" + xyz(start), "--goal=" + xyz(goal), "--front-end", "auto", "-q"],
+                   check=True)
+    assert json.loads(problem.to_json()) == json.load(open(tmp_path / "p.json"))
+    result = omnitraj.plan(problem)
+    assert result.verified, result.message
+    with pytest.raises(omnitraj.InputError) as e:
+        omnitraj.corridor(world, start=start, goal=goal, front_end="rrt")
+    assert e.value.field == "front_end"
+
+
 def test_point_cloud_and_errors():
     # A wall of points at x = 5 with a gap: the path goes through the gap.
     ys, zs = np.meshgrid(np.arange(0.0, 10.01, 0.1), np.arange(0.0, 4.01, 0.1))
