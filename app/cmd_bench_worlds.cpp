@@ -14,6 +14,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -26,6 +27,7 @@
 #include "app/isolated_run.hpp"
 #include "app/name_list.hpp"
 #include "app/output_path.hpp"
+#include "app/turn_option.hpp"
 #include "core/build_config.hpp"
 #include "core/error.hpp"
 #include "frontend/map_check.hpp"
@@ -56,6 +58,8 @@ struct WorldsArgs {
   FrontEndArgs front_end;
   bool ompl_reference = false;
   double ompl_budget = 30.0;
+  std::string turn;  // --turn YAW,TILT
+  double yaw = 0.0, tilt = 0.0;
   BodyOptions body_files;
   Body body;  // resolved in the parent, before the children are forked
   bool quiet = false;
@@ -96,7 +100,8 @@ FrontStages front_end(const WorldsArgs& a, const MeshWorld& world, const WorldPa
 std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   json row = {{"kind", s.kind}, {"seed", s.seed}, {"pair", s.pair}, {"verified", false}};
   auto t = Clock::now();
-  const MeshWorld world = make_world(s.kind, s.seed, world_body_of(a.body.vehicle.shape));
+  const MeshWorld world =
+      turned_world(make_world(s.kind, s.seed, world_body_of(a.body.vehicle.shape)), a.yaw, a.tilt);
   const WorldPair& pair = world.pairs[static_cast<std::size_t>(s.pair)];
   row["label"] = passage_name(pair.label);
   row["triangles"] = world.map.mesh.faces.size();
@@ -225,6 +230,9 @@ Run add_bench_worlds_command(CLI::App& bench) {
                 "(OMPL.app's setup: no margin, uniform samples), in the same process");
   cmd->add_option("--ompl-budget", a->ompl_budget, "s the reference RRT-Connect may take")
       ->capture_default_str();
+  cmd->add_option("--turn", a->turn,
+                  "YAW,TILT: every world turned as a whole (`omnitraj world --turn`): walls, "
+                  "doors and windows at angles to the axes");
   cmd->add_option("--jobs", a->jobs, "runs at once (each in its own process)")
       ->capture_default_str();
   cmd->add_option("--timeout", a->timeout, "s after which a run is killed and counted as hung")
@@ -239,6 +247,7 @@ Run add_bench_worlds_command(CLI::App& bench) {
     if (a->ompl_reference && !build::kOmpl.built_in)
       throw InputError("", "--ompl-reference", build::kOmpl.what_it_takes);
     if (!(a->ompl_budget > 0.0)) throw InputError("", "--ompl-budget", "must be > 0");
+    std::tie(a->yaw, a->tilt) = turn_option(a->turn);
     const std::vector<std::string> kinds = split(a->kinds, ',');
     for (const std::string& k : kinds)
       if (std::find(world_kinds().begin(), world_kinds().end(), k) == world_kinds().end())
@@ -270,9 +279,11 @@ Run add_bench_worlds_command(CLI::App& bench) {
     std::vector<std::function<std::string()>> jobs;
     for (const RunSpec& r : runs) jobs.push_back([a, r]() { return run_pair(*a, r); });
     std::cout << fmt::format("omnitraj bench worlds: {} runs ({} pairs; kinds {}; seeds {}..{}), "
-                             "{} at once; {}; front end {}\n",
+                             "{} at once; {}; front end {}{}\n",
                              runs.size(), a->labels, a->kinds, a->seed, a->seed + a->seeds - 1,
-                             a->jobs, a->body.describe(), a->front_end.front_end);
+                             a->jobs, a->body.describe(), a->front_end.front_end,
+                             a->turn.empty() ? "" : fmt::format("; worlds turned by yaw {} and "
+                                                                "tilt {} degrees", a->yaw, a->tilt));
     std::vector<json> rows(runs.size());
     const auto outcomes = run_isolated(jobs, a->jobs, a->timeout, [&](int i, const IsolatedOutcome& o) {
       json row;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/turn_option.hpp"
 #include "app/output_path.hpp"
 #include "core/error.hpp"
 #include "frontend/mesh_worlds.hpp"
@@ -66,6 +67,7 @@ Run add_world_command(CLI::App& app) {
   struct Args {
     std::string kind, output, format, pairs, dae_up_axis = "Z_UP", seed_text = "1";
     double dae_meter = 1.0, octree_resolution = 0.1;
+    std::string turn;
     bool quiet = false;
   };
   auto a = std::make_shared<Args>();
@@ -83,6 +85,10 @@ Run add_world_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--pairs", a->pairs,
                   "also write every start/goal pair with its label (omnitraj-world-pairs/1 JSON)");
+  cmd->add_option("--turn", a->turn,
+                  "YAW,TILT: the world turned as a whole about its centre, by TILT degrees about "
+                  "x and then YAW about z (its walls and windows at angles; the old bounds "
+                  "become a closed surface of the mesh)");
   cmd->add_option("--dae-meter", a->dae_meter, "dae: metres per unit of the file (<unit meter>)")
       ->capture_default_str();
   cmd->add_option("--dae-up-axis", a->dae_up_axis, "dae: Z_UP or Y_UP (<up_axis>)")
@@ -102,9 +108,10 @@ Run add_world_command(CLI::App& app) {
     options.collada_up_axis = a->dae_up_axis;
     if (format != "dae" && (a->dae_meter != 1.0 || a->dae_up_axis != "Z_UP"))
       throw InputError("", "--dae-meter/--dae-up-axis", "apply to the dae format only");
+    const auto [yaw, tilt] = turn_option(a->turn);
     MeshWorld world;
     try {
-      world = make_world(a->kind, seed);
+      world = turned_world(make_world(a->kind, seed), yaw, tilt);
     } catch (const std::invalid_argument& e) {
       throw InputError("", "kind", e.what());
     }

@@ -690,6 +690,35 @@ MeshWorld make_world(const std::string& kind, std::uint64_t seed, const WorldBod
       "unknown world kind '{}' (the kinds are rooms, shaft, warehouse, thin_walls)", kind));
 }
 
+MeshWorld turned_world(const MeshWorld& world, double yaw_degrees, double tilt_degrees) {
+  if (!std::isfinite(yaw_degrees) || !std::isfinite(tilt_degrees))
+    throw std::invalid_argument("turned_world: the angles must be finite");
+  if (yaw_degrees == 0.0 && tilt_degrees == 0.0) return world;
+  if (!world.turn.isIdentity(0.0)) throw std::invalid_argument("turned_world: the world is turned already");
+  MeshWorld w = world;
+  const Mat3 R = (Eigen::AngleAxisd(yaw_degrees * M_PI / 180.0, Vec3::UnitZ()) *
+                  Eigen::AngleAxisd(tilt_degrees * M_PI / 180.0, Vec3::UnitX()))
+                     .toRotationMatrix();
+  const Vec3 c = 0.5 * (world.map.lo + world.map.hi);
+  auto move = [&](const Vec3& x) { return Vec3(c + R * (x - c)); };
+  append_box(w.map.mesh, Box{world.map.lo, world.map.hi});  // the old bounds, as a surface
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (Vec3& v : w.map.mesh.vertices) {
+    v = move(v);
+    lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  }
+  w.map.lo = lo, w.map.hi = hi;
+  for (WorldPair& p : w.pairs) p.start = move(p.start), p.goal = move(p.goal);
+  if (w.map.start) w.map.start = move(*w.map.start);
+  if (w.map.goal) w.map.goal = move(*w.map.goal);
+  w.turn = R;
+  w.turn_centre = c;
+  w.map.generator["turned"] = {{"yaw_degrees", yaw_degrees}, {"tilt_degrees", tilt_degrees}};
+  // The generator's pairs as the pairs now are; its openings keep the frame before the turn.
+  w.map.generator["pairs"] = world_pairs_json(w)["pairs"];
+  return w;
+}
+
 json world_pairs_json(const MeshWorld& w) {
   json pairs = json::array();
   for (const WorldPair& p : w.pairs) {

@@ -88,6 +88,10 @@ struct MeshWorld {
   std::vector<WorldRoom> rooms;
   std::vector<WorldOpening> openings;
   std::vector<WorldPair> pairs;
+  // turned_world(): x_now = turn_centre + turn (x_before - turn_centre) for the rooms,
+  // openings and solids above, which keep the frame before the turn.
+  Mat3 turn = Mat3::Identity();
+  Vec3 turn_centre = Vec3::Zero();
 };
 
 // A grid of rooms (columns x rows, at least 4), each room_min..room_max across, with a door
@@ -165,6 +169,15 @@ MeshWorld make_world(const std::string& kind, std::uint64_t seed);
 // is a body that is never labelled more passable than the vehicle is).
 MeshWorld make_world(const std::string& kind, std::uint64_t seed, const WorldBody& body);
 WorldBody world_body_of(const std::vector<Vec3>& shape, double margin = 0.05);
+
+// The world turned as a whole about its bounds' centre: by `tilt` degrees about x, then by
+// `yaw` degrees about z, so that its walls, doors and windows stand at those angles to the
+// axes (and to the grid). The bounds' box is added to the mesh as a closed surface and turned
+// with it, and the new bounds hold it: nothing outside the building's old bounds is reachable,
+// so the labels still hold. The pairs' points are turned; rooms, openings and solids (and the
+// openings in map.generator) stay in the world's frame before the turn (`turn`, `turn_centre`
+// map them). (0, 0) returns the world as it is; a world is turned once.
+MeshWorld turned_world(const MeshWorld& world, double yaw_degrees, double tilt_degrees);
 
 // {"format": "omnitraj-world-pairs/1", "kind", "seed", "body", "pairs": [{"start", "goal",
 // "label", "start_room", "goal_room", "route": [opening names]}]}.

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -25,6 +26,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
+#include "frontend/convex_obstacles.hpp"
 #include "frontend/fcl_body_world.hpp"
 #include "frontend/occupancy_grid.hpp"
 #include "frontend/path_search.hpp"
@@ -115,17 +117,27 @@ struct Guide {
       for (int k = 0; k < n; ++k) points.push_back(route[i] + (double(k) / n) * (route[i + 1] - route[i]));
     }
     points.push_back(route.back());
-    const std::vector<Vec4> candidates = upright_attitudes();
+    const std::vector<Vec4> candidates = upright_attitudes(Mat3::Identity());
+    const std::vector<ConvexObstacle> solids = convex_cover(map, 24);
     double total = 0.0;
     for (const Vec3& p : points) {
       const double d = std::min(distance_to_obstacles(map, p),
                                 std::min((p - map.lo).minCoeff(), (map.hi - p).minCoeff()));
       spread.push_back(std::clamp(d, 0.05, max_spread));
       std::vector<Vec4> fits;
-      if (d < world.radius())  // farther, every attitude is free: not narrow
+      std::size_t tried = candidates.size();
+      if (d < world.radius()) {  // farther, every attitude is free: not narrow
         for (const Vec4& q : candidates)
           if (world.free(p, rotation_matrix(q))) fits.push_back(q);
-      const bool narrow = !fits.empty() && 3 * fits.size() <= candidates.size();
+        // Walls at angles to the axes: the same set in the frame of the surfaces around p.
+        if (const std::optional<Mat3> F = local_frame(solids, p, world.radius())) {
+          const std::vector<Vec4> local = upright_attitudes(*F);
+          tried += local.size();
+          for (const Vec4& q : local)
+            if (world.free(p, rotation_matrix(q))) fits.push_back(q);
+        }
+      }
+      const bool narrow = !fits.empty() && 3 * fits.size() <= tried;
       if (!narrow) fits.clear();
       free_attitudes.push_back(std::move(fits));
       total += narrow ? 9.0 : 1.0;
@@ -133,15 +145,51 @@ struct Guide {
     }
     for (double& c : cumulative) c /= total;
   }
-  // Level, rolled and pitched by 90 degrees, each at yaws 0, 15, ..., 345 degrees.
-  static std::vector<Vec4> upright_attitudes() {
+  // The frame of the surfaces near p: the principal axes of the directions from the solids
+  // within `radius` to p (each weighted by the inverse of its distance), when they are not the
+  // world's axes already (within about 2 degrees); a door's jambs, lintel and wall faces give
+  // its own axes.
+  static std::optional<Mat3> local_frame(const std::vector<ConvexObstacle>& solids,
+                                         const Vec3& p, double radius) {
+    Mat3 S = Mat3::Zero();
+    int n = 0;
+    for (const ConvexObstacle& s : solids) {
+      if (((s.lo - p).array() > radius).any() || ((p - s.hi).array() > radius).any()) continue;
+      const Vec3 v = p - s.project(p);
+      const double d = v.norm();
+      if (!(d > 1e-9) || d > radius) continue;
+      S += (v / d) * (v / d).transpose() / (d + 0.05);
+      ++n;
+    }
+    if (n < 2) return std::nullopt;
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(S);
+    Mat3 F = eig.eigenvectors();
+    if (F.determinant() < 0.0) F.col(0) = -F.col(0);
+    // The world's axes already: each column within about 2 degrees of one of them.
+    bool aligned = true;
+    for (int c = 0; c < 3; ++c) aligned = aligned && F.col(c).cwiseAbs().maxCoeff() > std::cos(2.0 * M_PI / 180.0);
+    if (aligned) return std::nullopt;
+    // Upright in that frame: its axis nearest the world's vertical.
+    int up = 0;
+    for (int c = 1; c < 3; ++c) if (std::abs(F(2, c)) > std::abs(F(2, up))) up = c;
+    Mat3 G;
+    G.col(2) = F(2, up) >= 0.0 ? F.col(up) : Vec3(-F.col(up));
+    G.col(0) = F.col((up + 1) % 3);
+    G.col(1) = G.col(2).cross(G.col(0));
+    return G;
+  }
+
+  // Level, rolled and pitched by 90 degrees, each at yaws 0, 15, ..., 345 degrees, in the
+  // frame F (world axes for the identity).
+  static std::vector<Vec4> upright_attitudes(const Mat3& F) {
+    const Eigen::Quaterniond f(F);
     std::vector<Vec4> out;
     for (int up = 0; up < 3; ++up)
       for (int y = 0; y < 24; ++y) {
         const Eigen::Quaterniond base =
             up == 0 ? Eigen::Quaterniond::Identity()
                     : Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, up == 1 ? Vec3::UnitX() : Vec3::UnitY()));
-        const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(y * M_PI / 12.0, Vec3::UnitZ())) * base;
+        const Eigen::Quaterniond q = f * Eigen::Quaterniond(Eigen::AngleAxisd(y * M_PI / 12.0, Vec3::UnitZ())) * base;
         out.emplace_back(q.w(), q.x(), q.y(), q.z());
       }
     return out;

@@ -67,11 +67,16 @@ BuiltProblem build_problem(const StudyProblem& source) {
     case StudyProblem::Kind::world: {
       try {
         const Vehicle vehicle = source.vehicle.empty() ? paper_vehicle() : read_vehicle_file(source.vehicle);
-        const MeshWorld world = make_world(source.world_kind, source.seed, world_body_of(vehicle.shape));
+        const MeshWorld world = turned_world(
+            make_world(source.world_kind, source.seed, world_body_of(vehicle.shape)),
+            source.turn_yaw, source.turn_tilt);
         const WorldPair& pair = world.pairs.at(static_cast<std::size_t>(source.index));
-        b.description = fmt::format("{} world seed {}, pair {} ({}), front end {}", source.world_kind,
-                                    source.seed, source.index, passage_name(pair.label),
-                                    source.front_end);
+        b.description = fmt::format("{} world seed {}{}, pair {} ({}), front end {}", source.world_kind,
+                                    source.seed,
+                                    source.turn_yaw != 0.0 || source.turn_tilt != 0.0
+                                        ? fmt::format(" turned {:g}, {:g} degrees", source.turn_yaw, source.turn_tilt)
+                                        : std::string(),
+                                    source.index, passage_name(pair.label), source.front_end);
         auto map = std::make_shared<ObstacleMap>(world.map);
         FrontendOptions fo;
         fo.front_end = parse_front_end(source.front_end);

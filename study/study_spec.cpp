@@ -199,7 +199,16 @@ void read_problem_source(std::vector<StudyProblem>& out, const json& j, const Re
       r.fail(field + ".front_end", build::kOmpl.what_it_takes);
   }
   if (j.contains("worlds")) {
-    r.only_keys(j, field, {"worlds", "seeds", "seed", "labels", "vehicle", "front_end"});
+    r.only_keys(j, field, {"worlds", "seeds", "seed", "labels", "vehicle", "front_end", "turn"});
+    // "turn": [yaw, tilt] degrees, the worlds turned as a whole (walls at angles).
+    double yaw = 0.0, tilt = 0.0;
+    if (j.contains("turn")) {
+      const json& t = j["turn"];
+      if (!t.is_array() || t.size() != 2)
+        r.fail(field + ".turn", "must be [yaw, tilt] in degrees");
+      yaw = r.number(t[0], field + ".turn[0]", -180.0, 180.0);
+      tilt = r.number(t[1], field + ".turn[1]", -180.0, 180.0);
+    }
     // The project's mesh worlds: each labelled start/goal pair of each world is a problem.
     std::vector<std::string> kinds;
     for (const std::string& k : r.names(j["worlds"], field + ".worlds")) {
@@ -227,15 +236,18 @@ void read_problem_source(std::vector<StudyProblem>& out, const json& j, const Re
           if (std::find(labels.begin(), labels.end(), label) == labels.end()) continue;
           StudyProblem p;
           p.kind = StudyProblem::Kind::world;
-          p.family = fmt::format("world-{}-{}-{}", k, label, front_end);
+          p.family = fmt::format("world-{}-{}-{}{}", k, label, front_end,
+                                 yaw != 0.0 || tilt != 0.0 ? "-turned" : "");
           p.world_kind = k;
           p.seed = s;
           p.index = static_cast<int>(q);
           p.vehicle = vehicle;
           p.content_hash = vehicle_hash;
           p.front_end = front_end;
+          p.turn_yaw = yaw, p.turn_tilt = tilt;
           p.name = front_end == "grid" ? fmt::format("{}-s{}-p{}", k, s, q)
                                        : fmt::format("{}-s{}-p{}-{}", k, s, q, front_end);
+          if (yaw != 0.0 || tilt != 0.0) p.name += fmt::format("-turned-{:g}-{:g}", yaw, tilt);
           add_problem(out, std::move(p), r, field);
         }
       }
@@ -453,6 +465,7 @@ StudySpec parse_study(const json& doc, const std::string& file, const std::strin
     if (!p.vehicle.empty()) q["vehicle"] = p.content_hash;
     if (p.kind == StudyProblem::Kind::map) q["cylinders"] = p.map.cylinders, q["rings"] = p.map.rings;
     if (p.kind == StudyProblem::Kind::world) q["world"] = p.world_kind;
+    if (p.turn_yaw != 0.0 || p.turn_tilt != 0.0) q["turn"] = {p.turn_yaw, p.turn_tilt};
     if (p.front_end != "grid") q["front_end"] = p.front_end;  // (old studies keep their hash)
     problems_id.push_back(q);
   }

@@ -30,7 +30,8 @@ struct StudyProblem {
   // "<world kind>-s<seed>-p<pair>"; maps and worlds with a front end other than the grid add
   // "-<front end>".
   std::string name;
-  std::string family;  // "file", the suite family, "map", or "world-<kind>-<label>-<front end>"
+  // "file", the suite family, "map", or "world-<kind>-<label>-<front end>[-turned]".
+  std::string family;
   std::uint64_t seed = 0;  // the generator's seed (suite, map); 0 for files
   int index = 0;           // within its suite family; a world's start/goal pair
   std::string path;        // file: as resolved against the study file's folder
@@ -38,6 +39,7 @@ struct StudyProblem {
   RandomMapOptions map;      // map
   std::string vehicle;       // map, world: the vehicle file (resolved), "" for the paper's vehicle
   std::string world_kind;    // world: frontend/mesh_worlds.hpp's kind
+  double turn_yaw = 0.0, turn_tilt = 0.0;  // world: turned_world()'s angles, degrees
   std::string front_end = "grid";  // map, world: frontend/pipeline.hpp's "grid", "se3", "auto"
 };
 

@@ -25,6 +25,8 @@
 #include "frontend/gjk.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/mesh_worlds.hpp"
+#include "frontend/occupancy_grid.hpp"
+#include "frontend/path_search.hpp"
 #include "frontend/pipeline.hpp"
 #include "frontend/se3_search.hpp"
 #include "io/trajectory_writer.hpp"
@@ -325,6 +327,40 @@ TEST(FrontEnd, AutoSaysWhyNeitherFrontEndFoundAPath) {
     EXPECT_EQ(m.rfind("grid: no path", 0), 0u) << m;
     EXPECT_NE(m.find("; then SE(3) search (rrt_connect)"), std::string::npos) << m;
   }
+}
+
+// A world turned as a whole (walls, doors and windows at angles to the axes) is the same world
+// moved: the pairs keep their distances, the old bounds are a closed surface of the mesh; the
+// pair that needs a turn still plans with auto, verified, and the rooms the labels call
+// unjoined are still unjoined at the body's half thickness.
+TEST(TurnedWorld, IsTheWorldMovedAndStillPlans) {
+  const MeshWorld& w = world("rooms", 1);
+  const MeshWorld t = turned_world(w, 20.0, 10.0);
+  EXPECT_EQ(t.map.mesh.faces.size(), w.map.mesh.faces.size() + 12);
+  ASSERT_EQ(t.pairs.size(), w.pairs.size());
+  for (std::size_t i = 0; i < w.pairs.size(); ++i) {
+    EXPECT_NEAR((t.pairs[i].goal - t.pairs[i].start).norm(),
+                (w.pairs[i].goal - w.pairs[i].start).norm(), 1e-9);
+    EXPECT_NEAR((t.pairs[i].start - t.turn_centre).norm(), (w.pairs[i].start - t.turn_centre).norm(), 1e-9);
+    EXPECT_EQ(t.pairs[i].label, w.pairs[i].label);
+  }
+  EXPECT_NEAR(std::acos(std::clamp((t.turn.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI, 22.3, 0.1);
+  EXPECT_THROW(turned_world(t, 5.0, 0.0), std::invalid_argument);
+  EXPECT_EQ(turned_world(w, 0.0, 0.0).map.mesh.faces.size(), w.map.mesh.faces.size());
+
+  const WorldPair& turn = pair_of(t, Passage::needs_turn);
+  FrontendOptions o;
+  o.front_end = FrontEnd::automatic;
+  o.se3.time_budget = 30.0;
+  const FrontendResult r = run_frontend(t.map, turn.start, turn.goal, o, vehicle());
+  EXPECT_EQ(r.front_end, "se3");
+  const Verdict v = plan_and_check(t, r.problem);
+  EXPECT_TRUE(v.limits_ok);
+  EXPECT_TRUE(v.collision_free);
+  EXPECT_TRUE(v.independent_ok);
+  const WorldPair& blocked = pair_of(t, Passage::blocked);
+  const OccupancyGrid grid(t.map, 0.1, body_half_thickness(vehicle().shape));
+  EXPECT_THROW(find_path(grid, blocked.start, blocked.goal), PathNotFound);
 }
 
 TEST(CorridorJoints, AreCheckedAndStartTheJoints) {
