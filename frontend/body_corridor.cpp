@@ -130,13 +130,7 @@ class Grower {
       tangents.emplace_back(n, e);
       normals.push_back(n), offsets.push_back(e - c);
     }
-    Planes A(static_cast<int>(normals.size()), 3);
-    VecX bv(static_cast<int>(normals.size()));
-    for (std::size_t i = 0; i < normals.size(); ++i) {
-      A.row(static_cast<int>(i)) = normals[i].transpose();
-      bv[static_cast<int>(i)] = offsets[i];
-    }
-    PolytopeResult r = make_polytope(A, bv);
+    PolytopeResult r = make_polytope(normals, offsets);
     if (!r.polytope) {
       why = {0.0, r.message};
       return std::nullopt;

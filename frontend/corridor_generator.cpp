@@ -99,13 +99,7 @@ ConvexPolytope grow_polytope(const ObstacleMap& map, const std::vector<ConvexObs
     normals.push_back(n), offsets.push_back(e - c);
   }
 
-  Planes A(static_cast<int>(normals.size()), 3);
-  VecX b(static_cast<int>(normals.size()));
-  for (std::size_t i = 0; i < normals.size(); ++i) {
-    A.row(static_cast<int>(i)) = normals[i].transpose();
-    b[static_cast<int>(i)] = offsets[i];
-  }
-  PolytopeResult r = make_polytope(A, b);
+  PolytopeResult r = make_polytope(normals, offsets);
   if (!r.polytope) throw CorridorError(fmt::format("{}: {}", name, r.message));
   return std::move(*r.polytope);
 }

@@ -164,6 +164,20 @@ double inner_slack(const ConvexPolytope& p, const Vec3& point) {
   return -p.signed_distance(point);
 }
 
+PolytopeResult make_polytope(const std::vector<Vec3>& normals, const std::vector<double>& offsets,
+                             double min_inradius) {
+  if (normals.size() != offsets.size())
+    throw std::invalid_argument(fmt::format("make_polytope: {} normals but {} offsets",
+                                            normals.size(), offsets.size()));
+  Planes A(static_cast<Eigen::Index>(normals.size()), 3);
+  VecX b(static_cast<Eigen::Index>(normals.size()));
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    A.row(static_cast<Eigen::Index>(i)) = normals[i].transpose();
+    b[static_cast<Eigen::Index>(i)] = offsets[i];
+  }
+  return make_polytope(A, b, min_inradius);
+}
+
 PolytopeResult make_polytope(const Planes& A, const VecX& b, double min_inradius) {
   if (A.rows() != b.size())
     throw std::invalid_argument(fmt::format("make_polytope: {} plane rows but {} offsets",

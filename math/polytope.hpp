@@ -42,6 +42,9 @@ struct PolytopeResult {
 // vertices and checks that the set is bounded with a non-empty interior of inradius at least
 // `min_inradius` (measured as the smallest slack of the vertex centroid).
 PolytopeResult make_polytope(const Planes& A, const VecX& b, double min_inradius = 1e-6);
+// The same for planes n_k . p <= d_k given one by one (as the corridor generators collect them).
+PolytopeResult make_polytope(const std::vector<Vec3>& normals, const std::vector<double>& offsets,
+                             double min_inradius = 1e-6);
 
 // The intersection of two polytopes (stacked planes), with the same checks.
 PolytopeResult intersect(const ConvexPolytope& a, const ConvexPolytope& b,
