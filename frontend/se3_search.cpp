@@ -129,13 +129,15 @@ struct Guide {
       if (d < world.radius()) {  // farther, every attitude is free: not narrow
         for (const Vec4& q : candidates)
           if (world.free(p, rotation_matrix(q))) fits.push_back(q);
-        // Walls at angles to the axes: the same set in the frame of the surfaces around p.
-        if (const std::optional<Mat3> F = local_frame(solids, p, world.radius())) {
-          const std::vector<Vec4> local = upright_attitudes(*F);
-          tried += local.size();
-          for (const Vec4& q : local)
-            if (world.free(p, rotation_matrix(q))) fits.push_back(q);
-        }
+        // None of them free (walls at angles to the axes, say): the same set in the frame of
+        // the surfaces around p.
+        if (fits.empty())
+          if (const std::optional<Mat3> F = local_frame(solids, p, world.radius())) {
+            const std::vector<Vec4> local = upright_attitudes(*F);
+            tried += local.size();
+            for (const Vec4& q : local)
+              if (world.free(p, rotation_matrix(q))) fits.push_back(q);
+          }
       }
       const bool narrow = !fits.empty() && 3 * fits.size() <= tried;
       if (!narrow) fits.clear();
