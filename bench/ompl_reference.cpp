@@ -8,6 +8,7 @@
 #include <ompl/util/Console.h>
 
 #include "frontend/fcl_body_world.hpp"
+#include "frontend/ompl_state.hpp"
 
 namespace omnitraj::bench {
 namespace {
@@ -18,12 +19,6 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-void set(ob::ScopedState<ob::SE3StateSpace>& s, const Vec3& p, const Vec4& q) {
-  s->setXYZ(p.x(), p.y(), p.z());
-  const Vec4 u = q.normalized();
-  s->rotation().w = u[0], s->rotation().x = u[1], s->rotation().y = u[2], s->rotation().z = u[3];
 }
 
 }  // namespace
@@ -42,14 +37,11 @@ OmplReference ompl_rrt_connect_reference(const ObstacleMap& map, const std::vect
   space->setBounds(bounds);
   og::SimpleSetup ss(space);
   ss.setStateValidityChecker([&world](const ob::State* s) {
-    const auto* x = s->as<ob::SE3StateSpace::StateType>();
-    const auto& r = x->rotation();
-    return world.free(Vec3(x->getX(), x->getY(), x->getZ()),
-                      rotation_matrix(Vec4(r.w, r.x, r.y, r.z)));
+    return world.free(ompl_state::position(s), rotation_matrix(ompl_state::attitude(s)));
   });
   ob::ScopedState<ob::SE3StateSpace> s0(space), s1(space);
-  set(s0, start, start_attitude);
-  set(s1, goal, goal_attitude);
+  ompl_state::set(s0.get(), start, start_attitude);
+  ompl_state::set(s1.get(), goal, goal_attitude);
   ss.setStartAndGoalStates(s0, s1);
   auto planner = std::make_shared<og::RRTConnect>(ss.getSpaceInformation());
   ss.setPlanner(planner);
@@ -65,9 +57,7 @@ OmplReference ompl_rrt_connect_reference(const ObstacleMap& map, const std::vect
   const og::PathGeometric& path = ss.getSolutionPath();
   out.states = static_cast<int>(path.getStateCount());
   for (std::size_t i = 1; i < path.getStateCount(); ++i) {
-    const auto* a = path.getState(i - 1)->as<ob::SE3StateSpace::StateType>();
-    const auto* b = path.getState(i)->as<ob::SE3StateSpace::StateType>();
-    out.length += (Vec3(a->getX(), a->getY(), a->getZ()) - Vec3(b->getX(), b->getY(), b->getZ())).norm();
+    out.length += (ompl_state::position(path.getState(i)) - ompl_state::position(path.getState(i - 1))).norm();
   }
   return out;
 }

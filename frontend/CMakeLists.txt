@@ -4,7 +4,7 @@
 if(OMNITRAJ_WITH_OMPL)
   omnitraj_layer(frontend DEPENDS core math problem io)
 else()
-  omnitraj_layer(frontend DEPENDS core math problem io LEAVE_OUT se3_search.cpp)
+  omnitraj_layer(frontend DEPENDS core math problem io LEAVE_OUT se3_search.cpp se3_planners.cpp)
 endif()
 
 # The world's libraries (Debian: liboctomap-dev libfcl-dev): OctoMaps through liboctomap, the

@@ -16,12 +16,6 @@ std::string where(const Vec3& p) {
   return fmt::format("({:.3f}, {:.3f}, {:.3f})", p.x(), p.y(), p.z());
 }
 
-Vec4 slerp(const Vec4& a, const Vec4& b, double u) {
-  const Eigen::Quaterniond qa(a[0], a[1], a[2], a[3]), qb(b[0], b[1], b[2], b[3]);
-  const Eigen::Quaterniond q = qa.normalized().slerp(u, qb.normalized());
-  return Vec4(q.w(), q.x(), q.y(), q.z());
-}
-
 struct Pose {
   Vec3 p;
   Vec4 q;
@@ -45,15 +39,14 @@ class Grower {
     const double c = o_.corridor.clearance, need = c + o_.segment_margin;
     const double need_end = c + o_.corridor.joint_margin;
     // The swept vertices.
-    const double turn =
-        2.0 * std::acos(std::min(1.0, std::abs(a.q.normalized().dot(b.q.normalized()))));
+    const double turn = rotation_between(a.q, b.q);
     const int steps = std::max(1, static_cast<int>(std::ceil(
                                       std::max((b.p - a.p).norm(), radius_ * turn) / o_.sweep_step)));
     std::vector<Vec3> S, ends;  // ends: the body at the two end poses
     for (int k = 0; k <= steps; ++k) {
       const double u = double(k) / steps;
       const Vec3 p = a.p + u * (b.p - a.p);
-      const Mat3 R = rotation_matrix(slerp(a.q, b.q, u));
+      const Mat3 R = rotation_matrix(quaternion_slerp(a.q, b.q, u));
       for (const Vec3& v : shape_) {
         S.push_back(p + R * v);
         if (k == 0 || k == steps) ends.push_back(S.back());
@@ -190,7 +183,7 @@ Corridor generate_body_corridor(const ObstacleMap& map, const std::vector<Vec3>&
             i, where(a.p), where(b.p), why.distance, why.what, co.clearance, o.segment_margin,
             co.joint_margin, o.max_splits));
       todo.back().second = depth + 1;
-      todo.push_back({Pose{0.5 * (a.p + b.p), slerp(a.q, b.q, 0.5)}, depth + 1});
+      todo.push_back({Pose{0.5 * (a.p + b.p), quaternion_slerp(a.q, b.q, 0.5)}, depth + 1});
     }
   }
   for (const Pose& p : poses) out.path.push_back(p.p), out.attitudes.push_back(p.q);

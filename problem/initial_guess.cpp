@@ -10,17 +10,6 @@
 namespace omnitraj {
 namespace {
 
-Vec4 slerp(Vec4 a, Vec4 b, double u) {
-  Eigen::Quaterniond qa(a[0], a[1], a[2], a[3]), qb(b[0], b[1], b[2], b[3]);
-  Eigen::Quaterniond q = qa.normalized().slerp(u, qb.normalized());
-  return Vec4(q.w(), q.x(), q.y(), q.z());
-}
-
-double angle_between(const Vec4& a, const Vec4& b) {
-  const double d = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
-  return 2.0 * std::acos(d);
-}
-
 // sigma', sigma'' at a boundary for a given world angular velocity and zero angular
 // acceleration: omega = E(sigma) sigma', omega_dot = E sigma'' + (dE/dt) sigma'.
 void boundary_rates(const ProblemModel& m, const Vec3& sigma, const Vec3& omega,
@@ -84,8 +73,8 @@ Vec4 fitting_attitude(const ConvexPolytope& P, const std::vector<Vec3>& shape, c
   const auto consider = [&](const Vec4& q) {
     const double out = protrusion(P, shape, p, q);
     if (out < least_out) least_out = out, least = q;
-    const double score = (out > 0.0 ? 1e3 + out : 0.0) + angle_between(q, guess) +
-                         0.5 * angle_between(q, previous);
+    const double score = (out > 0.0 ? 1e3 + out : 0.0) + rotation_between(q, guess) +
+                         0.5 * rotation_between(q, previous);
     if (score < best_score) best_score = score, best = q;
   };
   consider(previous);
@@ -197,14 +186,14 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   auto guess_at = [&](int j) {
     if (hints.empty()) {
       const double u = arc.back() > 1e-12 ? arc[j + 1] / total : double(j + 1) / M;
-      return slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
+      return quaternion_slerp(m.spec.start.attitude, m.spec.goal.attitude, u);
     }
     if (joint_hint[j] >= 0) return Vec4(hints[joint_hint[j]].attitude.normalized());
     std::size_t k = 1;
     while (k + 1 < keys.size() && keys[k].first < arc[j + 1]) ++k;
     const double span = keys[k].first - keys[k - 1].first;
     const double u = span > 1e-12 ? (arc[j + 1] - keys[k - 1].first) / span : 0.5;
-    return slerp(keys[k - 1].second, keys[k].second, std::clamp(u, 0.0, 1.0));
+    return quaternion_slerp(keys[k - 1].second, keys[k].second, std::clamp(u, 0.0, 1.0));
   };
   for (int j = 0; j + 1 < M; ++j) {
     const Vec4 guess = guess_at(j);
@@ -226,7 +215,7 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
   VecX durations(M);
   for (int i = 0; i < M; ++i) {
     const double len = (all[i + 1] - all[i]).norm();
-    const double rot = angle_between(q_at[i], q_at[i + 1]);
+    const double rot = rotation_between(q_at[i], q_at[i + 1]);
     durations[i] = std::max({len / speed, rot / angular_speed, 0.1});
   }
   VecX x = L.encode(joints, sigmas, durations);

@@ -36,6 +36,12 @@ void through_front_end(BuiltProblem& b, const StudyProblem& source,
     FrontendOptions fo;
     fo.front_end = parse_front_end(source.front_end);
     FrontendResult fr = run_frontend(*map, start, goal, fo, vehicle_of(source));
+    // Which front end served and its path (deterministic per seed; its time is not, and stays
+    // out of what every shard must build alike).
+    if (fr.front_end == "se3")
+      b.description += fmt::format("; the SE(3) front end served{}: path {:.2f} m, {} turns",
+                                   fr.grid_failure.empty() ? "" : " (the grid found none)",
+                                   fr.se3->length, fr.se3->turns);
     b.spec = std::move(fr.problem);
     b.spec.source = std::move(name);
     b.map = std::move(map);
