@@ -454,6 +454,20 @@ TEST(FrontEndCli, CorridorWithAutoThenPlan) {
               std::string::npos) << b.err;
     EXPECT_FALSE(std::filesystem::exists(none));
   }
+  // A bad turn of a world, a bad front end for the bench: exit 2, naming the option.
+  const std::string turned = dir.file("turned.json");
+  const testing::CliRun t = testing::run_omnitraj(dir, fmt::format("world rooms -o {} --turn 500,0", turned));
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("--turn"), std::string::npos) << t.err;
+  EXPECT_FALSE(std::filesystem::exists(turned));
+  const testing::CliRun w = testing::run_omnitraj(dir, "bench worlds --front-end rrt --seeds 1");
+  EXPECT_EQ(w.exit_code, 2);
+  EXPECT_NE(w.err.find("--front-end"), std::string::npos) << w.err;
+  // A turned world as the command writes it: its pairs moved with it, the shell added.
+  ASSERT_EQ(testing::run_omnitraj(dir, fmt::format("world rooms -o {} --turn 20,10 -q", turned)).exit_code, 0);
+  const nlohmann::json turned_doc = testing::read_json(turned);
+  EXPECT_EQ(turned_doc["generator"]["turned"]["yaw_degrees"], 20.0);
+  EXPECT_EQ(turned_doc["mesh"]["faces"].size(), world("rooms", 1).map.mesh.faces.size() + 12);
 }
 
 }  // namespace
