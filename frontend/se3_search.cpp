@@ -153,7 +153,10 @@ struct Attempt {
     const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
         ob::timedPlannerTerminationCondition(left), ob::exactSolnPlannerTerminationCondition(pdef));
     const ob::PlannerStatus status = planner->solve(ptc);
-    if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->getSolutionPath()) return std::nullopt;
+    if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->getSolutionPath()) {
+      planner->clear();  // (see below)
+      return std::nullopt;
+    }
     const auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
     RawPath out;
     for (std::size_t i = 0; i < path.getStateCount(); ++i) {
@@ -163,6 +166,7 @@ struct Attempt {
     // The ends exactly as given (OMPL copies them, but normalises nothing else).
     out.attitudes.front() = qs.normalized();
     out.attitudes.back() = qg.normalized();
+    planner->clear();  // LazyPRM (OMPL 1.5) frees the states of its graph only here
     return out;
   }
 
