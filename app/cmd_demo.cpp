@@ -18,6 +18,7 @@
 #include "app/summary.hpp"
 #include "problem/constraint_problem.hpp"
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
 #include "frontend/map_check.hpp"
@@ -34,9 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 struct DemoArgs {
   std::string out = "omnitraj-demo", scenario;

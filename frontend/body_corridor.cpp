@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -162,30 +163,28 @@ Corridor generate_body_corridor(const ObstacleMap& map, const std::vector<Vec3>&
   const Grower grower(map, shape, o);
   Corridor out;
   std::vector<Pose> poses{path.front()};
-  // Each segment in turn, split at its middle pose while it cannot be grown.
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    std::vector<std::pair<Pose, int>> todo{{path[i + 1], 0}};  // segment ends still to reach
-    while (!todo.empty()) {
-      const Pose a = poses.back();
-      const auto [b, depth] = todo.back();
-      TooClose why{0.0, ""};
-      if (std::optional<ConvexPolytope> P = grower.grow(a, b, why)) {
-        out.polytopes.push_back(std::move(*P));
-        poses.push_back(b);
-        todo.pop_back();
-        continue;
-      }
-      if (depth >= o.max_splits)
-        throw CorridorError(fmt::format(
-            "body corridor, segment {}: the body swept from {} to {} comes within {:.3f} m of "
-            "{} (the corridor needs clearance {} + {} m along a segment, + {} m at its ends), "
-            "also after {} halvings; search the SE(3) path with a larger margin",
-            i, where(a.p), where(b.p), why.distance, why.what, co.clearance, o.segment_margin,
-            co.joint_margin, o.max_splits));
-      todo.back().second = depth + 1;
-      todo.push_back({Pose{0.5 * (a.p + b.p), quaternion_slerp(a.q, b.q, 0.5)}, depth + 1});
-    }
-  }
+  // The polytope of a-b (segment i of the path, halved `depth` times so far), or of its two
+  // halves in turn, split at the middle pose, when it cannot be grown.
+  std::function<void(std::size_t, const Pose&, const Pose&, int)> grow =
+      [&](std::size_t i, const Pose& a, const Pose& b, int depth) {
+        TooClose why{0.0, ""};
+        if (std::optional<ConvexPolytope> P = grower.grow(a, b, why)) {
+          out.polytopes.push_back(std::move(*P));
+          poses.push_back(b);
+          return;
+        }
+        if (depth >= o.max_splits)
+          throw CorridorError(fmt::format(
+              "body corridor, segment {}: the body swept from {} to {} comes within {:.3f} m of "
+              "{} (the corridor needs clearance {} + {} m along a segment, + {} m at its ends), "
+              "also after {} halvings; search the SE(3) path with a larger margin",
+              i, where(a.p), where(b.p), why.distance, why.what, co.clearance, o.segment_margin,
+              co.joint_margin, o.max_splits));
+        const Pose middle{0.5 * (a.p + b.p), quaternion_slerp(a.q, b.q, 0.5)};
+        grow(i, a, middle, depth + 1);
+        grow(i, middle, b, depth + 1);
+      };
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) grow(i, path[i], path[i + 1], 0);
   for (const Pose& p : poses) out.path.push_back(p.p), out.attitudes.push_back(p.q);
   // Check, do not assume: the body at every joint pose lies in the overlap with the margin.
   for (std::size_t k = 0; k + 1 < out.polytopes.size(); ++k) {

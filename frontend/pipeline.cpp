@@ -8,17 +8,11 @@
 #include <fmt/format.h>
 
 #include "core/build_config.hpp"
+#include "core/stopwatch.hpp"
 #include "frontend/body_corridor.hpp"
 #include "problem/problem_spec.hpp"
 
 namespace omnitraj {
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 std::vector<PolytopeSpec> corridor_specs(const Corridor& corridor) {
   std::vector<PolytopeSpec> out;

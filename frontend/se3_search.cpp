@@ -1,3 +1,4 @@
+#include "core/stopwatch.hpp"
 #include "frontend/se3_search.hpp"
 
 #include <algorithm>
@@ -30,10 +31,6 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // The deterministic simplification (see the header).
 class Simplifier {
