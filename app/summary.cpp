@@ -133,14 +133,33 @@ void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& m
           worst = fmt::format("{} {:+.4f} {}", model.terms[k].name, fr.violation[k], t.unit);
         }
       }
-      out << fmt::format("    round {}: {:5} iterations, {:8.1f} ms, {} pairs raised, worst {}{}\n",
-                         n + 1, fr.iterations, fr.time_ms, fr.raised, worst,
-                         fr.verified ? "  verified" : "");
+      out << fmt::format("    round {}: {:5} iterations, {:8.1f} ms, {} pairs raised{}, worst {}{}\n",
+                         n + 1, fr.iterations, fr.time_ms, fr.raised,
+                         fr.refined > 0 ? fmt::format(", {} pieces refined", fr.refined) : "",
+                         worst, fr.verified ? "  verified" : "");
+    }
+    if (F.refined()) {
+      std::string list;
+      for (std::size_t i = 0; i < F.piece_samples.size(); ++i)
+        if (F.piece_samples[i] != S.samples_per_piece)
+          list += fmt::format("{}piece {} ({})", list.empty() ? "" : ", ", i + 1,
+                              F.piece_samples[i]);
+      out << fmt::format("    sampled more finely where the samples missed a violation "
+                         "(samples per piece, else {}): {}\n", S.samples_per_piece, list);
     }
   }
   if (r.usable())
     out << "  verified: the body is inside the corridor and every enabled term within its "
            "tolerance on the dense samples\n";
+  if (r.usable() && r.certificate.computed) {
+    const Certificate& c = r.certificate;
+    if (c.certified)
+      out << fmt::format("  certified: so at every instant, not only at samples (least depth "
+                         "inside the corridor {:.4f} m; {} intervals, {:.1f} ms)\n",
+                         c.corridor_clearance(), c.intervals, c.time_ms);
+    else
+      out << fmt::format("  NOT certified: {}\n", c.reason);
+  }
   else if (!r.summary.usable())
     out << "  NOT usable: the solver did not return a trajectory\n";
   else

@@ -94,6 +94,17 @@ class AttitudeMap {
     return std::numeric_limits<double>::infinity();
   }
 
+  // An upper bound on |omega| over an interval where |sigma - s_centre| <= s_radius and
+  // |sigma'_i| <= rate_max[i] for each component i: for the certificate between samples
+  // (problem/certificate.hpp), which finds these from the polynomial pieces. It must hold for
+  // every such (sigma, sigma'), so that a certified interval is sound. Infinity (the default)
+  // means none is known, and the certificate then leaves the attitude's terms and the body's
+  // rotation unbounded (not certified).
+  virtual double angular_speed_bound_over(const Vec3& /*s_centre*/, double /*s_radius*/,
+                                          const Vec3& /*rate_max*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
+
   // A sigma whose attitude is q (either sign of q), chosen among the equivalent values as the
   // one nearest `near`, so boundary values never jump between branches.
   virtual Vec3 from_quaternion(const Vec4& q, const Vec3& near) const = 0;

@@ -142,6 +142,12 @@ double EulerZyxMap::angular_speed_bound(const Vec3& /*s*/, const Vec3& ds) const
   return ds.lpNorm<1>();
 }
 
+// omega is the sum of the three rates along unit axes, whatever the angles.
+double EulerZyxMap::angular_speed_bound_over(const Vec3& /*s_centre*/, double /*s_radius*/,
+                                             const Vec3& rate_max) const {
+  return rate_max.lpNorm<1>();
+}
+
 Vec3 EulerZyxMap::from_quaternion(const Vec4& q_in, const Vec3& near) const {
   const double norm = q_in.norm();
   if (!(norm > 0.0)) throw std::invalid_argument("euler_zyx: zero or invalid quaternion");

@@ -18,6 +18,8 @@ class EulerZyxMap final : public AttitudeMap {
   AttitudeOrder highest_order() const override { return AttitudeOrder::third; }
   // |roll'| + |pitch'| + |yaw'|: omega is a sum of the three rates on unit axes.
   double angular_speed_bound(const Vec3& s, const Vec3& ds) const override;
+  double angular_speed_bound_over(const Vec3& s_centre, double s_radius,
+                                  const Vec3& rate_max) const override;
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
 
   // |cos(pitch)|; unreliable below cos(80 deg).

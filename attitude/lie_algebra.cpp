@@ -108,6 +108,13 @@ double LieAlgebraMap::angular_speed_bound(const Vec3& /*s*/, const Vec3& ds) con
   return ds.norm();
 }
 
+// omega = J(sigma) sigma', and the singular values of J are 1 (along sigma) and
+// |sin(theta/2) / (theta/2)| <= 1 (across it).
+double LieAlgebraMap::angular_speed_bound_over(const Vec3& /*s_centre*/, double /*s_radius*/,
+                                               const Vec3& rate_max) const {
+  return rate_max.norm();
+}
+
 Vec3 LieAlgebraMap::from_quaternion(const Vec4& q_in, const Vec3& near) const {
   const double norm = q_in.norm();
   if (!(norm > 0.0)) throw std::invalid_argument("lie_algebra: zero or invalid quaternion");

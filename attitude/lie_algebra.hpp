@@ -22,6 +22,8 @@ class LieAlgebraMap final : public AttitudeMap {
   AttitudeOrder highest_order() const override { return AttitudeOrder::third; }
   // |sigma'|: the exponential map moves q at most half as fast as phi.
   double angular_speed_bound(const Vec3& s, const Vec3& ds) const override;
+  double angular_speed_bound_over(const Vec3& s_centre, double s_radius,
+                                  const Vec3& rate_max) const override;
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
 
   // cos(sqrt(n) / 2) and sin(sqrt(n) / 2) / sqrt(n) with their first three derivatives in n.

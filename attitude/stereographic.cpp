@@ -1,5 +1,6 @@
 #include "attitude/stereographic.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "attitude/map_passes.hpp"
@@ -94,6 +95,14 @@ void scalars4(const Vec3& s, jet3::Taylor4& f, jet3::Taylor4& g) {
 
 double StereographicMap::angular_speed_bound(const Vec3& s, const Vec3& ds) const {
   return 4.0 * ds.norm() / (1.0 + s.squaredNorm());
+}
+
+// |omega| = 4 |sigma'| / (1 + |sigma|^2) (the map is conformal: 2 |q'| with
+// |q'| = 2 |sigma'| / (1 + |sigma|^2)), largest where |sigma| is least.
+double StereographicMap::angular_speed_bound_over(const Vec3& s_centre, double s_radius,
+                                                  const Vec3& rate_max) const {
+  const double least = std::max(0.0, s_centre.norm() - s_radius);
+  return 4.0 * rate_max.norm() / (1.0 + least * least);
 }
 
 Vec3 StereographicMap::from_quaternion(const Vec4& q_in, const Vec3& near) const {

@@ -22,6 +22,8 @@ class StereographicMap final : public AttitudeMap {
   AttitudeOrder highest_order() const override { return AttitudeOrder::third; }
   // Exact: the map is conformal, |q'| = 2 |sigma'| / (1 + n), and |omega| = 2 |q'|.
   double angular_speed_bound(const Vec3& s, const Vec3& ds) const override;
+  double angular_speed_bound_over(const Vec3& s_centre, double s_radius,
+                                  const Vec3& rate_max) const override;
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
 };
 

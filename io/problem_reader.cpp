@@ -507,6 +507,7 @@ const SettingRule kSettingRules[] = {
     // "> 1" is checked by Planner (the rules know positive and non-negative only).
     real_rule("feasibility_growth", Kind::positive, &Settings::feasibility_growth),
     real_rule("feasibility_time", Kind::positive, &Settings::feasibility_time),
+    int_rule("feasibility_refinement", &Settings::feasibility_refinement, 0, 3),
     int_rule("threads", &Settings::threads, 0, 1024),
 };
 

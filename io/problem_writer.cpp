@@ -97,6 +97,8 @@ nlohmann::json problem_to_json(const ProblemSpec& spec) {
     j["settings"]["feasibility_growth"] = S.feasibility_growth;
   if (S.feasibility_time != defaults.feasibility_time)
     j["settings"]["feasibility_time"] = S.feasibility_time;
+  if (S.feasibility_refinement != defaults.feasibility_refinement)
+    j["settings"]["feasibility_refinement"] = S.feasibility_refinement;
   if (S.threads != defaults.threads) j["settings"]["threads"] = S.threads;
   if (S.inner_waypoints != defaults.inner_waypoints)
     j["settings"]["inner_waypoints"] = S.inner_waypoints;

@@ -36,22 +36,54 @@ nlohmann::json feasibility_to_json(const FeasibilityReport& f, const ProblemMode
                       {"body_outside_m", number_or_null(r.body_outside)},
                       {"iterations", r.iterations},
                       {"raised", r.raised},
+                      {"refined", r.refined},
                       {"verified", r.verified},
                       {"time_ms", r.time_ms}});
   }
   nlohmann::json mult = nlohmann::json::object();
   for (std::size_t k = 0; k < model.terms.size() && k < f.max_multiplier.size(); ++k)
     mult[model.terms[k].name] = f.max_multiplier[k];
-  return {{"rounds", f.rounds.size()},
-          {"returned_round", f.returned_round + 1},
-          {"per_round", rounds},
-          {"max_multiplier", mult},
-          {"budget_exhausted", f.exhausted},
-          {"budget", f.budget.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.budget)},
-          {"stopped", f.stopped}};
+  nlohmann::json out = {
+      {"rounds", f.rounds.size()},
+      {"returned_round", f.returned_round + 1},
+      {"per_round", rounds},
+      {"max_multiplier", mult},
+      {"budget_exhausted", f.exhausted},
+      {"budget", f.budget.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.budget)},
+      {"stopped", f.stopped}};
+  // The pieces whose samples the loop raised, and to what (only when it raised any).
+  if (f.refined()) {
+    nlohmann::json refined = nlohmann::json::array();
+    for (std::size_t i = 0; i < f.piece_samples.size(); ++i)
+      if (f.piece_samples[i] != model.spec.settings.samples_per_piece)
+        refined.push_back({{"piece", i}, {"samples", f.piece_samples[i]}});
+    out["refined_pieces"] = std::move(refined);
+  }
+  return out;
 }
 
 
+
+nlohmann::json certificate_to_json(const Certificate& c, const ProblemModel& model) {
+  nlohmann::json claims = nlohmann::json::object();
+  for (const ClaimCertificate& k : c.claims)
+    claims[k.name] = {{"certified", k.certified},
+                      {"min_clearance_m", k.certified ? number_or_null(k.min_clearance)
+                                                      : nlohmann::json(nullptr)}};
+  nlohmann::json terms = nlohmann::json::object();
+  for (std::size_t k = 0; k < c.terms.size() && k < model.terms.size(); ++k) {
+    const TermCertificate& t = c.terms[k];
+    if (!t.enabled) continue;
+    terms[t.name] = !t.bounded ? "sampled only" : t.certified ? "certified" : "not certified";
+  }
+  return {{"certified", c.certified},
+          {"claims", claims},
+          {"terms", terms},
+          {"reason", c.reason},
+          {"refuted_at", c.refuted_at >= 0.0 ? nlohmann::json(c.refuted_at) : nlohmann::json(nullptr)},
+          {"intervals", c.intervals},
+          {"halvings", c.halvings}};
+}
 
 void check_sample_dt(double dt, const std::string& field) {
   if (!(std::isfinite(dt) && dt >= 1e-4 && dt <= 10.0))
@@ -65,6 +97,8 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   j["format"] = kTrajectoryFormat;
   j["status"] = to_string(r.summary.status);
   j["verified"] = r.check.ok;
+  // Beside "verified" (dense samples): every instant, by a bound (problem/certificate.hpp).
+  j["certified"] = r.check.ok && r.certificate.computed && r.certificate.certified;
   j["message"] = r.summary.message;
   j["solver"] = r.solver;
   j["attitude_map"] = r.attitude_map;
@@ -119,6 +153,7 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   if (!warnings.empty()) j["warnings"] = warnings;
   if (nlohmann::json f = feasibility_to_json(r.feasibility, model); !f.is_null())
     j["feasibility"] = std::move(f);
+  if (r.certificate.computed) j["certificate"] = certificate_to_json(r.certificate, model);
 
   const int s = traj.order();
   nlohmann::json pieces = nlohmann::json::array();

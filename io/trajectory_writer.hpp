@@ -25,6 +25,8 @@ void check_sample_dt(double sample_dt, const std::string& field);
 // The feasibility loop's rounds as the trajectory file's "feasibility" object; null when the
 // first solve passed or the loop was off (the file then has no such object).
 nlohmann::json feasibility_to_json(const FeasibilityReport& report, const ProblemModel& model);
+// The certificate between samples as the trajectory file's "certificate" (docs/file-formats.md).
+nlohmann::json certificate_to_json(const Certificate& certificate, const ProblemModel& model);
 
 // samples every sample_dt seconds, both end points included.
 nlohmann::json trajectory_to_json(const PlanResult& result, const ProblemModel& model,

@@ -19,6 +19,7 @@ class CorridorPenalty final : public Penalty {
                                  const AttitudeBounds& bounds) const override;
   // Metres by which the worst vertex is outside the piece's polytope AS GIVEN (not shrunk).
   double violation(const SampleState& s) const override;
+  bool measures_body_in_corridor() const override { return true; }
   std::string unit() const override { return "m"; }
   // One residual per (plane k of the shrunk polytope, vertex l), plane-major:
   // r = n_k . (p + R v_l) - d_k, in metres.

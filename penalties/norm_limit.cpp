@@ -60,6 +60,17 @@ void NormLimit::residuals(const SampleState& s, double* r, StateGradient* rows) 
 
 double NormLimit::violation(const SampleState& s) const { return pick(s).norm() - max_; }
 
+double NormLimit::violation_bound(const StateBounds& b) const {
+  switch (which_) {
+    case StateVector::velocity: return b.speed - max_;
+    case StateVector::acceleration: return b.acceleration - max_;
+    case StateVector::jerk: return b.jerk - max_;
+    case StateVector::angular_velocity: return b.angular_speed - max_;
+    case StateVector::angular_acceleration: break;
+  }
+  return StateBounds::kUnknown;
+}
+
 std::string NormLimit::unit() const {
   switch (which_) {
     case StateVector::velocity: return "m/s";

@@ -22,6 +22,8 @@ class NormLimit final : public Penalty {
   bool inactive_for_any_attitude(const SampleState& s,
                                  const AttitudeBounds& bounds) const override;
   double violation(const SampleState& s) const override;
+  // |x| - max with the interval's bound on |x| (none for the angular acceleration).
+  double violation_bound(const StateBounds& bounds) const override;
   std::string unit() const override;
   double limit() const override { return max_; }
   // One residual per sample, r = (|x|^2 - max^2) / (2 max): smooth even at x = 0 (unlike

@@ -3,6 +3,7 @@
 // trajectory, computes the state, calls the term, and chains its state gradient back.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "core/types.hpp"
 #include "math/polytope.hpp"
 #include "state/sample_state.hpp"
+#include "state/state_bounds.hpp"
 #include "state/vehicle.hpp"
 
 namespace omnitraj {
@@ -70,6 +72,18 @@ class Penalty {
   // The worst violation at s in physical units (<= 0 when satisfied) and that unit.
   virtual double violation(const SampleState& s) const = 0;
   virtual std::string unit() const = 0;
+
+  // An upper bound on violation() over every state within `bounds` (state/state_bounds.hpp:
+  // bounds on |v|, |a|, |j|, |omega| over an interval), for the certificate between samples
+  // (problem/certificate.hpp). It must hold for every such state. Infinity, the default,
+  // means the term gives none: it is then checked on samples only, and a plan with it
+  // enabled is not certified.
+  virtual double violation_bound(const StateBounds& /*bounds*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
+  // True for a term whose violation() is the body's distance outside the given corridor
+  // (the corridor term): the certificate's geometric part bounds it between samples.
+  virtual bool measures_body_in_corridor() const { return false; }
 
   // The limit a violation is compared with when judging "within tolerance" as a fraction
   // (for norm limits), or 0 when violations are absolute (corridor, metres).

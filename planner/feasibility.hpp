@@ -19,6 +19,7 @@ struct FeasibilityRound {
   double time_ms = 0.0;           // solve and check of this round
   int iterations = 0;
   int raised = 0;                 // (term, piece) pairs whose weight this round raised
+  int refined = 0;                // pieces whose samples this round doubled
   bool verified = false;
 };
 
@@ -27,6 +28,10 @@ struct FeasibilityReport {
   // one entry per solve, the first solve included.
   std::vector<FeasibilityRound> rounds;
   std::vector<double> max_multiplier;  // per term: the largest over its pieces, at the end
+  // Per piece: the optimiser's samples per piece (its kappa) at the end; all
+  // settings.samples_per_piece unless the loop refined a piece.
+  std::vector<int> piece_samples;
+  bool refined() const;  // some piece ended with more samples than samples_per_piece
   int returned_round = 0;              // index into rounds of the trajectory returned
   bool exhausted = false;  // the budget ran out and the check still fails
   bool stopped = false;    // the iteration callback stopped it (Ctrl-C)
@@ -45,6 +50,17 @@ inline constexpr double kMaxFeasibilityMultiplier = 1e8;
 int raise_multipliers(const ProblemModel& model, const CheckReport& check,
                       const std::vector<double>& piece_worst, double growth,
                       std::vector<double>& multipliers);
+
+// The refinement of one round: piece i's level rises by one (up to max_level) where an
+// enabled term's dense worst violation on it (piece_worst) exceeds the term's tolerance while
+// the optimiser's samples of the piece (sampled_worst, the same layout,
+// plan_check.hpp's optimiser_sample_worst) show less than half of it: there the objective
+// cannot see what the check finds, and a larger weight would multiply almost nothing.
+// Returns the number of pieces raised.
+int refine_pieces(const ProblemModel& model, const CheckReport& check,
+                  const std::vector<double>& piece_worst,
+                  const std::vector<double>& sampled_worst, int max_level,
+                  std::vector<int>& levels);
 
 // How far a check is from passing: the largest ratio of an enabled term's violation to its
 // tolerance, or of body_outside to the corridor tolerance (<= 1 when it passes). The loop

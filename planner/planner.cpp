@@ -110,6 +110,10 @@ Planner::Planner(ProblemSpec spec) : model_(std::make_unique<ProblemModel>()) {
   if (!(S.feasibility_time > 0.0))
     throw InputError(file, "settings.feasibility_time",
                      fmt::format("must be > 0 s (got {})", S.feasibility_time));
+  if (S.feasibility_refinement < 0 || S.feasibility_refinement > TrajectoryObjective::kMaxRefinement)
+    throw InputError(file, "settings.feasibility_refinement",
+                     fmt::format("must be an integer in [0, {}] (got {})",
+                                 TrajectoryObjective::kMaxRefinement, S.feasibility_refinement));
   // The reader's range, for specs built in code (a negative count would mean every core).
   if (S.threads < 0 || S.threads > 1024)
     throw InputError(file, "settings.threads",
@@ -175,8 +179,20 @@ PlanResult Planner::plan(std::function<bool(const IterationInfo&)> on_iteration)
   return plan_with(*solver, std::move(on_iteration));
 }
 
+Certificate Planner::certificate_of(const PlanResult& result) const {
+  CertificateOptions o;
+  o.dt = check_dt;
+  return certify(*model_, result.trajectory, {}, o);
+}
+
 PlanResult Planner::plan_with(Solver& solver,
                               std::function<bool(const IterationInfo&)> on_iteration) {
+  PlanResult result = solve(solver, std::move(on_iteration));
+  if (certify_plans && result.usable()) result.certificate = certificate_of(result);
+  return result;
+}
+
+PlanResult Planner::solve(Solver& solver, std::function<bool(const IterationInfo&)> on_iteration) {
   SolverOptions options = solver_options();
   options.callback = std::move(on_iteration);
   VecX x = x0_;
@@ -203,6 +219,7 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
   };
   objective_->reset_multipliers();
+  objective_->reset_refinement();
   if (S.feasibility_rounds == 0) {  // the loop off: one solve, as before it existed
     SolverSummary summary = solver.solve(*objective_, x, options);
     return result_at(x, std::move(summary), solver.name());
@@ -219,7 +236,16 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
   const std::size_t terms = model_->terms.size();
   const int pieces = model_->layout.pieces;
   std::vector<double> multipliers(terms * static_cast<std::size_t>(pieces), 1.0);
-  std::vector<double> piece_worst;
+  // Per piece: its refinement level (TrajectoryObjective::set_refinement), at most the
+  // settings' and the objective's cap.
+  std::vector<int> levels(static_cast<std::size_t>(pieces), 0);
+  const int max_level = std::min(S.feasibility_refinement, objective_->max_refinement());
+  const auto kappas = [&] {
+    std::vector<int> k(levels.size());
+    for (std::size_t i = 0; i < k.size(); ++i) k[i] = S.samples_per_piece << levels[i];
+    return k;
+  };
+  std::vector<double> piece_worst, sampled_worst;
   FeasibilityReport report;
   PlanResult best;
   double best_badness = 0.0;
@@ -228,13 +254,16 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
   double last_badness = 0.0;
   for (int round = 0;; ++round) {
     const auto round_start = Clock::now();
-    int raised = 0;
+    int raised = 0, refined = 0;
     if (round > 0) {
       raised = raise_multipliers(*model_, last_check, piece_worst,
                                  S.feasibility_growth, multipliers);
+      refined = refine_pieces(*model_, last_check, piece_worst, sampled_worst, max_level, levels);
       for (std::size_t k = 0; k < terms; ++k)
         for (int i = 0; i < pieces; ++i)
           objective_->set_multiplier(k, i, multipliers[k * pieces + i]);
+      for (int i = 0; i < pieces; ++i)
+        objective_->set_refinement(i, levels[static_cast<std::size_t>(i)]);
     }
     const VecX x_before = x;
     // Far from passing (the body never turned, say), the warm start holds the optimiser in
@@ -246,9 +275,13 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     total.evaluations += summary.evaluations;
     total.time_ms += summary.time_ms;
     if (round > 0 && !summary.usable()) x = x_before;  // keep the last usable point
-    // Cost parts at unit multipliers: the objective as the problem states it.
+    // Cost parts at unit multipliers and the stated samples: the objective as the problem
+    // states it.
     objective_->reset_multipliers();
+    objective_->reset_refinement();
     PlanResult r = result_at(x, summary, solver.name(), &piece_worst);
+    if (max_level > 0 && !piece_worst.empty())
+      sampled_worst = optimiser_sample_worst(*model_, r.trajectory, kappas());
     last_check = r.check;
     last_badness = check_badness(r.check, S.check_corridor_tolerance);
     FeasibilityRound fr;
@@ -256,6 +289,7 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     fr.body_outside = r.check.body_outside;
     fr.iterations = summary.iterations;
     fr.raised = raised;
+    fr.refined = refined;
     fr.verified = r.usable();
     fr.time_ms = ms_since(round_start);
     report.rounds.push_back(fr);
@@ -286,6 +320,7 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     }
   }
   report.exhausted = !report.budget.empty() && !best.usable();
+  report.piece_samples = kappas();
   report.max_multiplier.assign(terms, 1.0);
   for (std::size_t k = 0; k < terms; ++k)
     for (int i = 0; i < pieces; ++i)
@@ -295,12 +330,18 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     best.summary.evaluations = total.evaluations;
     best.summary.time_ms = total.time_ms;
     best.summary.message += fmt::format(
-        "; feasibility loop: {} rounds, returned round {}{}", report.rounds.size(),
+        "; feasibility loop: {} rounds, returned round {}{}{}", report.rounds.size(),
         report.returned_round + 1,
+        report.refined() ? fmt::format(", {} pieces sampled more finely", [&] {
+          int n = 0;
+          for (int k : report.piece_samples) n += k != S.samples_per_piece;
+          return n;
+        }()) : std::string(),
         report.exhausted ? fmt::format(", budget ({}) exhausted", report.budget) : "");
   }
   best.feasibility = std::move(report);
   objective_->reset_multipliers();
+  objective_->reset_refinement();
   return best;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "planner/feasibility.hpp"
+#include "problem/certificate.hpp"
 #include "problem/plan_check.hpp"
 #include "problem/problem_model.hpp"
 #include "problem/trajectory.hpp"
@@ -28,6 +29,10 @@ struct PlanResult {
   // is the returned round's status and message with iterations, evaluations and time_ms
   // summed over all rounds.
   FeasibilityReport feasibility;
+  // The certificate between samples (problem/certificate.hpp): computed by plan() for a
+  // verified result (Planner::certify_plans), else certificate.computed is false.
+  Certificate certificate;
+  bool certified() const { return usable() && certificate.certified; }
   // True when the solver returned a point and the dense check accepts it (exit status 0).
   bool usable() const { return summary.usable() && check.ok; }
 };
@@ -72,10 +77,16 @@ class Planner {
   void set_weight(const std::string& name, double weight);  // > 0
   void set_enabled(const std::string& name, bool on);
 
-  // Sample spacing of the dense check.
+  // Sample spacing of the dense check (and the certificate's first intervals).
   double check_dt = 0.01;
+  // Whether plan() certifies a verified result between samples (PlanResult::certificate).
+  bool certify_plans = true;
+  // The certificate of a result (whatever its verdict), on the model's corridor and terms.
+  Certificate certificate_of(const PlanResult& result) const;
 
  private:
+  // plan_with without the certificate.
+  PlanResult solve(Solver& solver, std::function<bool(const IterationInfo&)> on_iteration);
   // The penalty form with the feasibility loop; x starts at the initial guess.
   PlanResult solve_penalty_form(Solver& solver, SolverOptions options, VecX& x);
   std::size_t index_of(const std::string& name) const;

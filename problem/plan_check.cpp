@@ -83,4 +83,25 @@ CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajec
   return report;
 }
 
+std::vector<double> optimiser_sample_worst(const ProblemModel& model,
+                                           const Trajectory& trajectory,
+                                           const std::vector<int>& kappa) {
+  const std::size_t terms = model.terms.size();
+  const std::size_t pieces = static_cast<std::size_t>(trajectory.pieces());
+  std::vector<double> worst(terms * pieces, -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < pieces && i < kappa.size(); ++i) {
+    const double T = trajectory.durations()[static_cast<Eigen::Index>(i)];
+    for (int j = 0; j <= kappa[i]; ++j) {
+      const SampleState s =
+          trajectory.sample_piece(static_cast<int>(i), T * j / kappa[i]);
+      for (std::size_t k = 0; k < terms; ++k) {
+        double v = model.terms[k].penalty->violation(s);
+        if (std::isnan(v)) v = std::numeric_limits<double>::infinity();
+        worst[k * pieces + i] = std::max(worst[k * pieces + i], v);
+      }
+    }
+  }
+  return worst;
+}
+
 }  // namespace omnitraj

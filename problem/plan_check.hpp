@@ -49,4 +49,12 @@ inline constexpr double kMaxCheckSamples = 1e7;
 CheckReport check_trajectory(const ProblemModel& model, const Trajectory& trajectory,
                              double dt, std::vector<double>* piece_worst = nullptr);
 
+// The worst violation of each term at the optimiser's own samples: piece i at the fractions
+// j / kappa[i] of its duration, j = 0 .. kappa[i], terms x pieces row-major as piece_worst
+// (a piece's end counts as its own). The feasibility loop compares it with the dense check's
+// to find violations that lie between the samples.
+std::vector<double> optimiser_sample_worst(const ProblemModel& model,
+                                           const Trajectory& trajectory,
+                                           const std::vector<int>& kappa);
+
 }  // namespace omnitraj

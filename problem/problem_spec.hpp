@@ -97,6 +97,10 @@ struct Settings : SolverLimits {
   int feasibility_rounds = 6;
   double feasibility_growth = 10.0;
   double feasibility_time = 30.0;
+  // Where the dense check finds a violation on a piece that the optimiser's samples there do
+  // not show (less than half of it), the loop also doubles that piece's samples, at most
+  // feasibility_refinement times (0..3; 0 = never, 3 = up to 8 x samples_per_piece).
+  int feasibility_refinement = 3;
   // Threads that evaluate the pieces' terms in the penalty form (1 = the calling thread only,
   // 0 = one per core). The result is bit-identical for every value (problem/piece_pool.hpp).
   int threads = 1;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "problem/piece_sampler.hpp"
 #include "problem/sample_chain.hpp"
@@ -65,9 +67,23 @@ SampleState Trajectory::sample(double t) const { return sample(t, nullptr); }
 
 SampleState Trajectory::sample(double t, Vec3* sigma) const {
   double local = 0.0;
+  const int piece = locate(t, &local);
+  return sample_at(piece, local, std::clamp(t, 0.0, total_), sigma);
+}
+
+SampleState Trajectory::sample_piece(int piece, double local, Vec3* sigma) const {
+  if (piece < 0 || piece >= pieces())
+    throw std::out_of_range("Trajectory::sample_piece: no piece " + std::to_string(piece));
+  double start = 0.0;
+  for (int i = 0; i < piece; ++i) start += T_[i];
+  local = std::clamp(local, 0.0, T_[piece]);
+  return sample_at(piece, local, start + local, sigma);
+}
+
+SampleState Trajectory::sample_at(int piece, double local, double t, Vec3* sigma) const {
   SampleState s;
-  s.t = std::clamp(t, 0.0, total_);
-  s.piece = locate(t, &local);
+  s.t = t;
+  s.piece = piece;
   s.polytope = piece_polytope_[s.piece];
   Row6 z[4];
   derivatives(s.piece, local, z);

@@ -40,6 +40,10 @@ class Trajectory {
   // singularity margin without a second evaluation. An overload, not a default argument, so
   // that programs built against sample(double) keep linking.
   SampleState sample(double t, Vec3* sigma) const;
+  // The state at local time `local` of piece `piece` (clamped to [0, T_piece]): a piece's end
+  // belongs to that piece here, where sample(t) gives the next one's start. For the
+  // optimiser's own sample points and the certificate between samples.
+  SampleState sample_piece(int piece, double local, Vec3* sigma = nullptr) const;
   // Which piece holds time t, and the local time within it.
   int locate(double t, double* local) const;
 
@@ -47,6 +51,7 @@ class Trajectory {
   using Row6 = Eigen::Matrix<double, 1, 6>;
   // z .. z''' of one piece at local time t, in one pass over its coefficients.
   void derivatives(int piece, double t, Row6 (&z)[4]) const;
+  SampleState sample_at(int piece, double local, double t, Vec3* sigma) const;
 
   int s_ = 4;
   Minco::RowMat c_;

@@ -21,6 +21,10 @@ double angular_speed_of(const void* p) {
   return in->map->angular_speed_bound(*in->s, *in->ds);
 }
 
+// A refinement level is made only while its samples stay within the reader's largest
+// samples_per_piece: a sampler's tables grow with its samples.
+constexpr int kMaxSamples = 1024;
+
 bool reads_attitude(unsigned needs) {
   return (needs & (kNeedAttitude | kNeedAngularVelocity | kNeedAngularAcceleration |
                    kNeedAngularJerk)) != 0;
@@ -58,14 +62,32 @@ TrajectoryObjective::TrajectoryObjective(const ProblemModel& model)
   // Each Scratch, and each sampler's buffers, sit on cache lines of their own
   // (core/cache_line.hpp): a thread never writes to a line that another one uses.
   data_.scratch.resize(static_cast<std::size_t>(pool_.threads()));
+  const int kappa = model.spec.settings.samples_per_piece;
+  fixed_.max_level = 0;
+  while (fixed_.max_level < kMaxRefinement && (kappa << (fixed_.max_level + 1)) <= kMaxSamples)
+    ++fixed_.max_level;
   for (Scratch& sc : data_.scratch) {
-    sc.sampler.configure(s, model.spec.settings.samples_per_piece, fixed_.deriv);
+    for (int l = 0; l <= fixed_.max_level; ++l)
+      sc.samplers[static_cast<std::size_t>(l)].configure(s, kappa << l, fixed_.deriv);
     sc.state.j.setZero();  // stays 0 when no term reads the jerk (it is not sampled then)
     sc.refused.fill(0);
     sc.terms.assign(model.terms.size(), 0.0);
   }
   carry_.refused.assign(model.terms.size(), 0);
   reset_multipliers();
+  reset_refinement();
+}
+
+void TrajectoryObjective::set_refinement(int piece, int level) {
+  if (piece < 0 || piece >= model_.layout.pieces || level < 0 || level > fixed_.max_level)
+    throw std::invalid_argument(fmt::format(
+        "set_refinement({}, {}): needs a piece < {} and a level in [0, {}]", piece, level,
+        model_.layout.pieces, fixed_.max_level));
+  carry_.levels[static_cast<std::size_t>(piece)] = level;
+}
+
+void TrajectoryObjective::reset_refinement() {
+  carry_.levels.assign(static_cast<std::size_t>(model_.layout.pieces), 0);
 }
 
 void TrajectoryObjective::set_multiplier(std::size_t term, int piece, double factor) {
@@ -174,8 +196,8 @@ void TrajectoryObjective::add_pieces() {
   }
 }
 
-// Trapezoidal quadrature of every term over every piece at kappa + 1 samples
-// t_ij = (j / kappa) T_i, with the chain rule into c_i and T_i:
+// Trapezoidal quadrature of every term over every piece at kappa_i + 1 samples
+// t_ij = (j / kappa_i) T_i (kappa_i = samples_per_piece << the piece's refinement level), with the chain rule into c_i and T_i:
 //   cost_ij = W f(state(c_i, t_ij)) w_j T_i / kappa   (W = weight * multiplier(term, i)),
 //   d/dc_i  = sum_k beta^(k)(t_ij) (df/dz^(k))^T * W w_j T_i / kappa,
 //   d/dT_i  = W f w_j / kappa + sum_k (df/dz^(k)) . z^(k+1)(t_ij) * (j / kappa).
@@ -184,7 +206,7 @@ void TrajectoryObjective::add_pieces() {
 // their piece_terms.
 void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
   Data& d = data_;
-  const int n = 2 * model_.spec.settings.order, kappa = model_.spec.settings.samples_per_piece;
+  const int n = 2 * model_.spec.settings.order;
   const std::size_t nterms = model_.terms.size();
   Scratch& sc = d.scratch[static_cast<std::size_t>(worker)];
   // Of the terms enabled now, once for the block.
@@ -196,10 +218,13 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
     std::fill(sc.terms.begin(), sc.terms.end(), 0.0);
     sc.state.piece = i;
     sc.state.polytope = model_.layout.piece_polytope[i];
-    sc.sampler.sample(d.minco.coefficients().data() + static_cast<size_t>(n) * 6 * i, d.T[i]);
+    const int level = carry_.levels[static_cast<std::size_t>(i)];
+    const int kappa = model_.spec.settings.samples_per_piece << level;
+    sc.sampler = &sc.samplers[static_cast<std::size_t>(level)];
+    sc.sampler->sample(d.minco.coefficients().data() + static_cast<size_t>(n) * 6 * i, d.T[i]);
     double gTi = 0.0;
-    for (int j = 0; j <= kappa; ++j) gTi += add_sample(i, j, sc);
-    gTi += sc.sampler.add_adjoint(d.gc.data() + static_cast<size_t>(n) * 6 * i);
+    for (int j = 0; j <= kappa; ++j) gTi += add_sample(i, j, kappa, sc);
+    gTi += sc.sampler->add_adjoint(d.gc.data() + static_cast<size_t>(n) * 6 * i);
     d.gT[i] += gTi;
     std::copy(sc.terms.begin(), sc.terms.end(), d.piece_terms.data() + i * nterms);
   }
@@ -207,12 +232,11 @@ void TrajectoryObjective::add_penalties(int begin, int end, int worker) {
 
 // Sample j of piece i (sampled into sc.sampler): the terms' weighted values into sc.terms,
 // the adjoint into the sampler; returns the sample's part of d/dT_i through its weight.
-double TrajectoryObjective::add_sample(int i, int j, Scratch& sc) {
-  const int kappa = model_.spec.settings.samples_per_piece;
+double TrajectoryObjective::add_sample(int i, int j, int kappa, Scratch& sc) {
   const double T = data_.T[i];
   const double w = ((j == 0 || j == kappa) ? 0.5 : 1.0) * T / kappa;
   SampleState& st = sc.state;
-  const PieceSampler& sampler = sc.sampler;
+  const PieceSampler& sampler = *sc.sampler;
   st.t = data_.start[i] + sampler.alpha(j) * T;
   const SampleRows z = {sampler.z(0).row(j).data(), sampler.z(1).row(j).data(),
                         sampler.z(2).row(j).data(),
@@ -240,7 +264,7 @@ double TrajectoryObjective::add_sample(int i, int j, Scratch& sc) {
   PieceSampler::Row6 gz[PieceSampler::kMaxDerivative];
   pull_back_state(sc.grad, attitude ? model_.attitude.get() : nullptr, jet, sc.order, &sc.cache,
                   gz);
-  sc.sampler.set_adjoint(j, gz);
+  sc.sampler->set_adjoint(j, gz);
   return F * w / T;
 }
 

@@ -51,6 +51,20 @@ class TrajectoryObjective final : public Objective {
   }
   void set_multiplier(std::size_t term, int piece, double factor);  // > 0, finite
   void reset_multipliers();
+
+  // Per-piece sample counts, for the feasibility loop to look between the samples where the
+  // dense check finds a violation that they miss: piece i is sampled at
+  // samples_per_piece * 2^level intervals, level in [0, max_refinement()]. Every sampler is
+  // made at construction, so evaluate() allocates nothing; with every level 0 the objective is
+  // bit-identical to the unrefined one.
+  static constexpr int kMaxRefinement = 3;  // 8 times the samples
+  int max_refinement() const { return fixed_.max_level; }
+  int refinement(int piece) const { return carry_.levels[static_cast<std::size_t>(piece)]; }
+  int samples_of(int piece) const {  // the piece's kappa
+    return model_.spec.settings.samples_per_piece << refinement(piece);
+  }
+  void set_refinement(int piece, int level);  // level in [0, max_refinement()]
+  void reset_refinement();
   const ProblemModel& model() const { return model_; }
 
  private:
@@ -58,7 +72,7 @@ class TrajectoryObjective final : public Objective {
   void add_pieces();
   void add_penalties(int begin, int end, int worker);
   struct Scratch;
-  double add_sample(int piece, int sample, Scratch& scratch);
+  double add_sample(int piece, int sample, int kappa, Scratch& scratch);
   bool attitude_here(const SigmaJet& jet, Scratch& scratch);
 
   // The objective in three parts (after Crocoddyl's split of a model from its data): what is
@@ -69,6 +83,7 @@ class TrajectoryObjective final : public Objective {
   // objective when that changes).
   struct Fixed {
     int deriv = 2;  // highest state derivative a term reads (3 when one reads jerk)
+    int max_level = 0;  // the refinement levels made: samples_per_piece << level <= 1024
     std::vector<bool> term_reads_attitude;  // per term
   } fixed_;
   // Per thread (PiecePool worker index): the sampler and the per-sample state, on cache lines
@@ -84,7 +99,10 @@ class TrajectoryObjective final : public Objective {
     static constexpr std::size_t kCounted = 32;
     std::array<std::size_t, kCounted> refused;
     LineVector<double> terms;  // the piece's integral of each term, while it is sampled
-    PieceSampler sampler;
+    // One sampler per refinement level (samples_per_piece << level intervals); `sampler`
+    // points at the one of the piece being sampled.
+    std::array<PieceSampler, kMaxRefinement + 1> samplers;
+    PieceSampler* sampler = nullptr;
   };
   // Written by each evaluation: MINCO's state, the gradients on the way back, the pieces' sums
   // and the threads' scratch.
@@ -103,6 +121,7 @@ class TrajectoryObjective final : public Objective {
   // (they order its tests and change no result).
   struct Carry {
     std::vector<double> multipliers;     // terms x pieces, row-major by term
+    std::vector<int> levels;             // per piece: its refinement level
     std::vector<std::size_t> culling;    // the terms that read the attitude, in culling order
     std::vector<std::size_t> refused;    // per term, summed over the threads
   } carry_;

@@ -151,3 +151,5 @@ omnitraj_test(fcl_agreement_test LIBS omnitraj fcl)
 omnitraj_test(worlds_cli_test LIBS omnitraj)
 add_dependencies(worlds_cli_test omnitraj_cli)  # it runs the program
 omnitraj_test(cloud_sink_test LIBS omnitraj)
+omnitraj_test(refinement_test LIBS omnitraj)
+omnitraj_test(certificate_test LIBS omnitraj)

@@ -93,6 +93,16 @@ TEST(ObjectiveAllocations, EvaluateAllocatesNothingAfterAWarmUp) {
     EXPECT_TRUE(std::isfinite(sum));
     EXPECT_EQ(after.news - before.news, 0) << "operator new calls in 6 evaluations";
     EXPECT_EQ(after.mallocs - before.mallocs, 0) << "malloc calls in 6 evaluations";
+    // Pieces sampled more finely (the feasibility loop's refinement) use samplers made at
+    // construction: not even the first evaluation after set_refinement allocates.
+    ASSERT_EQ(f.max_refinement(), TrajectoryObjective::kMaxRefinement);
+    for (int i = 0; i < planner.model().layout.pieces; ++i) f.set_refinement(i, i % 4);
+    const Counts refined = now();
+    for (const VecX& x : points) sum += f.evaluate(x, g);
+    const Counts refined_after = now();
+    EXPECT_TRUE(std::isfinite(sum));
+    EXPECT_EQ(refined_after.news - refined.news, 0) << "operator new with refined pieces";
+    EXPECT_EQ(refined_after.mallocs - refined.mallocs, 0) << "malloc with refined pieces";
   }
 }
 

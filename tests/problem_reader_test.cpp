@@ -423,7 +423,7 @@ std::string known_top = "corridor, corridor_joints, description, format, goal, g
 std::string known_boundary = "acceleration, angular_velocity, attitude, jerk, position, velocity";
 std::string known_settings =
     "attitude_map, check_corridor_tolerance, check_limit_tolerance, constraint_tolerance, "
-    "feasibility_growth, feasibility_rounds, feasibility_time, "
+    "feasibility_growth, feasibility_refinement, feasibility_rounds, feasibility_time, "
     "function_tolerance, gradient_tolerance, inner_waypoints, max_iterations, memory, "
     "min_pieces_per_polytope, order, piece_length, safety_margin, samples_per_piece, solver, "
     "threads, time_limit, time_weight, waypoint_norm_weight";

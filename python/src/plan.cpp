@@ -102,6 +102,18 @@ void add_plan(py::module_& m) {
                              [](const PyPlanResult& r) { return to_string(r.result.summary.status); })
       .def_property_readonly("verified", [](const PyPlanResult& r) { return r.result.usable(); },
                              "the dense check passed (the CLI's exit status 0)")
+      .def_property_readonly("certified",
+                             [](const PyPlanResult& r) { return r.result.certified(); },
+                             "verified, and certified between samples: the body in the corridor "
+                             "and every enabled term within its tolerance at every instant")
+      .def_property_readonly(
+          "certificate",
+          [](const PyPlanResult& r) -> py::object {
+            if (!r.result.certificate.computed) return py::none();
+            return to_python(certificate_to_json(r.result.certificate, r.planner->model()));
+          },
+          "the certificate as in the trajectory file, or None when it was not computed (the "
+          "plan was not verified)")
       .def_property_readonly("message",
                              [](const PyPlanResult& r) { return r.result.summary.message; })
       .def_property_readonly("solver", [](const PyPlanResult& r) { return r.result.solver; })
