@@ -23,6 +23,7 @@
 #include "core/error.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
+#include "frontend/map_certificate.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/pipeline.hpp"
 #include "frontend/random_map.hpp"
@@ -140,6 +141,11 @@ nlohmann::json run_one(const BenchArgs& a, std::uint64_t seed) {
   row["min_clearance_m"] = report.min_clearance;
   row["nearest_obstacle"] = report.nearest;
   row["verified"] = result.usable() && report.collision_free;
+  // Between samples too: the planner's certificate (corridor, limits), then the map's.
+  bool certified = row["verified"].get<bool>() && result.certified();
+  if (certified)
+    certified = certify_against_map(checker, planner.model(), result.trajectory).certified;
+  row["certified"] = certified;
   nlohmann::json mv = nlohmann::json::object();
   for (const TermReport& t : result.check.terms) mv[t.type] = t.max_violation;
   row["max_violation"] = mv;

@@ -21,6 +21,7 @@
 #include "problem/constraint_problem.hpp"
 #include "core/error.hpp"
 #include "planner/planner.hpp"
+#include "frontend/map_certificate.hpp"
 #include "frontend/map_check.hpp"
 #include "io/json_file.hpp"
 #include "io/trajectory_writer.hpp"
@@ -79,12 +80,21 @@ std::string plan_one(const RobustnessCase& c, const std::string& attitude_map) {
     if (!item.ok) failing.push_back(item.name);
   if (!ind.ok() && failing.empty()) failing.push_back(ind.failures.front());
   row["independent_failures"] = failing;
+  bool certified = r.certified();
+  std::string not_certified = r.usable() && !certified ? r.certificate.reason : "";
   if (c.map) {
     const MapChecker checker(*c.map, spec.vehicle.shape, MapCheckOptions{});
     const MapCheckReport m = checker.check(r.trajectory);
     row["collision_free"] = m.collision_free;
     row["min_clearance_m"] = m.min_clearance;
+    if (certified) {  // the map between samples too
+      const Certificate mc = certify_against_map(checker, model, r.trajectory);
+      certified = mc.certified;
+      if (!certified) not_certified = mc.reason;
+    }
   }
+  row["certified"] = certified && ind.ok();
+  if (!not_certified.empty()) row["not_certified"] = not_certified;
   const Diagnosis why = diagnose(r, model);
   if (!why.summary.empty()) {
     row["binding_term"] = why.binding_term;

@@ -30,6 +30,7 @@
 #include "app/turn_option.hpp"
 #include "core/build_config.hpp"
 #include "core/error.hpp"
+#include "frontend/map_certificate.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/mesh_worlds.hpp"
 #include "frontend/mesh_writer.hpp"
@@ -113,6 +114,7 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   std::vector<FrontStages> runs;
   std::vector<double> opt_ms;
   PlanResult result;
+  bool map_certified = false;  // the map certificate of the first run (below)
   ProblemSpec spec;
   for (int run = 0; run < 2; ++run) {
     try {
@@ -140,6 +142,11 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
       const testing::IndependentReport ind =
           testing::independent_check(trajectory_to_json(result, planner.model(), 0.01), spec, 0.01);
       row["independent_ok"] = ind.ok();
+      // The map between samples (while the model lives), where the planner certified the rest.
+      if (result.certified())
+        map_certified = certify_against_map(MapChecker(world.map, spec.vehicle.shape, {}),
+                                            planner.model(), result.trajectory)
+                            .certified;
     }
   }
   std::error_code ec;
@@ -184,6 +191,8 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   row["min_clearance_m"] = report.min_clearance;
   row["nearest_obstacle"] = report.nearest;
   row["verified"] = result.usable() && report.collision_free;
+  // Between samples too: the planner's certificate (corridor, limits), then the map's.
+  row["certified"] = row["verified"].get<bool>() && result.certified() && map_certified;
   // A claim checked again ten times as densely (0.001 s): a verified run this check or the
   // independent check rejects is a false claim.
   MapCheckOptions fine;

@@ -21,6 +21,7 @@
 #include "core/stopwatch.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
+#include "frontend/map_certificate.hpp"
 #include "frontend/map_check.hpp"
 #include "frontend/mesh_export.hpp"
 #include "frontend/pipeline.hpp"
@@ -198,12 +199,25 @@ int run_pipeline(const DemoArgs& a) {
   std::cout << fmt::format("  [5/{}] check    {:8.1f} ms  against the map's {} obstacles and "
                            "bounds: {}\n",
                            N, ms_since(t0), map.obstacle_count(), report.describe());
+  // The map between samples too, where the planner certified the corridor and the limits.
+  bool certified = result.certified() && report.collision_free;
+  if (certified) {
+    t0 = Clock::now();
+    const Certificate mc = certify_against_map(checker, planner.model(), result.trajectory);
+    certified = mc.certified;
+    std::cout << fmt::format(
+        "           {:8.1f} ms  {}\n", ms_since(t0),
+        mc.certified ? fmt::format("certified clear of the map between samples too (least "
+                                   "clearance {:.3f} m)", mc.claims[0].min_clearance)
+                     : "NOT certified against the map: " + mc.reason);
+  }
 
   make_figures(a, dir, result.trajectory, spec.vehicle, true, 6, N);
   const bool ok = result.usable() && report.collision_free;
   std::cout << fmt::format("  {}; files in {}\n",
-                           ok ? "done: verified and collision-free"
-                              : "done, but NOT verified (see above)",
+                           !ok          ? "done, but NOT verified (see above)"
+                           : certified ? "done: verified, collision-free and certified"
+                                       : "done: verified and collision-free (not certified)",
                            a.out);
   return ok ? 0 : 1;
 }

@@ -72,6 +72,9 @@ Row run_once(const Case& c, bool verify_it, const Verifier& verify) {
       const Verification v = verify(result, model);
       r.check_failures = v.failures;
       r.verified = result.summary.usable() && result.check.ok && v.ok;
+      r.certified = r.verified && result.certified() && v.certified;
+      if (r.verified && !r.certified)
+        r.not_certified = !result.certified() ? result.certificate.reason : v.not_certified;
     }
   } catch (const std::exception& e) {
     r.status = "error";
@@ -192,6 +195,8 @@ nlohmann::json to_json(const Row& r) {
   j["message"] = r.message;
   j["verified"] = r.verified;
   j["planner_check"] = r.planner_check;
+  j["certified"] = r.certified;
+  if (!r.not_certified.empty()) j["not_certified"] = r.not_certified;
   j["check_failures"] = r.check_failures;
   j["iterations"] = r.iterations;
   j["evaluations"] = r.evaluations;

@@ -46,6 +46,10 @@ struct Case {
 struct Verification {
   bool ok = false;
   std::vector<std::string> failures;
+  // The verifier's own certificate between samples (e.g. against a map), beside the
+  // planner's; true when it has none.
+  bool certified = true;
+  std::string not_certified;  // why not, when not
 };
 using Verifier = std::function<Verification(const PlanResult&, const ProblemModel&)>;
 
@@ -60,6 +64,9 @@ struct Row {
   std::string message;
   bool verified = false;       // usable result, independent check and planner check passed
   bool planner_check = false;  // the planner's own dense check (every term within tolerance)
+  // Verified, and certified between samples (the planner's certificate and the verifier's).
+  bool certified = false;
+  std::string not_certified;   // why not, when verified and not certified
   std::vector<std::string> check_failures;  // the independent check's
   int iterations = 0, evaluations = 0;
   double solve_time_ms = 0.0;         // median over the repeats

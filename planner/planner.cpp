@@ -180,9 +180,7 @@ PlanResult Planner::plan(std::function<bool(const IterationInfo&)> on_iteration)
 }
 
 Certificate Planner::certificate_of(const PlanResult& result) const {
-  CertificateOptions o;
-  o.dt = check_dt;
-  return certify(*model_, result.trajectory, {}, o);
+  return certify(*model_, result.trajectory);
 }
 
 PlanResult Planner::plan_with(Solver& solver,

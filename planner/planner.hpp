@@ -77,7 +77,7 @@ class Planner {
   void set_weight(const std::string& name, double weight);  // > 0
   void set_enabled(const std::string& name, bool on);
 
-  // Sample spacing of the dense check (and the certificate's first intervals).
+  // Sample spacing of the dense check.
   double check_dt = 0.01;
   // Whether plan() certifies a verified result between samples (PlanResult::certificate).
   bool certify_plans = true;

@@ -1,7 +1,7 @@
 // The certificate between samples (docs/method.md, "The certificate"): what the dense check
 // shows at samples 0.01 s apart, shown for every instant, or refused.
 //
-// Each piece is cut into intervals of at most `dt`. Over an interval [a, b] the polynomial
+// Each piece is cut into intervals of at most `dt` (0.04 s). Over an interval [a, b] the polynomial
 // gives bounds on |v| and, through the attitude map, on |omega| (problem/piece_bounds.hpp,
 // AttitudeMap::angular_speed_bound_over); a body point at distance r from the centre then
 // moves at most (|v|max + |omega|max r) per second. A clearance g >= 0 at a and b of a
@@ -24,7 +24,10 @@
 namespace omnitraj {
 
 struct CertificateOptions {
-  double dt = 0.01;   // s: the first intervals, each piece cut into ceil(T / dt) equal ones
+  // s: the first intervals, each piece cut into ceil(T / dt) equal ones. Four of the check's
+  // samples: most intervals hold at once, the others are halved (measured on the demo's
+  // 81 pieces: 1.2 ms at 0.04 s against 4.5 ms at 0.01 s, every interval held either way).
+  double dt = 0.04;
   int max_depth = 16; // halvings of a first interval before it is left undecided
   // For the mutation tests (tests/certificate_test.cpp) only, each of which makes the
   // certificate unsound: a factor on the motion bound, and leaving the rotation out of it

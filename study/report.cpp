@@ -171,6 +171,8 @@ StudyReport analyse(ResultsDb& db) {
     const std::string& o = runs[k].outcome;
     ++s.runs;
     s.verified += o == "verified";
+    if (!runs[k].result.contains("certified")) ++s.uncertain;
+    else s.certified += o == "verified" && runs[k].result["certified"].get<bool>();
     s.crashes += o == "crash";
     s.hangs += o == "hang";
     s.errors += o == "error";
@@ -274,13 +276,18 @@ std::string to_markdown(const StudyReport& rep, bool with_figures, const std::st
         "cost: median [first quartile, third quartile] over the verified runs. Time to target: "
         "until the cost came within the target gap of the best verified cost of the same "
         "problem, attitude map and settings (penalty form only).\n\n"
-        "| variant | runs | verified | 95 % interval | crash | hang | error | no problem | solve ms | to target ms | cost |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "Certified: verified runs that the certificate between samples also shows at every "
+        "instant (docs/method.md#the-certificate).\n\n"
+        "| variant | runs | verified | 95 % interval | certified | crash | hang | error | no problem | solve ms | to target ms | cost |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const VariantSummary& s : rep.summaries)
-    md << fmt::format("| {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", s.name, s.runs,
-                      s.verified, percent(s.verified, s.runs), interval(s.success), s.crashes,
-                      s.hangs, s.errors, s.no_problem, quart(s.solve_ms), quart(s.target_ms),
-                      quart(s.cost));
+    md << fmt::format("| {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", s.name,
+                      s.runs, s.verified, percent(s.verified, s.runs), interval(s.success),
+                      s.uncertain == s.runs ? std::string("not recorded")
+                                            : fmt::format("{} ({})", s.certified,
+                                                          percent(s.certified, s.runs)),
+                      s.crashes, s.hangs, s.errors, s.no_problem, quart(s.solve_ms),
+                      quart(s.target_ms), quart(s.cost));
 
   md << "\n## Paired comparisons\n\n"
         "Per problem the median over the repeats of the verified runs; each pair of variants on "

@@ -19,6 +19,9 @@ namespace omnitraj::study {
 struct VariantSummary {
   std::string name;
   int runs = 0, verified = 0, crashes = 0, hangs = 0, errors = 0, no_problem = 0;
+  // Verified runs also certified between samples; uncertain: runs that have no certificate
+  // on record (a database of schema 1, written before there was one).
+  int certified = 0, uncertain = 0;
   Interval success;                 // 95 % Wilson interval of verified / runs
   Quartiles solve_ms, target_ms, cost;  // over the verified runs
 };

@@ -37,7 +37,8 @@ CREATE TABLE runs(
   min_clearance_m REAL, solver TEXT, attitude_map TEXT, form TEXT, constraints INTEGER,
   iterations INTEGER, evaluations INTEGER, pieces INTEGER, duration REAL, cost REAL,
   cost_parts TEXT, max_violation TEXT, violation_units TEXT, solve_time_ms REAL,
-  wall_ms REAL NOT NULL, shard TEXT NOT NULL, host TEXT NOT NULL, finished_at TEXT NOT NULL);
+  wall_ms REAL NOT NULL, shard TEXT NOT NULL, host TEXT NOT NULL, finished_at TEXT NOT NULL,
+  certified INTEGER, not_certified TEXT);
 CREATE TABLE traces(
   run TEXT NOT NULL REFERENCES runs(key), point INTEGER NOT NULL, time_ms REAL NOT NULL,
   cost REAL, PRIMARY KEY(run, point)) WITHOUT ROWID;
@@ -63,6 +64,18 @@ const std::vector<Column>& result_columns() {
       {"cost", Type::real},             {"cost_parts", Type::json_text},
       {"max_violation", Type::json_text}, {"violation_units", Type::json_text},
       {"solve_time_ms", Type::real}};
+  return c;
+}
+// Schema 2's columns, at the end of `runs` (ALTER TABLE adds them there on a schema-1 file).
+const std::vector<Column>& certificate_columns() {
+  static const std::vector<Column> c = {{"certified", Type::boolean},
+                                        {"not_certified", Type::text}};
+  return c;
+}
+// The result columns of a database of schema 2 (or 1).
+std::vector<Column> columns_of(bool v1) {
+  std::vector<Column> c = result_columns();
+  if (!v1) c.insert(c.end(), certificate_columns().begin(), certificate_columns().end());
   return c;
 }
 
@@ -137,10 +150,22 @@ void check_database_path(const std::string& path) {
 
 namespace {
 
-std::string columns_list() {
+std::string columns_list(bool v1) {
   std::string s = "key, run_index, problem, variant, repeat, outcome, wall_ms, shard, host, finished_at";
-  for (const Column& c : result_columns()) s += std::string(", ") + c.name;
+  for (const Column& c : columns_of(v1)) s += std::string(", ") + c.name;
   return s;
+}
+
+// Schema 1 -> 2 in place: the two columns (NULL for the runs before them) and the new name.
+void upgrade_v1(Database& db) {
+  Transaction t(db);
+  for (const Column& c : certificate_columns())
+    db.exec(fmt::format("ALTER TABLE runs ADD COLUMN {} {}", c.name,
+                        c.type == Type::text ? "TEXT" : "INTEGER"));
+  Statement st = db.prepare("UPDATE meta SET value = ? WHERE key = 'schema'");
+  st.bind(1, std::string(kResultsSchema));
+  st.run();
+  t.commit();
 }
 
 }  // namespace
@@ -168,7 +193,7 @@ std::string utc_now() {
   return buffer;
 }
 
-StudyInfo ResultsDb::read_info(Database& db, const std::string& path) {
+StudyInfo ResultsDb::read_info(Database& db, const std::string& path, bool* v1) {
   std::string schema;
   try {
     schema = meta_value(db, "schema");
@@ -176,7 +201,8 @@ StudyInfo ResultsDb::read_info(Database& db, const std::string& path) {
     refuse(path, "", std::string("is not an omnitraj results database (") + e.what() + ")");
   }
   if (schema.empty()) refuse(path, "meta.schema", "is not an omnitraj results database (no schema)");
-  if (schema != kResultsSchema)
+  *v1 = schema == kResultsSchemaV1;
+  if (schema != kResultsSchema && !*v1)
     refuse(path, "meta.schema",
            fmt::format("was written with schema {} (this omnitraj reads {}: a newer version "
                        "wrote it, or another program)", schema, kResultsSchema));
@@ -213,8 +239,10 @@ ResultsDb ResultsDb::open_existing(const std::string& path, bool write) {
   if (write) check_database_path(path);
   try {
     Database db(path, write ? Database::Mode::read_write : Database::Mode::read_only);
-    StudyInfo info = read_info(db, path);
-    return ResultsDb(std::move(db), std::move(info));
+    bool v1 = false;
+    StudyInfo info = read_info(db, path, &v1);
+    if (v1 && write) upgrade_v1(db), v1 = false;
+    return ResultsDb(std::move(db), std::move(info), v1);
   } catch (const SqliteError& e) {
     refuse(path, "", std::string("cannot open: ") + e.what());
   }
@@ -279,14 +307,15 @@ void ResultsDb::put_variants(const std::vector<StudyVariant>& variants) {
 void ResultsDb::record(const RunRecord& run) {
   Transaction t(db_);
   std::string placeholders = "?";
-  const std::size_t n = 10 + result_columns().size();
+  const std::vector<Column> columns = columns_of(v1_);
+  const std::size_t n = 10 + columns.size();
   for (std::size_t i = 1; i < n; ++i) placeholders += ", ?";
-  Statement st = db_.prepare("INSERT INTO runs(" + columns_list() + ") VALUES(" + placeholders + ")");
+  Statement st = db_.prepare("INSERT INTO runs(" + columns_list(v1_) + ") VALUES(" + placeholders + ")");
   st.bind(1, run.key).bind(2, run.index).bind(3, run.problem).bind(4, run.variant);
   st.bind(5, run.repeat).bind(6, run.outcome).bind(7, run.wall_ms).bind(8, run.shard);
   st.bind(9, run.host).bind(10, run.finished_at);
   int i = 11;
-  for (const Column& c : result_columns()) {
+  for (const Column& c : columns) {
     const json v = run.result.contains(c.name) ? run.result[c.name] : json(nullptr);
     if (std::string(c.name) == "verified") st.bind(i++, run.outcome == "verified");
     else bind_value(st, i++, v, c.type);
@@ -302,7 +331,7 @@ void ResultsDb::record(const RunRecord& run) {
 
 std::vector<RunRecord> ResultsDb::runs(bool with_traces) {
   std::vector<RunRecord> out;
-  Statement st = db_.prepare("SELECT " + columns_list() + " FROM runs ORDER BY run_index");
+  Statement st = db_.prepare("SELECT " + columns_list(v1_) + " FROM runs ORDER BY run_index");
   while (st.step()) {
     RunRecord r;
     r.key = st.text(0);
@@ -316,7 +345,7 @@ std::vector<RunRecord> ResultsDb::runs(bool with_traces) {
     r.host = st.text(8);
     r.finished_at = st.text(9);
     int col = 10;
-    for (const Column& c : result_columns()) {
+    for (const Column& c : columns_of(v1_)) {
       json v = read_value(st, col++, c.type);
       if (!v.is_null()) r.result[c.name] = std::move(v);
     }
@@ -349,8 +378,10 @@ std::vector<std::pair<std::string, std::string>> ResultsDb::problems() {
 }
 
 std::pair<int, int> ResultsDb::merge_from(const std::string& part) {
+  bool part_v1 = false;
   {
     ResultsDb other = open_existing(part, false);
+    part_v1 = other.v1_;
     if (other.info_.hash != info_.hash)
       refuse(part, "meta.study_hash",
              fmt::format("holds study '{}' (hash {}), not '{}' (hash {}) like {}: only shards of "
@@ -431,7 +462,10 @@ std::pair<int, int> ResultsDb::merge_from(const std::string& part) {
     added = static_cast<int>(count.integer(0));
     total = static_cast<int>(count.integer(1));
   }
-  db_.exec("INSERT INTO main.runs SELECT * FROM part.runs WHERE key IN (SELECT key FROM temp.new_runs)");
+  // By name: a schema-1 part has no certificate columns (NULL here).
+  const std::string cols = columns_list(part_v1);
+  db_.exec("INSERT INTO main.runs(" + cols + ") SELECT " + cols +
+           " FROM part.runs WHERE key IN (SELECT key FROM temp.new_runs)");
   db_.exec("INSERT INTO main.traces SELECT * FROM part.traces WHERE run IN (SELECT key FROM temp.new_runs)");
   db_.exec("DROP TABLE temp.new_runs");
   t.commit();

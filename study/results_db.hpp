@@ -1,9 +1,10 @@
-// The results database of a study (SQLite, schema omnitraj-results/1, docs/studies.md):
+// The results database of a study (SQLite, schema omnitraj-results/2, docs/studies.md):
 //   meta(key, value)      schema, study name and hash, the study's identity, its file
 //   problems(name, ...)   each problem once: family, seed, description, its problem document
 //   variants(name, ...)   solver, attitude map, settings
-//   runs(key, ...)        one row per finished run: outcome, status, verified, iterations,
-//                         cost, timings, where it ran (every field the bench rows have)
+//   runs(key, ...)        one row per finished run: outcome, status, verified, certified,
+//                         iterations, cost, timings, where it ran (every field the bench
+//                         rows have)
 //   traces(run, point, time_ms, cost)   the run's cost after each iteration
 // A run is written in one transaction with its trace, so a killed process leaves a valid
 // database that holds every run finished before it, each exactly once (runs.key is unique).
@@ -24,7 +25,11 @@
 
 namespace omnitraj::study {
 
-inline constexpr const char* kResultsSchema = "omnitraj-results/1";
+inline constexpr const char* kResultsSchema = "omnitraj-results/2";
+// The schema before runs had `certified` and `not_certified`: read as it is (the two are
+// then absent), and brought to the current one when opened for writing (a resumed study, a
+// merge's target). To be dropped one release after 2 (CHANGELOG.md).
+inline constexpr const char* kResultsSchemaV1 = "omnitraj-results/1";
 
 struct StudyInfo {
   std::string name, hash;
@@ -84,10 +89,13 @@ class ResultsDb {
   std::pair<int, int> merge_from(const std::string& part);
 
  private:
-  ResultsDb(Database db, StudyInfo info) : db_(std::move(db)), info_(std::move(info)) {}
-  static StudyInfo read_info(Database& db, const std::string& path);
+  ResultsDb(Database db, StudyInfo info, bool v1 = false)
+      : db_(std::move(db)), info_(std::move(info)), v1_(v1) {}
+  // The study and whether the schema is omnitraj-results/1 (v1).
+  static StudyInfo read_info(Database& db, const std::string& path, bool* v1);
   Database db_;
   StudyInfo info_;
+  bool v1_ = false;  // read-only on a schema-1 database: runs without the certificate columns
 };
 
 // Refuses (InputError) a database path whose folder is missing or not writable, or a file

@@ -4,6 +4,7 @@
 
 #include "bench/problem_variants.hpp"
 #include "core/error.hpp"
+#include "frontend/map_certificate.hpp"
 #include "frontend/map_check.hpp"
 #include "io/problem_reader.hpp"
 #include "io/problem_writer.hpp"
@@ -50,10 +51,15 @@ nlohmann::json execute_run(const ProblemSpec& spec, const std::string& problem_n
   const bench::Verifier verify = [&](const PlanResult& result, const ProblemModel& model) {
     bench::Verification v = bench::independent_verification(result, model);
     if (map) {
-      collisions = MapChecker(*map, spec.vehicle.shape, MapCheckOptions{}).check(result.trajectory);
+      const MapChecker checker(*map, spec.vehicle.shape, MapCheckOptions{});
+      collisions = checker.check(result.trajectory);
       if (!collisions.collision_free) {
         v.ok = false;
         v.failures.push_back("map: " + collisions.describe());
+      } else if (result.certified()) {  // the map between samples, where the rest holds
+        const Certificate c = certify_against_map(checker, model, result.trajectory);
+        v.certified = c.certified;
+        v.not_certified = c.reason;
       }
     }
     return v;

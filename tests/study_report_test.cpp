@@ -8,6 +8,7 @@
 
 #include "study/report.hpp"
 #include "study/results_db.hpp"
+#include "study/sqlite.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 
@@ -59,7 +60,8 @@ std::string make_database(const TempDir& dir) {
     r.outcome = outcome;
     if (outcome != "crash") {
       r.result = {{"form", "penalty"}, {"attitude_map", "stereographic"}, {"solver", vs[variant].solver},
-                  {"solve_time_ms", solve}, {"cost", cost}};
+                  {"solve_time_ms", solve}, {"cost", cost},
+                  {"certified", outcome == "verified" && problem == "p1"}};  // p1's certified
     }
     r.trace = std::move(trace);
     r.shard = "1/1";
@@ -92,6 +94,10 @@ TEST(StudyReport, NumbersMatchTheHandComputation) {
   // 1.96037 = 0.32688: [0.30064, 0.95441].
   EXPECT_EQ(a.runs, 4);
   EXPECT_EQ(a.verified, 3);
+  EXPECT_EQ(a.certified, 1);
+  EXPECT_EQ(b.certified, 1);
+  EXPECT_EQ(a.uncertain, 0);
+  EXPECT_EQ(b.uncertain, 1) << "the crash has no certificate on record";
   EXPECT_EQ(b.crashes, 1);
   EXPECT_NEAR(a.success.lo, 0.300642, 1e-6);
   EXPECT_NEAR(a.success.hi, 0.954413, 1e-6);
@@ -173,8 +179,8 @@ TEST(StudyReport, NumbersMatchTheHandComputation) {
   EXPECT_NEAR(rep.families[2].success.hi, 0.905469, 1e-6);
 
   const std::string md = to_markdown(rep, true, "test");
-  EXPECT_NE(md.find("| lbfgs/stereographic | 4 | 3 (75.0 %) | [30.1, 95.4] % | 0 | 0 | 0 | 0 | "
-                    "20 [15, 25] | 20 [12.5, 25] | 50 [30, 75] |"),
+  EXPECT_NE(md.find("| lbfgs/stereographic | 4 | 3 (75.0 %) | [30.1, 95.4] % | 1 (25.0 %) | 0 | 0 "
+                    "| 0 | 0 | 20 [15, 25] | 20 [12.5, 25] | 50 [30, 75] |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| cost | lbfgs/stereographic | nlopt_lbfgs/stereographic | 2 | 2 | 0 | 0 | "
@@ -212,6 +218,50 @@ TEST(StudyReport, TheCommandWritesTheReportAndItsFigures) {
   ASSERT_EQ(f.exit_code, 0) << f.err << f.out;
   for (const char* png : {"profile_time_to_target.png", "profile_cost.png", "success_budget.png"})
     EXPECT_GT(std::filesystem::file_size(dir.file(std::string("rep2/") + png)), 1000u) << png;
+}
+
+// A database of schema 1 (before `certified`): read as it is, with the certificate "not
+// recorded"; opened for writing, brought to schema 2; and a schema-1 shard merges into it.
+TEST(StudyReport, ASchemaOneDatabaseIsReadUpgradedAndMerged) {
+  TempDir dir;
+  const std::string path = make_database(dir);
+  const auto to_v1 = [](const std::string& file) {
+    Database raw(file, Database::Mode::read_write);
+    raw.exec("ALTER TABLE runs DROP COLUMN certified; ALTER TABLE runs DROP COLUMN not_certified; "
+             "UPDATE meta SET value = 'omnitraj-results/1' WHERE key = 'schema'");
+  };
+  std::filesystem::copy_file(path, dir.file("part.db"));
+  to_v1(path);
+  to_v1(dir.file("part.db"));
+  {
+    ResultsDb old = ResultsDb::open_existing(path);  // read-only: as it is
+    const StudyReport rep = analyse(old);
+    EXPECT_EQ(rep.summaries[0].verified, 3);
+    EXPECT_EQ(rep.summaries[0].uncertain, 4);
+    for (const RunRecord& r : old.runs()) EXPECT_FALSE(r.result.contains("certified"));
+    EXPECT_NE(to_markdown(rep, false, "test").find("| not recorded |"), std::string::npos);
+  }
+  {
+    ResultsDb upgraded = ResultsDb::open_existing(path, true);
+    RunRecord r;
+    r.key = "p9|lbfgs/stereographic|0";
+    r.index = 99;
+    r.problem = "p1";
+    r.variant = "lbfgs/stereographic";
+    r.outcome = "verified";
+    r.result = {{"certified", true}, {"not_certified", ""}};
+    r.shard = "1/1";
+    r.host = "test";
+    r.finished_at = "2026-12-25T00:00:00Z";
+    upgraded.record(r);
+    // A schema-1 shard of the same study: its runs are there already (nothing added, no
+    // refusal over the column it lacks).
+    EXPECT_EQ(upgraded.merge_from(dir.file("part.db")).first, 0);
+  }
+  ResultsDb again = ResultsDb::open_existing(path);
+  int certified = 0;
+  for (const RunRecord& r : again.runs()) certified += r.result.value("certified", false);
+  EXPECT_EQ(certified, 1);
 }
 
 }  // namespace
