@@ -142,6 +142,7 @@ Run add_bench_feasibility_command(CLI::App& bench) {
     std::map<std::pair<std::string, std::string>, Cell> cells;  // (family, map)
     std::map<std::string, Cell> per_map;
     std::vector<double> first_ratio, rescued_ratio, rescued_rounds;
+    int recertified = 0;
     int first_same_iterations = 0, first_runs = 0, lost = 0;
     std::vector<std::string> failures;
     std::string rows;
@@ -164,6 +165,8 @@ Run add_bench_feasibility_command(CLI::App& bench) {
           ++first_runs;
           first_ratio.push_back(on.ms / off.ms);
           first_same_iterations += on.iterations == off.iterations;
+        } else if (off.verified && on.verified) {
+          ++recertified;  // the certificate refuted the first solve; a later round holds
         } else if (!off.verified && on.verified) {
           rescued_ratio.push_back(on.ms / off.ms);
           rescued_rounds.push_back(on.rounds);
@@ -204,6 +207,9 @@ Run add_bench_feasibility_command(CLI::App& bench) {
         "verified by the first solve: {} runs, {} with the same iterations on and off; time "
         "on/off: median {:.3f}\n",
         first_runs, first_same_iterations, median(first_ratio));
+    std::cout << fmt::format(
+        "verified by the first solve, refuted between samples by the certificate and "
+        "re-solved: {} runs\n", recertified);
     std::cout << fmt::format(
         "rescued by the loop: {} runs, median rounds {}, time on/off (the failing single "
         "solve): median {:.2f}\n",

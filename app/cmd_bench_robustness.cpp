@@ -45,10 +45,11 @@ struct RobustnessArgs {
   int jobs = 1;
   std::string jsonl;
   bool quiet = false;
+  double fine_check = 0.0;  // s: certified runs are checked again this densely (0: not)
 };
 
 // One planner run, in the child: everything it reports is a JSON object.
-std::string plan_one(const RobustnessCase& c, const std::string& attitude_map) {
+std::string plan_one(const RobustnessCase& c, const std::string& attitude_map, double fine) {
   json row;
   ProblemSpec spec = c.problem;
   spec.settings.attitude_map = attitude_map;
@@ -95,6 +96,19 @@ std::string plan_one(const RobustnessCase& c, const std::string& attitude_map) {
   }
   row["certified"] = certified && ind.ok();
   if (!not_certified.empty()) row["not_certified"] = not_certified;
+  // A certified run checked again at `fine` s: the corridor and every term (a certified run
+  // has a bound for each enabled one), and the map's obstacles.
+  if (fine > 0.0 && row["certified"].get<bool>()) {
+    const CheckReport dense = check_trajectory(model, r.trajectory, fine);
+    bool ok = dense.ok;
+    if (c.map) {
+      MapCheckOptions o;
+      o.dt = fine;
+      ok = ok && MapChecker(*c.map, spec.vehicle.shape, o).check(r.trajectory).collision_free;
+    }
+    row["fine_check_ok"] = ok;
+    row["fine_check_dt"] = fine;
+  }
   const Diagnosis why = diagnose(r, model);
   if (!why.summary.empty()) {
     row["binding_term"] = why.binding_term;
@@ -110,6 +124,7 @@ std::string plan_one(const RobustnessCase& c, const std::string& attitude_map) {
 struct Counts {
   int runs = 0, verified = 0, not_verified = 0, rejected = 0, no_corridor = 0;
   int crashes = 0, hangs = 0, false_safe = 0, over_time = 0;
+  int certified = 0, fine_checked = 0, false_certified = 0;
   double max_wall_s = 0.0;
 };
 
@@ -144,6 +159,10 @@ Run add_bench_robustness_command(CLI::App& bench) {
       ->capture_default_str();
   cmd->add_option("--jsonl", a->jsonl, "write one JSON row per run to this file");
   cmd->add_flag("-q,--quiet", a->quiet, "print the counts only");
+  cmd->add_option("--fine-check", a->fine_check,
+                  "check every certified run again with samples this many s apart (e.g. 1e-5; "
+                  "0: not) and count the certified runs it rejects (must be 0)")
+      ->capture_default_str();
 
   return [a]() {
     if (a->cases < 1 || a->cases > 100000)
@@ -160,6 +179,8 @@ Run add_bench_robustness_command(CLI::App& bench) {
       throw InputError("", "--grace", "must be in [0, 3600] s");
     if (a->jobs < 1 || a->jobs > 256) throw InputError("", "--jobs", "must be in [1, 256]");
     if (a->max_iterations < 1) throw InputError("", "--max-iterations", "must be >= 1");
+    if (!(a->fine_check == 0.0 || (a->fine_check >= 1e-6 && a->fine_check <= 0.01)))
+      throw InputError("", "--fine-check", "must be 0 (off) or in [1e-6, 0.01] s");
     if (!a->jsonl.empty()) check_output_path(a->jsonl, "--jsonl");
 
     Settings settings;
@@ -190,7 +211,7 @@ Run add_bench_robustness_command(CLI::App& bench) {
       for (const std::string& m : maps) {
         job_list.push_back({k, m});
         const RobustnessCase* c = &cases[k];
-        jobs.push_back([c, m]() { return plan_one(*c, m); });
+        jobs.push_back([c, m, fine = a->fine_check]() { return plan_one(*c, m, fine); });
       }
     }
     if (!a->quiet)
@@ -257,10 +278,19 @@ Run add_bench_robustness_command(CLI::App& bench) {
           ++n.false_safe;
           row["false_safe_claim"] = true;
         }
+        n.certified += row.value("certified", false);
+        if (row.contains("fine_check_ok")) {
+          ++n.fine_checked;
+          if (!row["fine_check_ok"].get<bool>()) {
+            ++n.false_certified;
+            row["false_certified_claim"] = true;
+          }
+        }
       }
       if (o.wall_s > a->time_limit + a->grace) ++n.over_time;
       rows += row.dump() + "\n";
-      if (!a->quiet && (outcome == "crash" || outcome == "hang" || row.contains("false_safe_claim")))
+      if (!a->quiet && (outcome == "crash" || outcome == "hang" || row.contains("false_safe_claim") ||
+                        row.contains("false_certified_claim")))
         std::cout << fmt::format("  {} {} seed {} {}: {}\n", outcome, c.family, c.seed,
                                  job_list[j].attitude_map, row.dump());
     }
@@ -279,8 +309,17 @@ Run add_bench_robustness_command(CLI::App& bench) {
         "crashes {}, hangs past the deadline {} (and {} finished after it), false 'verified' "
         "claims {}; longest run {:.2f} s\n",
         n.crashes, n.hangs, n.over_time, n.false_safe, n.max_wall_s);
+    std::cout << fmt::format("certified {} of the {} verified{}\n", n.certified, n.verified,
+                             a->fine_check > 0.0
+                                 ? fmt::format("; checked again at {:g} s: {}, rejected {} (false "
+                                               "'certified' claims)",
+                                               a->fine_check, n.fine_checked, n.false_certified)
+                                 : std::string());
     if (!a->jsonl.empty() && !a->quiet) std::cout << "  rows written to " << a->jsonl << "\n";
-    return n.crashes == 0 && n.hangs == 0 && n.over_time == 0 && n.false_safe == 0 ? 0 : 1;
+    return n.crashes == 0 && n.hangs == 0 && n.over_time == 0 && n.false_safe == 0 &&
+                   n.false_certified == 0
+               ? 0
+               : 1;
   };
 }
 

@@ -136,7 +136,10 @@ void print_summary(std::ostream& out, const PlanResult& r, const ProblemModel& m
       out << fmt::format("    round {}: {:5} iterations, {:8.1f} ms, {} pairs raised{}, worst {}{}\n",
                          n + 1, fr.iterations, fr.time_ms, fr.raised,
                          fr.refined > 0 ? fmt::format(", {} pieces refined", fr.refined) : "",
-                         worst, fr.verified ? "  verified" : "");
+                         worst,
+                         !fr.verified   ? ""
+                         : fr.certified ? "  verified, certified"
+                                        : "  verified");
     }
     if (F.refined()) {
       std::string list;

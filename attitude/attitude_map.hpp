@@ -105,6 +105,14 @@ class AttitudeMap {
     return std::numeric_limits<double>::infinity();
   }
 
+  // omega = J(sigma) sigma' for every map; these bound J for the certificate's tighter bound
+  // of |omega| about an interval's centre (problem/piece_bounds.hpp):
+  //   |omega| <= |omega(s_c, ds_c)| + G |sigma' - ds_c| + L |sigma - s_c| |sigma'|,
+  // with G >= ||J(sigma)|| and L >= the Lipschitz constant of J in sigma, for every sigma.
+  // Infinity (the default): not known, and only angular_speed_bound_over is used.
+  virtual double jacobian_norm_bound() const { return std::numeric_limits<double>::infinity(); }
+  virtual double jacobian_lipschitz() const { return std::numeric_limits<double>::infinity(); }
+
   // A sigma whose attitude is q (either sign of q), chosen among the equivalent values as the
   // one nearest `near`, so boundary values never jump between branches.
   virtual Vec3 from_quaternion(const Vec4& q, const Vec3& near) const = 0;

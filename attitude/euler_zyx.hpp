@@ -20,6 +20,10 @@ class EulerZyxMap final : public AttitudeMap {
   double angular_speed_bound(const Vec3& s, const Vec3& ds) const override;
   double angular_speed_bound_over(const Vec3& s_centre, double s_radius,
                                   const Vec3& rate_max) const override;
+  // omega = sum_k sigma'_k u_k(sigma), u_k unit vectors that the angles turn at unit rate:
+  // ||J|| <= sqrt(3), and |(J(a) - J(b)) v| <= |v|_1 |a - b|_1 <= 3 |v| |a - b|.
+  double jacobian_norm_bound() const override { return 1.7320508075688774; }
+  double jacobian_lipschitz() const override { return 3.0; }
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
 
   // |cos(pitch)|; unreliable below cos(80 deg).

@@ -24,6 +24,12 @@ class LieAlgebraMap final : public AttitudeMap {
   double angular_speed_bound(const Vec3& s, const Vec3& ds) const override;
   double angular_speed_bound_over(const Vec3& s_centre, double s_radius,
                                   const Vec3& rate_max) const override;
+  // J = I + a(theta) [s]x + b(theta) [s]x^2, a = (1 - cos)/theta^2, b = (theta - sin)/theta^3:
+  // ||J|| <= 1, and along a unit direction ||dJ|| <= |a'| theta + a + |b'| theta^2 + 2 b theta,
+  // at most 1.595 (at theta = 3.61; 1/2 at 0, -> 0 as theta grows; tests/certificate_test.cpp
+  // evaluates it): 2 with room.
+  double jacobian_norm_bound() const override { return 1.0; }
+  double jacobian_lipschitz() const override { return 2.0; }
   Vec3 from_quaternion(const Vec4& q, const Vec3& near) const override;
 
   // cos(sqrt(n) / 2) and sin(sqrt(n) / 2) / sqrt(n) with their first three derivatives in n.

@@ -38,6 +38,7 @@ nlohmann::json feasibility_to_json(const FeasibilityReport& f, const ProblemMode
                       {"raised", r.raised},
                       {"refined", r.refined},
                       {"verified", r.verified},
+                      {"certified", r.certified},
                       {"time_ms", r.time_ms}});
   }
   nlohmann::json mult = nlohmann::json::object();
@@ -50,7 +51,8 @@ nlohmann::json feasibility_to_json(const FeasibilityReport& f, const ProblemMode
       {"max_multiplier", mult},
       {"budget_exhausted", f.exhausted},
       {"budget", f.budget.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.budget)},
-      {"stopped", f.stopped}};
+      {"stopped", f.stopped},
+      {"refuted", f.refuted}};
   // The pieces whose samples the loop raised, and to what (only when it raised any).
   if (f.refined()) {
     nlohmann::json refined = nlohmann::json::array();

@@ -21,6 +21,7 @@ struct FeasibilityRound {
   int raised = 0;                 // (term, piece) pairs whose weight this round raised
   int refined = 0;                // pieces whose samples this round doubled
   bool verified = false;
+  bool certified = false;         // verified and certified between samples
 };
 
 struct FeasibilityReport {
@@ -35,6 +36,9 @@ struct FeasibilityReport {
   int returned_round = 0;              // index into rounds of the trajectory returned
   bool exhausted = false;  // the budget ran out and the check still fails
   bool stopped = false;    // the iteration callback stopped it (Ctrl-C)
+  // The returned round is verified, but the certificate found a violation between the
+  // check's samples that the rounds left did not remove.
+  bool refuted = false;
   std::string budget;      // which budget ran out: "rounds", "time" or "" (none)
 };
 

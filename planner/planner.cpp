@@ -186,9 +186,35 @@ Certificate Planner::certificate_of(const PlanResult& result) const {
 PlanResult Planner::plan_with(Solver& solver,
                               std::function<bool(const IterationInfo&)> on_iteration) {
   PlanResult result = solve(solver, std::move(on_iteration));
-  if (certify_plans && result.usable()) result.certificate = certificate_of(result);
+  if (certify_plans && result.usable() && !result.certificate.computed)
+    result.certificate = certificate_of(result);
   return result;
 }
+
+namespace {
+
+// A verified round that the certificate refutes: the violation it found between the check's
+// samples goes into the per-(term, piece) worst, so that the next round presses there. False
+// when no enabled term measures what it violates (then a new round would change nothing).
+bool add_refutation(const ProblemModel& model, const Certificate& c,
+                    std::vector<double>& piece_worst) {
+  if (c.refuted_at < 0.0 || c.refuted_piece < 0 || piece_worst.empty()) return false;
+  const std::size_t terms = model.terms.size(), pieces = piece_worst.size() / terms;
+  bool any = false;
+  for (std::size_t k = 0; k < terms; ++k) {
+    const Term& t = model.terms[k];
+    const bool here = static_cast<int>(k) == c.refuted_term ||
+                      (c.refuted_term < 0 && c.refuted_claim == "corridor" &&
+                       t.penalty->measures_body_in_corridor());
+    if (!t.enabled || !here) continue;
+    double& w = piece_worst[k * pieces + static_cast<std::size_t>(c.refuted_piece)];
+    w = std::max(w, c.refuted_violation);
+    any = true;
+  }
+  return any;
+}
+
+}  // namespace
 
 PlanResult Planner::solve(Solver& solver, std::function<bool(const IterationInfo&)> on_iteration) {
   SolverOptions options = solver_options();
@@ -247,6 +273,7 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
   FeasibilityReport report;
   PlanResult best;
   double best_badness = 0.0;
+  int best_rank = 0;
   SolverSummary total;  // work summed over the rounds
   CheckReport last_check;
   double last_badness = 0.0;
@@ -280,6 +307,14 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     PlanResult r = result_at(x, summary, solver.name(), &piece_worst);
     if (max_level > 0 && !piece_worst.empty())
       sampled_worst = optimiser_sample_worst(*model_, r.trajectory, kappas());
+    // A verified round is certified too; one the certificate refutes (a violation between
+    // the check's samples) is kept, but the loop goes on to press where it was found.
+    bool refuted = false;
+    if (certify_plans && r.usable()) {
+      r.certificate = certificate_of(r);
+      refuted = add_refutation(*model_, r.certificate, piece_worst);
+    }
+    const int rank = r.usable() ? (refuted ? 1 : 2) : 0;
     last_check = r.check;
     last_badness = check_badness(r.check, S.check_corridor_tolerance);
     FeasibilityRound fr;
@@ -289,11 +324,15 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     fr.raised = raised;
     fr.refined = refined;
     fr.verified = r.usable();
+    fr.certified = r.certified();
     fr.time_ms = ms_since(round_start);
     report.rounds.push_back(fr);
-    if (round == 0 || (r.summary.usable() && (last_badness < best_badness || r.usable()))) {
+    // Verified and not refuted, then verified, then the closest to passing.
+    if (round == 0 || (r.summary.usable() &&
+                       (rank > best_rank || (rank == best_rank && (rank == 1 || last_badness < best_badness))))) {
       best = std::move(r);
       best_badness = last_badness;
+      best_rank = rank;
       report.returned_round = round;
     }
     if (stopped) {
@@ -307,7 +346,7 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     const bool finished = summary.status == SolverStatus::converged ||
                           summary.status == SolverStatus::line_search_failed ||
                           summary.status == SolverStatus::max_iterations;
-    if (best.usable() || !finished || piece_worst.empty()) break;
+    if (best_rank == 2 || !finished || piece_worst.empty()) break;
     if (round >= S.feasibility_rounds) {
       report.budget = "rounds";
       break;
@@ -318,6 +357,8 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     }
   }
   report.exhausted = !report.budget.empty() && !best.usable();
+  // Verified, and the rounds spent on a refutation did not remove it: say so.
+  report.refuted = best.usable() && best_rank == 1;
   report.piece_samples = kappas();
   report.max_multiplier.assign(terms, 1.0);
   for (std::size_t k = 0; k < terms; ++k)

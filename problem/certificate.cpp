@@ -112,23 +112,33 @@ class Certifier {
     for (std::size_t c = 0; c < claims_.size(); ++c) {
       claims_[c]->values(p.s, p.g[c].data());
       const int n = claims_[c]->count(p.s);
-      for (int k = 0; k < n; ++k)
-        if (!(p.g[c][static_cast<std::size_t>(k)] >= 0.0))
-          return refute(p.s.t, fmt::format("{} at t = {:.6f} s", claims_[c]->name(), p.s.t));
+      double least = kInf;
+      for (int k = 0; k < n; ++k) least = std::min(least, p.g[c][static_cast<std::size_t>(k)]);
+      if (!(least >= 0.0)) {
+        out_.refuted_claim = claims_[c]->name();
+        out_.refuted_violation = claims_[c]->offset() - least;
+        return refute(piece, p.s.t,
+                      fmt::format("{} at t = {:.6f} s ({:.4g} m beyond the tolerance)",
+                                  claims_[c]->name(), p.s.t, -least));
+      }
     }
     for (std::size_t k = 0; k < bounded_.size(); ++k) {
       if (!bounded_[k]) continue;
       p.violation[k] = model_.terms[k].penalty->violation(p.s);
-      if (!(p.violation[k] <= allowed_[k]))
-        return refute(p.s.t, fmt::format("{} at t = {:.6f} s ({:.4g} {} over the limit)",
+      if (!(p.violation[k] <= allowed_[k])) {
+        out_.refuted_term = static_cast<int>(k);
+        out_.refuted_violation = p.violation[k];
+        return refute(piece, p.s.t, fmt::format("{} at t = {:.6f} s ({:.4g} {} over the limit)",
                                          model_.terms[k].name, p.s.t, p.violation[k],
                                          model_.terms[k].penalty->unit()));
+      }
     }
     return true;
   }
 
-  bool refute(double t, std::string what) {
+  bool refute(int piece, double t, std::string what) {
     out_.refuted_at = t;
+    out_.refuted_piece = piece;
     out_.reason = "refuted: a violation between the check's samples, " + what;
     return false;
   }
@@ -139,10 +149,10 @@ class Certifier {
     const double* c = traj_.coefficients().row(2 * s * piece).data();
     const PieceBounds pb(c, s, a.t, b.t);
     const double speed = pb.position(1);
-    const double spin = traj_.attitude_map().angular_speed_bound_over(
-        pb.sigma_centre(), pb.sigma_radius(), pb.sigma_rate());
+    const double spin = pb.angular_speed(traj_.attitude_map());
     const double h = b.t - a.t;
     bool holds = true;
+    std::string pending;  // the claim or term that does not hold yet
     // What each claim's values hold to over the interval, recorded only once it holds.
     double lows[8];
     const std::size_t nclaims = std::min<std::size_t>(claims_.size(), 8);
@@ -158,6 +168,7 @@ class Certifier {
         low = std::min(low, lb);
         if (!(lb >= 0.0)) {
           holds = false;
+          pending = claim.name();
           break;
         }
       }
@@ -172,8 +183,10 @@ class Certifier {
       bounds.jerk = s >= 2 ? pb.position(3) : kInf;
       bounds.angular_speed = spin;
       for (std::size_t k = 0; k < bounded_.size() && holds; ++k)
-        if (bounded_[k] && !(model_.terms[k].penalty->violation_bound(bounds) <= allowed_[k]))
+        if (bounded_[k] && !(model_.terms[k].penalty->violation_bound(bounds) <= allowed_[k])) {
           holds = false;
+          pending = model_.terms[k].name;
+        }
     }
     if (holds) {
       for (std::size_t ci = 0; ci < nclaims; ++ci)
@@ -182,8 +195,8 @@ class Certifier {
     }
     if (depth >= o_.max_depth) {
       out_.reason = fmt::format(
-          "undecided: no bound holds between t = {:.6f} and {:.6f} s after {} halvings",
-          a.s.t, b.s.t, depth);
+          "undecided: the bound of {} does not hold between t = {:.6f} and {:.6f} s after {} "
+          "halvings", pending, a.s.t, b.s.t, depth);
       return false;
     }
     ++out_.halvings;

@@ -87,6 +87,12 @@ struct Certificate {
   // between the check's samples), an undecided interval, or the terms checked on samples only.
   std::string reason;
   double refuted_at = -1.0;  // s: where a sample between the check's violates (-1: none)
+  // What it violates there: the piece, the term (index into ProblemModel::terms, -1 for a
+  // claim) or the claim's name, and by how much in the term's unit (for a claim, how far the
+  // body is outside, in m): for the feasibility loop to press there.
+  int refuted_piece = -1, refuted_term = -1;
+  std::string refuted_claim;
+  double refuted_violation = 0.0;
   int intervals = 0;         // intervals decided, halvings included
   int halvings = 0;
   double time_ms = 0.0;

@@ -1,5 +1,6 @@
 #include "problem/piece_bounds.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -54,6 +55,28 @@ double PieceBounds::sigma_radius() const {
   for (int j = 1; j < n_; ++j, hp *= h_)
     sum += std::sqrt(d_[j][3] * d_[j][3] + d_[j][4] * d_[j][4] + d_[j][5] * d_[j][5]) * hp;
   return sum * (1.0 + kRounding) + kRounding * sigma_centre().norm();
+}
+
+double PieceBounds::sigma_rate_radius() const {
+  double sum = 0.0, hp = h_;
+  for (int j = 2; j < n_; ++j, hp *= h_)
+    sum += j * std::sqrt(d_[j][3] * d_[j][3] + d_[j][4] * d_[j][4] + d_[j][5] * d_[j][5]) * hp;
+  return sum * (1.0 + kRounding) + kRounding * sigma_rate_centre().norm();
+}
+
+double PieceBounds::angular_speed(const AttitudeMap& map) const {
+  const double box = map.angular_speed_bound_over(sigma_centre(), sigma_radius(), sigma_rate());
+  const double G = map.jacobian_norm_bound(), L = map.jacobian_lipschitz();
+  if (!std::isfinite(G) || !std::isfinite(L)) return box;
+  AttitudeState at;
+  SigmaJet jet;
+  jet.s = sigma_centre();
+  jet.ds = sigma_rate_centre();
+  map.forward(jet, AttitudeOrder::second, at, nullptr);
+  const double dr = sigma_rate_radius();
+  const double centre = at.omega.norm() * (1.0 + kRounding) + G * dr +
+                        L * sigma_radius() * (jet.ds.norm() + dr);
+  return std::min(box, centre);
 }
 
 }  // namespace omnitraj

@@ -10,6 +10,7 @@
 // column. Each bound tends to |z^(k)(m)| as h -> 0, so halving an interval tightens it.
 #pragma once
 
+#include "attitude/attitude_map.hpp"
 #include "core/types.hpp"
 
 namespace omnitraj {
@@ -27,6 +28,13 @@ class PieceBounds {
   // sigma at the centre, and a bound of |sigma - sigma(m)| over the interval.
   Vec3 sigma_centre() const { return Vec3(d_[0][3], d_[0][4], d_[0][5]); }
   double sigma_radius() const;
+  // sigma' at the centre, and a bound of |sigma' - sigma'(m)| over the interval.
+  Vec3 sigma_rate_centre() const { return Vec3(d_[1][3], d_[1][4], d_[1][5]); }
+  double sigma_rate_radius() const;
+  // A bound of |omega| over the interval: the smaller of the map's bound from the box of
+  // sigma' (AttitudeMap::angular_speed_bound_over) and, where the map bounds its Jacobian,
+  // |omega| at the centre + G |sigma' - ds_c| + L |sigma - s_c| |sigma'|.
+  double angular_speed(const AttitudeMap& map) const;
 
  private:
   static constexpr int kMaxCoefficients = 16;

@@ -298,14 +298,14 @@ TEST_F(BenchCommand, PlotsFromTheJsonLines) {
 
 // bench feasibility: the loop off and on on suite problems. slot 0 (generous) verifies with
 // the first solve, slot 2 (very tight) only with the loop (measured; tests/feasibility_test
-// checks such cases one by one), so both summary lines count a run.
+// checks such cases one by one), so the summary lines count runs.
 TEST_F(BenchCommand, FeasibilityCountsOffAndOnAndTheirTimeRatios) {
   const Result r = run("bench feasibility --family slot --count 3 --maps stereographic -q"
                        " --jsonl " + quote(file("rows.jsonl")));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto js = rows(file("rows.jsonl"));
   ASSERT_EQ(js.size(), 3u);
-  int rescued = 0, first = 0;
+  int rescued = 0, first = 0, recertified = 0;
   for (const json& j : js) {
     EXPECT_EQ(j["attitude_map"], "stereographic");
     EXPECT_EQ(j["family"], "slot");
@@ -314,9 +314,15 @@ TEST_F(BenchCommand, FeasibilityCountsOffAndOnAndTheirTimeRatios) {
     EXPECT_GT(j["ms_on"].get<double>(), 0.0);
     rescued += !j["verified_off"].get<bool>() && j["rounds"].get<int>() >= 2;
     first += j["verified_off"].get<bool>() && j["rounds"].get<int>() == 1;
+    recertified += j["verified_off"].get<bool>() && j["rounds"].get<int>() > 1;
   }
   EXPECT_GE(rescued, 1) << r.out;
-  EXPECT_GE(first, 1) << r.out;
+  // slot 0 verifies with the first solve; the loop may go on where the certificate finds a
+  // violation between the check's samples (measured: it does here).
+  EXPECT_GE(first + recertified, 1) << r.out;
+  EXPECT_NE(r.out.find(fmt::format("refuted between samples by the certificate and "
+                                   "re-solved: {} runs", recertified)),
+            std::string::npos) << r.out;
   EXPECT_NE(r.out.find("all            stereographic"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(fmt::format("verified by the first solve: {} runs", first)),
             std::string::npos) << r.out;

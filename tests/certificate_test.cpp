@@ -124,12 +124,61 @@ TEST(PieceBounds, BoundEveryDerivativeAndTheAngularSpeedOnRandomIntervals) {
       EXPECT_TRUE(pb.sigma_centre().isApprox(centre, 1e-12));
       EXPECT_GE(A->angular_speed_bound_over(pb.sigma_centre(), pb.sigma_radius(), pb.sigma_rate()),
                 spin * (1 - 1e-12)) << map;
+      EXPECT_GE(pb.angular_speed(*A), spin * (1 - 1e-12)) << map;
+      double rate_dev = 0.0;
+      for (int k = 0; k <= 200; ++k) {
+        const double t = a + (b - a) * k / 200.0;
+        rate_dev = std::max(rate_dev, (piece_derivative(c.data(), order, t, 1).tail<3>().transpose() -
+                                       pb.sigma_rate_centre()).norm());
+      }
+      EXPECT_GE(pb.sigma_rate_radius(), rate_dev);
       // Halving tightens: the bound on a tiny interval is near the value at its centre.
       const PieceBounds tiny(c.data(), order, a, a + 1e-6);
       PieceSampler::Row6 z1 = piece_derivative(c.data(), order, a + 5e-7, 1);
       EXPECT_NEAR(tiny.position(1), z1.head<3>().norm(), 1e-4 * (1 + z1.norm()));
     }
   }
+}
+
+// omega = J(sigma) sigma': the maps' bounds on ||J|| and on J's Lipschitz constant hold on
+// random samples, and the Lie algebra map's constant bounds the function it is derived from.
+TEST(PieceBounds, TheMapsJacobianBoundsHold) {
+  register_builtins();
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> scale(0.0, 8.0);
+  for (const std::string map : {"euler_zyx", "lie_algebra"}) {
+    const std::shared_ptr<const AttitudeMap> A = attitude_maps().create(map);
+    const double G = A->jacobian_norm_bound(), L = A->jacobian_lipschitz();
+    ASSERT_TRUE(std::isfinite(G) && std::isfinite(L)) << map;
+    const auto omega = [&](const Vec3& s, const Vec3& v) {
+      AttitudeState st;
+      A->forward(SigmaJet{s, v, Vec3::Zero(), Vec3::Zero()}, AttitudeOrder::second, st, nullptr);
+      return st.omega;
+    };
+    double worst_g = 0.0, worst_l = 0.0;
+    for (int k = 0; k < 20000; ++k) {
+      const Vec3 s = Vec3(n(rng), n(rng), n(rng)) * scale(rng) / 2;
+      const Vec3 v = Vec3(n(rng), n(rng), n(rng));
+      const Vec3 d = Vec3(n(rng), n(rng), n(rng)) * std::pow(10.0, -4.0 * scale(rng) / 8);
+      worst_g = std::max(worst_g, omega(s, v).norm() / v.norm());
+      worst_l = std::max(worst_l, (omega(s + d, v) - omega(s, v)).norm() / (d.norm() * v.norm()));
+    }
+    EXPECT_LE(worst_g, G * (1 + 1e-12)) << map;
+    EXPECT_LE(worst_l, L) << map;
+    std::printf("%s: ||J|| up to %.4f (bound %.4f), Lipschitz up to %.4f (bound %.4f)\n",
+                map.c_str(), worst_g, G, worst_l, L);
+  }
+  // |a'| theta + a + |b'| theta^2 + 2 b theta on a fine grid (it tends to 0 beyond).
+  double sup = 0.0;
+  for (double th = 1e-3; th < 200.0; th += 1e-3) {
+    const double a = (1 - std::cos(th)) / (th * th), b = (th - std::sin(th)) / (th * th * th);
+    const double da = (th * std::sin(th) - 2 + 2 * std::cos(th)) / (th * th * th);
+    const double db = (1 - std::cos(th)) / (th * th * th) - 3 * (th - std::sin(th)) / (th * th * th * th);
+    sup = std::max(sup, std::abs(da) * th + a + std::abs(db) * th * th + 2 * b * th);
+  }
+  EXPECT_LT(sup, 1.6);
+  EXPECT_LE(sup, attitude_maps().create("lie_algebra")->jacobian_lipschitz());
 }
 
 TEST(Certificate, LowerBoundBetweenEnds) {
