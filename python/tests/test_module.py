@@ -113,6 +113,12 @@ def test_result_reports_what_the_summary_does():
     assert result.body_outside <= 0.01
     assert result.feasibility is None  # the first solve passed
     assert not result.interrupted
+    # Certified between samples, as the trajectory file says.
+    assert result.certified
+    c = result.certificate
+    assert c["certified"] and c["reason"] == "" and c["refuted_at"] is None
+    assert set(c["terms"].values()) == {"certified"}
+    assert -0.01 <= c["claims"]["corridor"]["min_clearance_m"] <= -result.body_outside + 1e-12
 
 
 def cli_error(*args):
