@@ -75,6 +75,7 @@ Row run_once(const Case& c, bool verify_it, const Verifier& verify) {
       r.certified = r.verified && result.certified() && v.certified;
       if (r.verified && !r.certified)
         r.not_certified = !result.certified() ? result.certificate.reason : v.not_certified;
+      if (r.certified) r.certified_clearance = result.certificate.corridor_clearance();
     }
   } catch (const std::exception& e) {
     r.status = "error";
@@ -196,6 +197,7 @@ nlohmann::json to_json(const Row& r) {
   j["verified"] = r.verified;
   j["planner_check"] = r.planner_check;
   j["certified"] = r.certified;
+  j["certified_clearance_m"] = finite_or_null(r.certified_clearance);
   if (!r.not_certified.empty()) j["not_certified"] = r.not_certified;
   j["check_failures"] = r.check_failures;
   j["iterations"] = r.iterations;

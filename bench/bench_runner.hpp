@@ -67,6 +67,8 @@ struct Row {
   // Verified, and certified between samples (the planner's certificate and the verifier's).
   bool certified = false;
   std::string not_certified;   // why not, when verified and not certified
+  // m: the certified least depth of the body inside the corridor, when certified (NaN else)
+  double certified_clearance = kNoValue;
   std::vector<std::string> check_failures;  // the independent check's
   int iterations = 0, evaluations = 0;
   double solve_time_ms = 0.0;         // median over the repeats

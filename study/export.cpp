@@ -72,7 +72,8 @@ std::string export_csv(ResultsDb& db) {
       "attitude_map", "form", "status", "verified", "planner_check", "collision_free",
       "min_clearance_m", "iterations", "evaluations", "pieces", "duration", "cost",
       "solve_time_ms", "time_to_target_ms", "wall_ms", "shard", "host", "finished_at",
-      "check_failures", "message", "error", "certified", "not_certified"};
+      "check_failures", "message", "error", "certified", "not_certified",
+      "certified_clearance_m"};
   std::ostringstream out;
   for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
   out << "\n";

@@ -38,7 +38,7 @@ CREATE TABLE runs(
   iterations INTEGER, evaluations INTEGER, pieces INTEGER, duration REAL, cost REAL,
   cost_parts TEXT, max_violation TEXT, violation_units TEXT, solve_time_ms REAL,
   wall_ms REAL NOT NULL, shard TEXT NOT NULL, host TEXT NOT NULL, finished_at TEXT NOT NULL,
-  certified INTEGER, not_certified TEXT);
+  certified INTEGER, not_certified TEXT, certified_clearance_m REAL);
 CREATE TABLE traces(
   run TEXT NOT NULL REFERENCES runs(key), point INTEGER NOT NULL, time_ms REAL NOT NULL,
   cost REAL, PRIMARY KEY(run, point)) WITHOUT ROWID;
@@ -69,7 +69,8 @@ const std::vector<Column>& result_columns() {
 // Schema 2's columns, at the end of `runs` (ALTER TABLE adds them there on a schema-1 file).
 const std::vector<Column>& certificate_columns() {
   static const std::vector<Column> c = {{"certified", Type::boolean},
-                                        {"not_certified", Type::text}};
+                                        {"not_certified", Type::text},
+                                        {"certified_clearance_m", Type::real}};
   return c;
 }
 // The result columns of a database of schema 2 (or 1).
@@ -161,7 +162,9 @@ void upgrade_v1(Database& db) {
   Transaction t(db);
   for (const Column& c : certificate_columns())
     db.exec(fmt::format("ALTER TABLE runs ADD COLUMN {} {}", c.name,
-                        c.type == Type::text ? "TEXT" : "INTEGER"));
+                        c.type == Type::text   ? "TEXT"
+                        : c.type == Type::real ? "REAL"
+                                               : "INTEGER"));
   Statement st = db.prepare("UPDATE meta SET value = ? WHERE key = 'schema'");
   st.bind(1, std::string(kResultsSchema));
   st.run();

@@ -26,7 +26,7 @@
 namespace omnitraj::study {
 
 inline constexpr const char* kResultsSchema = "omnitraj-results/2";
-// The schema before runs had `certified` and `not_certified`: read as it is (the two are
+// The schema before runs had `certified`, `not_certified` and `certified_clearance_m`: read as it is (the two are
 // then absent), and brought to the current one when opened for writing (a resumed study, a
 // merge's target). To be dropped one release after 2 (CHANGELOG.md).
 inline constexpr const char* kResultsSchemaV1 = "omnitraj-results/1";

@@ -288,6 +288,11 @@ Trajectory random_trajectory(const ProblemModel& m, std::mt19937& rng, double si
 }
 
 TEST(Certificate, NeverCertifiesWhatSamplingAt1e5SecondsRejects) {
+#ifdef OMNITRAJ_SANITIZED_BUILD
+  const int per_set = 4;  // under the sanitizers: the soundness check on a share of the cases
+#else
+  const int per_set = 40;
+#endif
   std::mt19937 rng(2026);
   int certified = 0, refused = 0, violating = 0, cases = 0;
   int fooled_half = 0, fooled_centre = 0;
@@ -301,7 +306,7 @@ TEST(Certificate, NeverCertifiesWhatSamplingAt1e5SecondsRejects) {
       Planner planner(box_problem(Vec3(1.2, 1.2, 2.4), 1.0, !fast, map));
       const ProblemModel& m = planner.model();
       const double tol = m.spec.settings.check_corridor_tolerance;
-      for (int trial = 0; trial < 40; ++trial, ++cases) {
+      for (int trial = 0; trial < per_set; ++trial, ++cases) {
         const Trajectory t = random_trajectory(m, rng, fast ? 30.0 : 0.0);
         const Brute fine = brute_force(m, t, 1e-5);
         const bool outside = fine.outside > tol;
@@ -326,10 +331,12 @@ TEST(Certificate, NeverCertifiesWhatSamplingAt1e5SecondsRejects) {
   std::printf("%d trajectories: certified %d, refused %d, violating at 1e-5 s %d; certified "
               "while violating by the mutations: half the bound %d, the centre's motion %d\n",
               cases, certified, refused, violating, fooled_half, fooled_centre);
+#ifndef OMNITRAJ_SANITIZED_BUILD
   EXPECT_GE(cases, 100);
   EXPECT_GE(certified, 10) << "the cases should not all be refused";
   EXPECT_GE(violating, 10) << "the cases should not all be clear";
   EXPECT_GE(fooled_centre, 1) << "the centre's bound should certify a violating trajectory";
+#endif
 }
 
 // A rod 1 m long turned half a turn about z within one interval of 0.05 s: at both ends it

@@ -228,6 +228,7 @@ TEST(StudyReport, ASchemaOneDatabaseIsReadUpgradedAndMerged) {
   const auto to_v1 = [](const std::string& file) {
     Database raw(file, Database::Mode::read_write);
     raw.exec("ALTER TABLE runs DROP COLUMN certified; ALTER TABLE runs DROP COLUMN not_certified; "
+             "ALTER TABLE runs DROP COLUMN certified_clearance_m; "
              "UPDATE meta SET value = 'omnitraj-results/1' WHERE key = 'schema'");
   };
   std::filesystem::copy_file(path, dir.file("part.db"));
@@ -249,7 +250,7 @@ TEST(StudyReport, ASchemaOneDatabaseIsReadUpgradedAndMerged) {
     r.problem = "p1";
     r.variant = "lbfgs/stereographic";
     r.outcome = "verified";
-    r.result = {{"certified", true}, {"not_certified", ""}};
+    r.result = {{"certified", true}, {"not_certified", ""}, {"certified_clearance_m", 0.02}};
     r.shard = "1/1";
     r.host = "test";
     r.finished_at = "2026-12-25T00:00:00Z";
@@ -260,7 +261,11 @@ TEST(StudyReport, ASchemaOneDatabaseIsReadUpgradedAndMerged) {
   }
   ResultsDb again = ResultsDb::open_existing(path);
   int certified = 0;
-  for (const RunRecord& r : again.runs()) certified += r.result.value("certified", false);
+  for (const RunRecord& r : again.runs()) {
+    certified += r.result.value("certified", false);
+    if (r.result.value("certified", false))
+      EXPECT_EQ(r.result["certified_clearance_m"].get<double>(), 0.02);
+  }
   EXPECT_EQ(certified, 1);
 }
 
