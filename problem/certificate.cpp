@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -14,6 +15,14 @@ namespace omnitraj {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMaxClaims = 8;  // the corridor, a map, and room for a caller's
+
+// Whether a term bounds its violation between samples: finite for a state known at rest.
+bool gives_bound(const Penalty& p) {
+  StateBounds rest;
+  rest.speed = rest.acceleration = rest.jerk = rest.angular_speed = 0.0;
+  return std::isfinite(p.violation_bound(rest));
+}
 
 class CorridorClaim final : public ClearanceClaim {
  public:
@@ -68,8 +77,8 @@ class Certifier {
             Certificate& out)
       : model_(model), traj_(trajectory), claims_(std::move(claims)), o_(options), out_(out) {
     for (const Term& t : model.terms) {
-      const bool use = options.model_claims && t.enabled && !t.penalty->measures_body_in_corridor() &&
-                       std::isfinite(t.penalty->violation_bound(StateBounds{0, 0, 0, 0, 0, 0, 0, 0}));
+      const bool use = options.model_claims && t.enabled &&
+                       !t.penalty->measures_body_in_corridor() && gives_bound(*t.penalty);
       bounded_.push_back(use);
       const double limit = t.penalty->limit();
       allowed_.push_back(limit > 0.0 ? model.spec.settings.check_limit_tolerance * limit
@@ -154,8 +163,8 @@ class Certifier {
     bool holds = true;
     std::string pending;  // the claim or term that does not hold yet
     // What each claim's values hold to over the interval, recorded only once it holds.
-    double lows[8];
-    const std::size_t nclaims = std::min<std::size_t>(claims_.size(), 8);
+    double lows[kMaxClaims];
+    const std::size_t nclaims = claims_.size();  // <= kMaxClaims (certify checks)
     for (std::size_t ci = 0; ci < nclaims && holds; ++ci) {
       const ClearanceClaim& claim = *claims_[ci];
       const int n = claim.count(a.s);
@@ -250,7 +259,8 @@ Certificate certify(const ProblemModel& model, const Trajectory& trajectory,
     claims.push_back(corridor.get());
   }
   claims.insert(claims.end(), extra.begin(), extra.end());
-  if (claims.size() > 8) throw std::invalid_argument("certify: at most 8 claims");
+  if (claims.size() > kMaxClaims)
+    throw std::invalid_argument(fmt::format("certify: at most {} claims", kMaxClaims));
   for (const ClearanceClaim* c : claims) out.claims.push_back({c->name(), false, 0.0});
 
   // Terms: bounded ones are certified with the geometry; the others are sampled only.
@@ -259,8 +269,7 @@ Certificate certify(const ProblemModel& model, const Trajectory& trajectory,
     TermCertificate tc;
     tc.name = t.name;
     tc.enabled = t.enabled;
-    tc.bounded = t.penalty->measures_body_in_corridor() ||
-                 std::isfinite(t.penalty->violation_bound(StateBounds{0, 0, 0, 0, 0, 0, 0, 0}));
+    tc.bounded = t.penalty->measures_body_in_corridor() || gives_bound(*t.penalty);
     if (options.model_claims && t.enabled && !tc.bounded) sampled.push_back(t.name);
     out.terms.push_back(tc);
   }
