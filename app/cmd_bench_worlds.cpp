@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -114,7 +115,7 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   std::vector<FrontStages> runs;
   std::vector<double> opt_ms;
   PlanResult result;
-  bool map_certified = false;  // the map certificate of the first run (below)
+  std::optional<Planner> first;  // the first run's planner: its model for the map certificate
   ProblemSpec spec;
   for (int run = 0; run < 2; ++run) {
     try {
@@ -142,11 +143,7 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
       const testing::IndependentReport ind =
           testing::independent_check(trajectory_to_json(result, planner.model(), 0.01), spec, 0.01);
       row["independent_ok"] = ind.ok();
-      // The map between samples (while the model lives), where the planner certified the rest.
-      if (result.certified())
-        map_certified = certify_against_map(MapChecker(world.map, spec.vehicle.shape, {}),
-                                            planner.model(), result.trajectory)
-                            .certified;
+      first.emplace(std::move(planner));
     }
   }
   std::error_code ec;
@@ -192,7 +189,8 @@ std::string run_pair(const WorldsArgs& a, const RunSpec& s) {
   row["nearest_obstacle"] = report.nearest;
   row["verified"] = result.usable() && report.collision_free;
   // Between samples too: the planner's certificate (corridor, limits), then the map's.
-  row["certified"] = row["verified"].get<bool>() && result.certified() && map_certified;
+  row["certified"] = row["verified"].get<bool>() && result.certified() &&
+                     certify_against_map(checker, first->model(), result.trajectory).certified;
   // A claim checked again ten times as densely (0.001 s): a verified run this check or the
   // independent check rejects is a false claim.
   MapCheckOptions fine;

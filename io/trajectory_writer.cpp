@@ -100,7 +100,7 @@ nlohmann::json trajectory_to_json(const PlanResult& r, const ProblemModel& model
   j["status"] = to_string(r.summary.status);
   j["verified"] = r.check.ok;
   // Beside "verified" (dense samples): every instant, by a bound (problem/certificate.hpp).
-  j["certified"] = r.check.ok && r.certificate.computed && r.certificate.certified;
+  j["certified"] = r.certified();
   j["message"] = r.summary.message;
   j["solver"] = r.solver;
   j["attitude_map"] = r.attitude_map;

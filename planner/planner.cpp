@@ -305,8 +305,6 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
     objective_->reset_multipliers();
     objective_->reset_refinement();
     PlanResult r = result_at(x, summary, solver.name(), &piece_worst);
-    if (max_level > 0 && !piece_worst.empty())
-      sampled_worst = optimiser_sample_worst(*model_, r.trajectory, kappas());
     // A verified round is certified too; one the certificate refutes (a violation between
     // the check's samples) is kept, but the loop goes on to press where it was found.
     bool refuted = false;
@@ -315,6 +313,10 @@ PlanResult Planner::solve_penalty_form(Solver& solver, SolverOptions options, Ve
       refuted = add_refutation(*model_, r.certificate, piece_worst);
     }
     const int rank = r.usable() ? (refuted ? 1 : 2) : 0;
+    // What the optimiser's own samples see, for the next round's refinement: not needed
+    // when this round ends the loop.
+    if (rank < 2 && max_level > 0 && !piece_worst.empty())
+      sampled_worst = optimiser_sample_worst(*model_, r.trajectory, kappas());
     last_check = r.check;
     last_badness = check_badness(r.check, S.check_corridor_tolerance);
     FeasibilityRound fr;

@@ -21,7 +21,12 @@ Trajectory::Trajectory(int order, Minco::RowMat coefficients, VecX durations,
       piece_polytope_(std::move(piece_polytope)),
       attitude_(std::move(attitude)),
       vehicle_(std::move(vehicle)),
-      gravity_(gravity) {}
+      gravity_(gravity) {
+  // Each piece's start, summed in piece order once: sample_piece runs per certificate sample.
+  start_.resize(static_cast<std::size_t>(T_.size()));
+  double t = 0.0;
+  for (Eigen::Index i = 0; i < T_.size(); ++i) start_[static_cast<std::size_t>(i)] = t, t += T_[i];
+}
 
 int Trajectory::locate(double t, double* local) const {
   t = std::clamp(t, 0.0, total_);
@@ -74,10 +79,8 @@ SampleState Trajectory::sample(double t, Vec3* sigma) const {
 SampleState Trajectory::sample_piece(int piece, double local, Vec3* sigma) const {
   if (piece < 0 || piece >= pieces())
     throw std::out_of_range("Trajectory::sample_piece: no piece " + std::to_string(piece));
-  double start = 0.0;
-  for (int i = 0; i < piece; ++i) start += T_[i];
   local = std::clamp(local, 0.0, T_[piece]);
-  return sample_at(piece, local, start + local, sigma);
+  return sample_at(piece, local, start_[static_cast<std::size_t>(piece)] + local, sigma);
 }
 
 SampleState Trajectory::sample_at(int piece, double local, double t, Vec3* sigma) const {

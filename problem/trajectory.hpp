@@ -57,6 +57,7 @@ class Trajectory {
   Minco::RowMat c_;
   VecX T_;
   double total_ = 0.0;
+  std::vector<double> start_;  // each piece's start time
   std::vector<int> piece_polytope_;
   std::shared_ptr<const AttitudeMap> attitude_;
   Vehicle vehicle_;

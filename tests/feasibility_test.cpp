@@ -19,6 +19,7 @@
 #include "io/problem_writer.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
+#include "support/active_point.hpp"
 #include "support/run_binary.hpp"
 #include "support/temp_dir.hpp"
 #include "verify/finite_difference.hpp"
@@ -47,20 +48,7 @@ ActivePoint active_slot_point() {
   ProblemSpec spec = scenario("slot");
   spec.settings.samples_per_piece = 8;
   ActivePoint a{Planner(spec), {}};
-  TrajectoryObjective& f = a.planner.objective();
-  const auto& L = a.planner.model().layout;
-  VecX g(L.dimension);
-  for (double speed_up = 0.0; speed_up <= 2.0; speed_up += 0.1) {
-    a.x = a.planner.initial_guess();
-    std::mt19937 rng(5);
-    std::normal_distribution<double> noise(0.0, 0.05);
-    for (int i = 0; i < a.x.size(); ++i) a.x[i] += noise(rng);
-    for (int i = 0; i < L.pieces; ++i) a.x[L.tau_offset + i] -= speed_up;
-    f.evaluate(a.x, g);
-    bool all = true;
-    for (double t : f.parts().terms) all = all && t > 0.0;
-    if (all) break;
-  }
+  a.x = testing::active_point(a.planner, 5);
   return a;
 }
 
@@ -94,23 +82,10 @@ TEST(FeasibilityObjective, GradientWithNonUnitMultipliersMatchesFiniteDifference
   std::uniform_real_distribution<double> factor(0.0, 2.0);
   for (std::size_t k = 0; k < terms; ++k)
     for (int i = 0; i < pieces; ++i) f.set_multiplier(k, i, std::pow(10.0, factor(rng)));
-  VecX g(a.x.size()), scratch(a.x.size());
-  const double f0 = f.evaluate(a.x, g);
+  VecX g(a.x.size());
+  f.evaluate(a.x, g);
   for (double t : f.parts().terms) ASSERT_GT(t, 0.0);
-  for (int i = 0; i < a.x.size(); ++i) {
-    const double h = 1e-4 * std::max(1.0, std::abs(a.x[i]));
-    auto along = [&](double xi) {
-      VecX y = a.x;
-      y[i] = xi;
-      return f.evaluate(y, scratch);
-    };
-    // As in objective_test: five-point difference, 1e-5 relative plus rounding of |f|.
-    const double fd = testing::five_point(along, a.x[i], h);
-    const double rounding = 6 * std::numeric_limits<double>::epsilon() * std::abs(f0) / h;
-    const double scale = std::max({1.0, std::abs(fd), std::abs(g[i])});
-    EXPECT_LT(std::abs(fd - g[i]), 1e-5 * scale + rounding)
-        << "variable " << i << ": analytic " << g[i] << " vs " << fd;
-  }
+  testing::expect_gradient_matches_differences(f, a.x);
 }
 
 // A suite problem with settings changed and the body scaled by `body_scale`, written to `dir`.

@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -17,6 +16,7 @@
 #include "plugins/builtins.hpp"
 #include "problem/scenarios.hpp"
 
+#include "support/active_point.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace omnitraj {
@@ -44,25 +44,7 @@ TEST(ObjectiveAllocations, CountersSeeAllocations) {
 #endif
 }
 
-// A point of the slot where every term is active: the initial guess, perturbed and sped up
-// until each term has a positive cost (as tests/objective_test.cpp does).
-VecX active_point(Planner& planner, TrajectoryObjective& f, unsigned seed) {
-  const auto& L = planner.model().layout;
-  VecX g(L.dimension);
-  for (double speed_up = 0.0; speed_up <= 2.0; speed_up += 0.1) {
-    VecX x = planner.initial_guess();
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> noise(0.0, 0.05);
-    for (int i = 0; i < x.size(); ++i) x[i] += noise(rng);
-    for (int i = 0; i < L.pieces; ++i) x[L.tau_offset + i] -= speed_up;
-    f.evaluate(x, g);
-    bool all = true;
-    for (double t : f.parts().terms) all = all && t > 0.0;
-    if (all) return x;
-  }
-  ADD_FAILURE() << "could not make every term active";
-  return planner.initial_guess();
-}
+using testing::active_point;  // support/active_point.hpp
 
 TEST(ObjectiveAllocations, EvaluateAllocatesNothingAfterAWarmUp) {
 #ifndef OMNITRAJ_COUNTS_NEW
@@ -81,7 +63,7 @@ TEST(ObjectiveAllocations, EvaluateAllocatesNothingAfterAWarmUp) {
     Planner planner(spec);
     TrajectoryObjective& f = planner.objective();
     // Three different points (so that the samples that are active differ), all made first.
-    const std::vector<VecX> points = {active_point(planner, f, 11), active_point(planner, f, 12),
+    const std::vector<VecX> points = {active_point(planner, 11), active_point(planner, 12),
                                       planner.initial_guess()};
     VecX g(f.dimension());
     f.evaluate(points[0], g);  // the warm-up

@@ -7,8 +7,6 @@
 // it verifies, with each attitude map (judged by the independent check of the written file).
 #include <cmath>
 #include <fstream>
-#include <limits>
-#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -19,33 +17,13 @@
 #include "io/trajectory_writer.hpp"
 #include "planner/planner.hpp"
 #include "problem/scenarios.hpp"
-#include "verify/finite_difference.hpp"
+#include "support/active_point.hpp"
 #include "verify/independent_check.hpp"
 
 namespace omnitraj {
 namespace {
 
 using nlohmann::json;
-
-// A perturbed, sped-up initial guess of the slot at 4 samples per piece, every term active.
-VecX active_point(Planner& planner) {
-  TrajectoryObjective& f = planner.objective();
-  const auto& L = planner.model().layout;
-  VecX g(L.dimension);
-  for (double speed_up = 0.0; speed_up <= 2.0; speed_up += 0.1) {
-    VecX x = planner.initial_guess();
-    std::mt19937 rng(3);
-    std::normal_distribution<double> noise(0.0, 0.05);
-    for (int i = 0; i < x.size(); ++i) x[i] += noise(rng);
-    for (int i = 0; i < L.pieces; ++i) x[L.tau_offset + i] -= speed_up;
-    f.evaluate(x, g);
-    bool all = true;
-    for (double t : f.parts().terms) all = all && t > 0.0;
-    if (all) return x;
-  }
-  ADD_FAILURE() << "could not make every term active";
-  return planner.initial_guess();
-}
 
 ProblemSpec slot_at(int samples) {
   ProblemSpec spec = slot_problem();
@@ -55,7 +33,7 @@ ProblemSpec slot_at(int samples) {
 
 TEST(Refinement, EveryPieceRefinedEqualsTheObjectiveSampledSoEverywhere) {
   Planner coarse(slot_at(4)), fine(slot_at(16));
-  const VecX x = active_point(coarse);
+  const VecX x = testing::active_point(coarse, 3);
   VecX g4(x.size()), g16(x.size());
   TrajectoryObjective& f = coarse.objective();
   const double unrefined = f.evaluate(x, g4);
@@ -78,23 +56,9 @@ TEST(Refinement, EveryPieceRefinedEqualsTheObjectiveSampledSoEverywhere) {
 TEST(Refinement, GradientWithMixedLevelsMatchesFiniteDifferences) {
   Planner planner(slot_at(4));
   TrajectoryObjective& f = planner.objective();
-  const VecX x = active_point(planner);
+  const VecX x = testing::active_point(planner, 3);
   for (int i = 0; i < planner.model().layout.pieces; ++i) f.set_refinement(i, i % 4);
-  VecX g(x.size()), scratch(x.size());
-  const double f0 = f.evaluate(x, g);
-  for (int i = 0; i < x.size(); ++i) {
-    const double h = 1e-4 * std::max(1.0, std::abs(x[i]));
-    auto along = [&](double xi) {
-      VecX y = x;
-      y[i] = xi;
-      return f.evaluate(y, scratch);
-    };
-    const double fd = testing::five_point(along, x[i], h);
-    const double rounding = 6 * std::numeric_limits<double>::epsilon() * std::abs(f0) / h;
-    const double scale = std::max({1.0, std::abs(fd), std::abs(g[i])});
-    EXPECT_LT(std::abs(fd - g[i]), 1e-5 * scale + rounding)
-        << "variable " << i << ": analytic " << g[i] << " vs " << fd;
-  }
+  testing::expect_gradient_matches_differences(f, x);
 }
 
 TEST(Refinement, PiecesWhereTheSamplesMissAViolationAreRefined) {
