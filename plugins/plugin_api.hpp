@@ -43,9 +43,10 @@
 // info struct below after its first member). Every omnitraj minor release may change it.
 // (3: the Vehicle holds its actuators; 4: attitude maps may give the angular jerk, and the
 // sampled state carries it; 5: an attitude map is two passes, forward and backward, over a
-// SigmaJet at an AttitudeOrder. tests/plugins/CMakeLists.txt reads the number off the next
-// line.)
-#define OMNITRAJ_PLUGIN_ABI_VERSION 5
+// SigmaJet at an AttitudeOrder; 6: penalties may bound their violation between samples and
+// attitude maps |omega| over an interval, for the certificate. tests/plugins/CMakeLists.txt
+// reads the number off the next line.)
+#define OMNITRAJ_PLUGIN_ABI_VERSION 6
 
 // The symbol the loader looks up.
 #define OMNITRAJ_PLUGIN_ENTRY_NAME "omnitraj_plugin_entry"
