@@ -156,6 +156,11 @@ Trajectory make_trajectory(const TrajectoryFile& file, const ProblemSpec& proble
                        "is " + std::to_string(file.piece_polytope[i]) + " but the problem" +
                            (problem.source.empty() ? "" : " " + problem.source) + " has " +
                            std::to_string(polytopes) + " polytopes");
+  return make_trajectory(file, problem.vehicle, problem.gravity);
+}
+
+Trajectory make_trajectory(const TrajectoryFile& file, const Vehicle& vehicle, double gravity) {
+  register_builtins();
   std::shared_ptr<const AttitudeMap> map;
   try {
     map = attitude_maps().create(file.attitude_map);
@@ -163,7 +168,7 @@ Trajectory make_trajectory(const TrajectoryFile& file, const ProblemSpec& proble
     throw InputError(file.source, "attitude_map", e.what());
   }
   return Trajectory(file.order, file.coefficients, file.durations, file.piece_polytope,
-                    std::move(map), problem.vehicle, problem.gravity);
+                    std::move(map), vehicle, gravity);
 }
 
 }  // namespace omnitraj

@@ -42,5 +42,8 @@ TrajectoryFile read_trajectory_file(const std::string& path);
 // The trajectory of `file` flown by `problem`'s vehicle under its gravity. InputError when a
 // piece names a polytope the problem's corridor does not have, or the attitude map is unknown.
 Trajectory make_trajectory(const TrajectoryFile& file, const ProblemSpec& problem);
+// The same flown by `vehicle` under `gravity`, with no corridor to check the pieces' polytopes
+// against (for a command given the trajectory alone, such as `omnitraj export`).
+Trajectory make_trajectory(const TrajectoryFile& file, const Vehicle& vehicle, double gravity);
 
 }  // namespace omnitraj

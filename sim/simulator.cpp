@@ -270,6 +270,11 @@ std::string SimulationOptions::validate() const {
     return bad("torque_noise_interval", torque_noise_interval, "finite and > 0 s");
   if (!initial_position_offset.allFinite()) return "initial_position_offset must be finite";
   if (!initial_attitude_offset.allFinite()) return "initial_attitude_offset must be finite";
+  if (!initial_velocity_offset.allFinite()) return "initial_velocity_offset must be finite";
+  if (!initial_angular_velocity_offset.allFinite())
+    return "initial_angular_velocity_offset must be finite";
+  if (!std::isfinite(until)) return "until must be finite";
+  if (!(std::isfinite(from) && from >= 0.0)) return "from must be >= 0";
   return "";
 }
 
@@ -294,16 +299,17 @@ SimulationReport simulate(const Trajectory& trajectory, const ProblemSpec& probl
   rep.corridor_tolerance = problem.settings.check_corridor_tolerance;
   Flight flight(trajectory, problem, o);
   const double T = trajectory.duration();
-  const double total = T + o.hold;
-  rep.duration = total;
+  const double begin = std::clamp(o.from, 0.0, T);
+  const double total = std::max(begin, o.until >= 0.0 ? std::min(o.until, T + o.hold) : T + o.hold);
+  rep.duration = total - begin;
 
   // Start on the plan, displaced by the initial offsets.
-  const FlatState r0 = trajectory.state(0.0);
+  const FlatState r0 = trajectory.state(begin);
   BodyState x;
   x.p = r0.position + o.initial_position_offset;
-  x.v = r0.velocity;
+  x.v = r0.velocity + o.initial_velocity_offset;
   x.q = qmul(r0.attitude, quaternion_exp(o.initial_attitude_offset)).normalized();
-  x.w = rotation_matrix(x.q).transpose() * r0.angular_velocity;
+  x.w = rotation_matrix(x.q).transpose() * r0.angular_velocity + o.initial_angular_velocity_offset;
   const Rotors* rotors = flight.rotors();
   // The motors start where the first command puts them.
   const auto note_command = [&](double t, const BodyState& s, double h) {
@@ -320,7 +326,7 @@ SimulationReport simulate(const Trajectory& trajectory, const ProblemSpec& probl
     rep.motor_time_constant = rotors->time_constant();
     rep.max_commanded_thrust = -kInf;
     rep.min_commanded_thrust = kInf;
-    x.motors = note_command(0.0, x, 0.0);
+    x.motors = note_command(begin, x, 0.0);
   }
 
   Gaussian gauss(o.seed);
@@ -347,6 +353,7 @@ SimulationReport simulate(const Trajectory& trajectory, const ProblemSpec& probl
     out.t = t;
     out.position = s.p;
     out.velocity = s.v;
+    out.angular_velocity = s.w;
     out.attitude = s.q.dot(previous_q) < 0.0 ? Vec4(-s.q) : s.q;
     previous_q = out.attitude;
     out.reference_position = ref.position;
@@ -364,12 +371,13 @@ SimulationReport simulate(const Trajectory& trajectory, const ProblemSpec& probl
 
   // Output instants k * output_dt and the end; each interval between two is split into
   // equal steps no longer than dt, so the samples fall on the integration grid.
-  const long outputs = std::max(1L, static_cast<long>(std::ceil(total / o.output_dt - 1e-9)));
+  const long outputs =
+      std::max(1L, static_cast<long>(std::ceil((total - begin) / o.output_dt - 1e-9)));
   rep.samples.reserve(static_cast<std::size_t>(outputs) + 1);
-  record(0.0, x, true);
-  double t = 0.0;
+  record(begin, x, true);
+  double t = begin;
   for (long k = 1; k <= outputs && rep.completed; ++k) {
-    const double t_next = k == outputs ? total : k * o.output_dt;
+    const double t_next = k == outputs ? total : begin + k * o.output_dt;
     const long steps = std::max(1L, static_cast<long>(std::ceil((t_next - t) / o.dt - 1e-9)));
     const double h = (t_next - t) / static_cast<double>(steps);
     for (long i = 0; i < steps; ++i) {

@@ -47,6 +47,13 @@ struct SimulationOptions {
   double torque_noise_interval = 0.02;      // s each noise value is held for
   Vec3 initial_position_offset = Vec3::Zero();  // m, world frame
   Vec3 initial_attitude_offset = Vec3::Zero();  // rad, rotation vector in the body frame
+  Vec3 initial_velocity_offset = Vec3::Zero();  // m/s, world frame
+  Vec3 initial_angular_velocity_offset = Vec3::Zero();  // rad/s, body frame
+  // s: fly only [from, until] of the trajectory (and no hold past until), starting at the
+  // plan's state at `from` (plus the offsets above), for a flight that switches plans
+  // (`omnitraj fly`); until < 0 flies to the end (and the hold).
+  double from = 0.0;
+  double until = -1.0;
   std::uint64_t seed = 1;                   // of the torque noise (same seed, same flight)
   bool motors = true;  // with actuators: allocation, saturation and motor lag (false: ideal wrench)
 
@@ -59,6 +66,7 @@ struct SimulationSample {
   Vec3 position, reference_position;
   Vec4 attitude, reference_attitude;  // [w, x, y, z], sign-continuous
   Vec3 velocity, reference_velocity;
+  Vec3 angular_velocity;        // body frame, rad/s (a flight continued from here needs it)
   double position_error = 0.0;  // m
   double attitude_error = 0.0;  // rad, angle of R_ref^T R
   Vec3 force, torque;           // commanded, body frame (torque noise not included)
