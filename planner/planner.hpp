@@ -18,6 +18,9 @@
 
 namespace omnitraj {
 
+struct ReplanOptions;  // planner/replan.hpp
+struct ReplanResult;
+
 struct PlanResult {
   SolverSummary summary;
   std::string solver;
@@ -83,6 +86,11 @@ class Planner {
   bool certify_plans = true;
   // The certificate of a result (whatever its verdict), on the model's corridor and terms.
   Certificate certificate_of(const PlanResult& result) const;
+
+  // A new plan for `next` that starts on `previous` at options.t0, warm-started from its
+  // remainder, within a wall-time budget: replan() in planner/replan.hpp (include it to call).
+  static ReplanResult replan(const Trajectory& previous, ProblemSpec next,
+                             const ReplanOptions& options);
 
  private:
   // plan_with without the certificate.
