@@ -86,7 +86,7 @@ endfunction()
 
 # Bottom to top; a folder may use only those above it in this list.
 foreach(layer core math state attitude penalties solvers plugins problem planner io frontend
-              verify sim bench study)
+              verify sim fly bench study)
   add_subdirectory(${layer})
 endforeach()
 

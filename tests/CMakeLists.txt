@@ -9,7 +9,8 @@ set(omnitraj_test_costs
   determinism_test 120 bench_command_test 110 check_test 70 corridor_generation_test 55
   failure_handling_test 45 study_command_test 45 scenario_test 40 feasibility_test 35
   tilt_rate_test 32 cli_test 28 simulate_test 18 suite_test 18 hostile_input_test 17
-  actuators_plan_test 13 se3_front_end_test 40 refinement_test 27 certificate_test 40)
+  actuators_plan_test 13 se3_front_end_test 40 refinement_test 27 certificate_test 40
+  fly_test 30 replan_test 10)
 
 # One executable per test file, linked to the modules it exercises only, so a module's tests
 # build without the rest of the tree.
@@ -153,6 +154,8 @@ add_dependencies(worlds_cli_test omnitraj_cli)  # it runs the program
 omnitraj_test(cloud_sink_test LIBS omnitraj)
 omnitraj_test(refinement_test LIBS omnitraj)
 omnitraj_test(certificate_test LIBS omnitraj)
+omnitraj_test(replan_test LIBS omnitraj)
+omnitraj_test(fly_test LIBS omnitraj)
 if(OMNITRAJ_SANITIZE OR OMNITRAJ_FUZZ)  # 100 000 samples per random trajectory: a share of them
   target_compile_definitions(certificate_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
 endif()

@@ -1,0 +1,293 @@
+#include "fly/receding_horizon.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "fly/revealed_map.hpp"
+#include "planner/replan.hpp"
+
+namespace omnitraj {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+Vec4 conjugate(const Vec4& q) { return Vec4(q[0], -q[1], -q[2], -q[3]); }
+
+Vec4 multiply(const Vec4& a, const Vec4& b) {
+  return Vec4(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+              a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+              a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+              a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
+}
+
+// The rotation vector r with exp(r) = q (the shorter way round).
+Vec3 rotation_vector(Vec4 q) {
+  if (q[0] < 0.0) q = -q;
+  const Vec3 v = q.tail<3>();
+  const double s = v.norm();
+  if (s < 1e-12) return 2.0 * v;
+  return 2.0 * std::atan2(s, q[0]) * v / s;
+}
+
+Mat3 rotation(const Vec4& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+}
+
+struct Body {
+  Vec3 p, v;
+  Vec4 q;
+  Vec3 w;  // body frame
+};
+
+// Whether the vehicle may aim at c: inside the local bounds and clear of the revealed
+// obstacles by `keep`.
+bool open_at(const ObstacleMap& local, const Vec3& c, double keep) {
+  for (int a = 0; a < 3; ++a)
+    if (c[a] - local.lo[a] < keep || local.hi[a] - c[a] < keep) return false;
+  return distance_to_obstacles(local, c) >= keep;
+}
+
+// The points to aim at, best first: the goal when it is within `reach`, else the point
+// `reach` toward it, then the same turned about z by 20 degree steps either way and at
+// shorter reaches.
+std::vector<Vec3> goal_candidates(const ObstacleMap& local, const Vec3& p, const Vec3& goal,
+                                  double reach, double keep) {
+  std::vector<Vec3> out;
+  const Vec3 d = goal - p;
+  if (d.norm() <= reach && open_at(local, goal, keep)) out.push_back(goal);
+  Vec3 u = d.norm() > 1e-9 ? Vec3(d / d.norm()) : Vec3::UnitX();
+  for (double scale : {1.0, 0.6, 0.35}) {
+    const double r = std::min(reach, d.norm()) * scale;
+    if (r < 1.0) continue;
+    for (int k = 0; k <= 8; ++k)
+      for (int sign : {1, -1}) {
+        if (k == 0 && sign < 0) continue;
+        const double a = sign * k * 20.0 * M_PI / 180.0;
+        const Vec3 v(std::cos(a) * u.x() - std::sin(a) * u.y(),
+                     std::sin(a) * u.x() + std::cos(a) * u.y(), u.z());
+        const Vec3 c = p + r * v;
+        if (open_at(local, c, keep)) out.push_back(c);
+      }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string FlyOptions::validate() const {
+  if (const std::string s = sensor.validate(); !s.empty()) return "sensor: " + s;
+  if (!(replan_period > 0.0 && replan_period <= 60.0))
+    return fmt::format("replan period must be in (0, 60] s (got {})", replan_period);
+  if (!(budget > 0.0 && budget <= 600.0))
+    return fmt::format("budget must be in (0, 600] s (got {})", budget);
+  if (!(horizon >= 2.0 && horizon <= 1000.0))
+    return fmt::format("horizon must be in [2, 1000] m (got {})", horizon);
+  if (!(voxel > 0.0 && voxel <= 2.0)) return fmt::format("voxel must be in (0, 2] m (got {})", voxel);
+  if (!(goal_tolerance > 0.0)) return fmt::format("goal tolerance must be > 0 m (got {})", goal_tolerance);
+  if (!(time_limit >= 0.0 && time_limit <= 1e5))
+    return fmt::format("time limit must be in [0, 1e5] s (got {})", time_limit);
+  return sim.validate();
+}
+
+FlightLog fly(const ObstacleMap& world, const Vec3& start, const Vec3& goal,
+              const Vehicle& vehicle, const FlyOptions& o,
+              const std::function<void(const ReplanRecord&, const FlightLog&)>& progress) {
+  if (const std::string why = o.validate(); !why.empty()) throw InputError("", "options", why);
+  FlightLog log;
+  RangeSensor sensor(world, o.sensor);
+  RevealedMap revealed(world.lo, world.hi, o.voxel);
+  Body body{start, Vec3::Zero(), Vec4(1, 0, 0, 0), Vec3::Zero()};
+  const double limit = o.time_limit > 0.0 ? o.time_limit : 60.0 + 4.0 * (goal - start).norm();
+  // Aim this far inside the local box, and this far from what has been seen.
+  const double reach = std::max(1.0, o.horizon - 1.5);
+  const double keep = o.front.clearance + 0.2;
+
+  std::optional<Trajectory> plan;
+  ProblemSpec plan_problem;  // the current plan's problem (for the simulation's corridor)
+  double plan_t0 = 0.0;      // flight time of the plan's t = 0
+  bool plan_to_goal = false;
+  double now = 0.0;
+  log.t.push_back(0.0);
+  log.p.push_back(body.p);
+  log.q.push_back(body.q);
+
+  while (true) {
+    // Scan, then replan for the switch one period ahead (the first plan starts at once, from
+    // hover).
+    revealed.add(sensor.scan(body.p, rotation(body.q)).hits);
+    const double switch_time = plan ? now + o.replan_period : now;
+    const double t0 = switch_time - plan_t0;
+    const BoundaryState from = plan ? state_on(*plan, std::min(t0, plan->duration()))
+                                    : BoundaryState{body.p};
+    ReplanRecord rec;
+    rec.t = now;
+    rec.revealed_voxels = revealed.voxels();
+    rec.distance_to_goal = (goal - body.p).norm();
+    const Clock::time_point started = Clock::now();
+    const Vec3 half(o.horizon, o.horizon, 0.0);
+    const ObstacleMap local = revealed.local(
+        from.position - half - Vec3(0, 0, 1e9), from.position + half + Vec3(0, 0, 1e9));
+    std::optional<FrontendResult> front;
+    std::string why = "no open point to aim at within the horizon";
+    FrontendOptions fo = o.front;
+    fo.start_attitude = from.attitude;
+    fo.goal_attitude = Vec4(1, 0, 0, 0);
+    Vec3 aim = goal;
+    for (const Vec3& c : goal_candidates(local, from.position, goal, reach, keep)) {
+      try {
+        front = run_frontend(local, from.position, c, fo, vehicle);
+        aim = c;
+        break;
+      } catch (const std::exception& e) {
+        why = e.what();
+        // The start's problems do not depend on the point aimed at.
+        if (why.find("the start") != std::string::npos) break;
+      }
+    }
+    rec.frontend_ms = ms_since(started);
+    std::optional<Trajectory> next_plan;
+    ProblemSpec next_problem;
+    if (front) {
+      const Clock::time_point planning = Clock::now();
+      try {
+        next_problem = front->problem;
+        if (plan) {
+          ReplanOptions ro;
+          ro.t0 = std::min(t0, plan->duration());
+          ro.budget = o.budget;
+          ro.warm = o.warm;
+          ReplanResult r = replan(*plan, next_problem, ro);
+          rec.iterations = r.plan.summary.iterations;
+          rec.verified = r.plan.usable();
+          rec.certified = r.plan.certified();
+          rec.warm_joints = r.warm_joints;
+          rec.joints = r.joints;
+          if (rec.verified) next_plan = r.plan.trajectory;
+          else why = "the replan did not verify: " + r.plan.summary.message;
+          next_problem.start = r.start;
+          if (o.compare_cold) {
+            ro.warm = false;
+            const ReplanResult c = replan(*plan, next_problem, ro);
+            rec.cold_iterations = c.plan.summary.iterations;
+            rec.cold_verified = c.plan.usable();
+          }
+        } else {
+          next_problem.settings.time_limit = std::min(next_problem.settings.time_limit, o.budget);
+          next_problem.settings.feasibility_time = std::min(next_problem.settings.feasibility_time, o.budget);
+          Planner planner(next_problem);
+          const PlanResult r = planner.plan();
+          rec.iterations = r.summary.iterations;
+          rec.verified = r.usable();
+          rec.certified = r.certified();
+          rec.joints = static_cast<int>(next_problem.corridor.size()) - 1;
+          if (rec.verified) next_plan = r.trajectory;
+          else why = "the first plan did not verify: " + r.summary.message;
+        }
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+      rec.plan_ms = ms_since(planning);
+    }
+    rec.latency_ms = ms_since(started);
+    rec.late = plan && rec.latency_ms > 1e3 * o.replan_period;
+    rec.switched = next_plan.has_value();
+    if (!rec.switched) rec.failure = why;
+    log.replans.push_back(rec);
+    if (progress) progress(rec, log);
+
+    if (!plan) {
+      if (!next_plan) {
+        log.outcome = "no first plan: " + why;
+        break;
+      }
+      plan = std::move(next_plan);
+      plan_problem = next_problem;
+      plan_t0 = now;
+      plan_to_goal = (aim - goal).norm() < 1e-9;
+      continue;  // scan again, and plan the next switch while this one flies
+    }
+
+    // With no new plan, the current one must still be clear of what has been revealed
+    // since it was made; where it is not, the flight stops here (a failure, not a crash).
+    if (!next_plan) {
+      const MapChecker checker(local, vehicle.shape, MapCheckOptions{});
+      const double a = now - plan_t0, b = std::min(plan->duration(), a + 2.0 * o.replan_period);
+      std::vector<double> ts;
+      std::vector<Vec3> ps;
+      std::vector<Vec4> qs;
+      for (double s = a; s <= b + 1e-9; s += 0.02) {
+        const FlatState f = plan->state(s);
+        ts.push_back(s);
+        ps.push_back(f.position);
+        qs.push_back(f.attitude);
+      }
+      if (ts.size() >= 2 && !checker.check(ts, ps, qs).collision_free) {
+        log.outcome = fmt::format(
+            "stopped at t = {:.1f} s: the current plan meets a revealed obstacle and no replan "
+            "verified ({})", now, why);
+        break;
+      }
+    }
+
+    // Fly the current plan until the switch.
+    SimulationOptions so = o.sim;
+    so.from = now - plan_t0;
+    so.until = so.from + o.replan_period;
+    so.hold = 1e4;  // past its end a plan holds its final state
+    const FlatState ref = plan->state(so.from);
+    so.initial_position_offset = body.p - ref.position;
+    so.initial_velocity_offset = body.v - ref.velocity;
+    so.initial_attitude_offset = rotation_vector(multiply(conjugate(ref.attitude), body.q));
+    so.initial_angular_velocity_offset =
+        body.w - rotation(body.q).transpose() * ref.angular_velocity;
+    const SimulationReport flown = simulate(*plan, plan_problem, so);
+    for (std::size_t k = 1; k < flown.samples.size(); ++k) {
+      const SimulationSample& s = flown.samples[k];
+      log.path_length += (s.position - log.p.back()).norm();
+      log.t.push_back(now + (s.t - so.from));
+      log.p.push_back(s.position);
+      log.q.push_back(s.attitude);
+    }
+    if (!flown.completed) {
+      log.outcome = "the simulated flight stopped: " + flown.message;
+      break;
+    }
+    const SimulationSample& last = flown.samples.back();
+    body = Body{last.position, last.velocity, last.attitude, last.angular_velocity};
+    now += o.replan_period;
+    if (next_plan) {
+      plan = std::move(next_plan);
+      plan_problem = next_problem;
+      plan_t0 = now;
+      plan_to_goal = (aim - goal).norm() < 1e-9;
+    }
+    if (plan_to_goal && (body.p - goal).norm() <= o.goal_tolerance && body.v.norm() < 0.2) {
+      log.reached = true;
+      log.outcome = "reached";
+      break;
+    }
+    if (now >= limit) {
+      log.outcome = fmt::format("time limit: {:.0f} s flown, {:.2f} m from the goal", now,
+                                (body.p - goal).norm());
+      break;
+    }
+  }
+  log.flight_time = now;
+  const MapChecker checker(world, vehicle.shape, MapCheckOptions{});
+  log.hidden_check = checker.check(log.t, log.p, log.q);
+  log.collision_free = log.hidden_check.collision_free;
+  log.revealed = revealed.all();
+  return log;
+}
+
+}  // namespace omnitraj
