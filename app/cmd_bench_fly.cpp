@@ -1,6 +1,7 @@
 // omnitraj bench fly [--maps N] [--seed S]: receding-horizon flights (`omnitraj fly`) on N
-// seeded random maps of the paper's density, warm-started and compared with cold replans at
-// every replan: the share that reaches the goal without touching the hidden world, the replan
+// seeded random maps of the paper's density that the body can cross (the front end finds a
+// corridor on the whole map; the others are named and left out), warm-started and compared
+// with cold replans at every replan: the share that reaches the goal without touching the hidden world, the replan
 // latency p50 / p99, and the median iterations warm and cold (docs/performance.md).
 #include <iostream>
 
@@ -12,6 +13,7 @@
 #include "app/output_path.hpp"
 #include "core/error.hpp"
 #include "fly/flight_log.hpp"
+#include "frontend/pipeline.hpp"
 #include "frontend/random_map.hpp"
 #include "io/json_file.hpp"
 
@@ -31,7 +33,10 @@ Run add_bench_fly_command(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   a->fly.options.compare_cold = true;
-  cmd->add_option("--maps", a->maps, "random maps, seeds seed .. seed + maps - 1")->capture_default_str();
+  cmd->add_option("--maps", a->maps,
+                  "flights, on the seeds from --seed on (a map the body cannot cross even when "
+                  "it is all known is left out and named)")
+      ->capture_default_str();
   cmd->add_option("--seed", a->seed, "the first map's seed")->capture_default_str();
   cmd->add_option("--size", a->size,
                   "m: the maps are size x size x 6 m, with the paper's density of cylinders "
@@ -58,7 +63,12 @@ Run add_bench_fly_command(CLI::App& app) {
     std::vector<double> latency, warm, cold, ratio;
     std::string rows;
     std::vector<std::string> failures;
-    for (int m = 0; m < a->maps; ++m) {
+    // A map the body cannot cross even when it is all known (the front end on the whole
+    // map finds no path or no corridor) is no test of the flight: it is left out and named,
+    // and the next seed taken, until `maps` flights are flown.
+    std::vector<std::uint64_t> impassable;
+    int flown = 0;
+    for (int m = 0; flown < a->maps && m < 4 * a->maps; ++m) {
       RandomMapOptions ro;
       ro.seed = a->seed + static_cast<std::uint64_t>(m);
       ro.size = Vec3(a->size, a->size, 6.0);
@@ -66,6 +76,13 @@ Run add_bench_fly_command(CLI::App& app) {
       ro.cylinders = static_cast<int>(std::lround(300 * area));
       ro.rings = static_cast<int>(std::lround(30 * area));
       const ObstacleMap world = random_map(ro);
+      try {
+        (void)run_frontend(world, *world.start, *world.goal, o.front, body.vehicle);
+      } catch (const std::exception&) {
+        impassable.push_back(ro.seed);
+        continue;
+      }
+      ++flown;
       FlyOptions run = o;
       run.sensor.seed = o.sensor.seed + static_cast<std::uint64_t>(m);
       const FlightLog log = fly(world, *world.start, *world.goal, body.vehicle, run);
@@ -111,7 +128,14 @@ Run add_bench_fly_command(CLI::App& app) {
     std::cout << fmt::format(
         "reached the goal without contact: {} of {} ({:.1f} %); reached {}, in contact with the "
         "hidden world {}\n",
-        success, a->maps, 100.0 * success / a->maps, reached, collisions);
+        success, flown, 100.0 * success / std::max(1, flown), reached, collisions);
+    if (!impassable.empty()) {
+      std::string list;
+      for (std::uint64_t seed : impassable) list += (list.empty() ? "" : ", ") + std::to_string(seed);
+      std::cout << fmt::format(
+          "left out: {} maps the body cannot cross even with the whole map known (seeds {})\n",
+          impassable.size(), list);
+    }
     std::cout << fmt::format(
         "replan latency (front end + plan, {} replans after the first of each flight): p50 "
         "{:.1f} ms, p99 {:.1f} ms\n",

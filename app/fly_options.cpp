@@ -21,6 +21,9 @@ void add_fly_options(CLI::App* cmd, FlyArgs& a) {
   cmd->add_option("--period", o.replan_period, "s of flight between replans")->capture_default_str();
   cmd->add_option("--budget", o.budget, "s of wall time per replan (anytime)")->capture_default_str();
   cmd->add_option("--horizon", o.horizon, "half-width of the local map, m")->capture_default_str();
+  cmd->add_option("--safety-margin", o.safety_margin,
+                  "m the optimiser keeps inside each polytope (room for what the next scans reveal)")
+      ->capture_default_str();
   cmd->add_option("--voxel", o.voxel, "voxel edge of the revealed map, m")->capture_default_str();
   cmd->add_option("--time-limit", o.time_limit,
                   "s of flight before giving up (0: 60 s + 4 s per metre of straight distance)")

@@ -24,6 +24,11 @@ struct FlyOptions {
   double horizon = 10.0;       // m: the local map is the box of this half-width in x and y
   double voxel = 0.1;          // m, of the revealed map
   double goal_tolerance = 0.3; // m: reached when the flown body is this close, at rest
+  // m the optimiser keeps inside each polytope (settings.safety_margin; the corridor
+  // problems' default is 0.05). The revealed map grows as the vehicle passes an obstacle
+  // (returns from its flanks), so a plan that grazed it leaves no start for the next replan:
+  // the extra margin is kept for that.
+  double safety_margin = 0.25;
   double time_limit = 0.0;     // s of flight; 0: 60 s + 4 x the straight distance / 1 m/s
   bool warm = true;            // warm-start the replans (false: cold, for comparison)
   bool compare_cold = false;   // also replan cold at every replan, for the iteration counts
@@ -34,7 +39,8 @@ struct FlyOptions {
 };
 
 struct ReplanRecord {
-  double t = 0.0;              // s of flight when it started (the plan switches at t + period)
+  double t = 0.0;              // s of flight when it started (the plan switches at t + period,
+                               // or t + 0.1 s when urgent)
   double latency_ms = 0.0;     // front end + replan, wall time
   double frontend_ms = 0.0;
   double plan_ms = 0.0;
@@ -45,6 +51,9 @@ struct ReplanRecord {
   bool verified = false, certified = false;
   bool switched = false;       // the vehicle flies the new plan from t + period
   bool late = false;           // latency over the period: the switch came late in real time
+  bool reduced_clearance = false;  // the start was blocked at the front end's clearance
+  bool se3 = false;                // ... at every clearance: the SE(3) front end served
+  bool urgent = false;             // ... one period ahead: retried for a switch 0.1 s ahead
   std::string failure;         // why not switched ("" when switched)
   double distance_to_goal = 0.0;
   int revealed_voxels = 0;

@@ -51,6 +51,9 @@ std::vector<CorridorJoint> warm_joints(const Trajectory& previous, double t0,
     bool inside = false;
     // The middle of the first stretch the plan spends inside the overlap: its entry point
     // lies on the overlap's boundary, where the joint would start with no room to move.
+    // Only the pose is taken: the durations start from the problem's own rule. Starting them
+    // from the plan's times too made fewer replans verify on the hard suite (54 of 60 against
+    // 57 of 60, `omnitraj bench replan`), the plan's times being those of its own goal.
     double entry = -1.0, exit = -1.0;
     for (double s = t; s <= previous.duration() + 1e-12; s += kScanStep) {
       const bool in = overlap.contains(previous.state(s).position);
@@ -62,7 +65,7 @@ std::vector<CorridorJoint> warm_joints(const Trajectory& previous, double t0,
       const double s = 0.5 * (entry + exit);
       const FlatState f = previous.state(s);
       if (overlap.contains(f.position)) {
-        hints[k] = CorridorJoint{f.position, f.attitude, s - t0};
+        hints[k] = CorridorJoint{f.position, f.attitude};
         attitude = f.attitude;
         t = s;
         inside = true;
@@ -73,11 +76,26 @@ std::vector<CorridorJoint> warm_joints(const Trajectory& previous, double t0,
     } else if (next.corridor_joints.size() == corridor.overlaps.size()) {
       hints[k] = next.corridor_joints[k];
     } else {
-      hints[k] = CorridorJoint{overlap.centroid(), attitude, -1.0};
+      hints[k] = CorridorJoint{overlap.centroid(), attitude};
     }
   }
   if (found) *found = entered;
   return hints;
+}
+
+int first_polytope_holding(const ProblemSpec& problem, const BoundaryState& state) {
+  const Mat3 R = Eigen::Quaterniond(state.attitude[0], state.attitude[1], state.attitude[2],
+                                    state.attitude[3]).normalized().toRotationMatrix();
+  for (std::size_t k = 0; k < problem.corridor.size(); ++k) {
+    const PolytopeSpec& P = problem.corridor[k];
+    bool inside = true;
+    for (const Vec3& v : problem.vehicle.shape) {
+      const VecX slack = P.b - P.A * (state.position + R * v);
+      inside = inside && slack.minCoeff() >= -1e-9;
+    }
+    if (inside) return static_cast<int>(k);
+  }
+  return -1;
 }
 
 ReplanResult Planner::replan(const Trajectory& previous, ProblemSpec next,
@@ -93,6 +111,15 @@ ReplanResult replan(const Trajectory& previous, ProblemSpec next, const ReplanOp
   r.start = state_on(previous, options.t0);  // checks t0 whether or not it is used
   if (options.measured) r.start = *options.measured;
   next.start = r.start;
+  if (options.skip_passed_polytopes) {
+    const int k = first_polytope_holding(next, r.start);
+    if (k > 0) {
+      next.corridor.erase(next.corridor.begin(), next.corridor.begin() + k);
+      if (next.corridor_joints.size() >= static_cast<std::size_t>(k))
+        next.corridor_joints.erase(next.corridor_joints.begin(), next.corridor_joints.begin() + k);
+      r.skipped_polytopes = k;
+    }
+  }
   if (options.warm) next.corridor_joints = warm_joints(previous, options.t0, next, &r.warm_joints);
   r.joints = next.corridor.empty() ? 0 : static_cast<int>(next.corridor.size()) - 1;
 

@@ -218,20 +218,6 @@ VecX build_layout_and_initial_guess(ProblemModel& m, double speed, double angula
     const double rot = rotation_between(q_at[i], q_at[i + 1]);
     durations[i] = std::max({len / speed, rot / angular_speed, 0.1});
   }
-  // Joints with the time a previous trajectory passed them (a warm start): the pieces between
-  // two such anchors share the time between them in the proportions of the rule above.
-  int anchor = 0;
-  double anchor_time = 0.0;
-  for (int j = 0; j + 1 < M; ++j) {
-    if (joint_hint[j] < 0 || !(hints[joint_hint[j]].time >= 0.0)) continue;
-    const double t = hints[joint_hint[j]].time;
-    const int end = j + 1;  // pieces anchor .. j end at this joint
-    const double span = t - anchor_time;
-    const double rule = durations.segment(anchor, end - anchor).sum();
-    if (span > 1e-3 && rule > 0.0) durations.segment(anchor, end - anchor) *= span / rule;
-    anchor = end;
-    anchor_time = t;
-  }
   VecX x = L.encode(joints, sigmas, durations);
   for (int j = 0; j + 1 < M; ++j)  // a free joint starts a little off the path (nudge)
     if (L.hulls[j].is_free()) x.segment<3>(L.xi_offset[j]) += nudge(j, *joint_region[j], joints[j]);

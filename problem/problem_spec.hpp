@@ -31,11 +31,6 @@ struct BoundaryState {
 struct CorridorJoint {
   Vec3 position = Vec3::Zero();
   Vec4 attitude = Vec4(1.0, 0.0, 0.0, 0.0);  // [w, x, y, z]
-  // s after the start at which a previous trajectory passed here (a replan's warm start,
-  // planner/replan.hpp); < 0 when unknown. Between two joints that have one (the start counts
-  // as 0), the initial durations follow these times instead of the speed limits. Not in the
-  // problem file.
-  double time = -1.0;
 };
 
 // {p : A p <= b} exactly as given (rows need not be unit length).

@@ -41,7 +41,7 @@ TEST(Replan, StartsOnThePlanAtT0) {
   ASSERT_TRUE(r.planner);
 }
 
-TEST(Replan, WarmJointsLieInTheirOverlapsAtThePlansTimes) {
+TEST(Replan, WarmJointsLieInTheirOverlapsInOrderAlongThePlan) {
   const PlanResult first = plan_of(slot());
   ASSERT_TRUE(first.usable());
   const ProblemSpec next = slot();
@@ -50,14 +50,18 @@ TEST(Replan, WarmJointsLieInTheirOverlapsAtThePlansTimes) {
   const std::vector<CorridorJoint> hints = warm_joints(first.trajectory, t0, next, &found);
   const CorridorModel corridor = build_corridor(next);
   ASSERT_EQ(hints.size(), corridor.overlaps.size());
-  double last = 0.0;
+  // Each hint entered is a pose of the plan after t0, in order along it.
+  double last = t0;
   for (std::size_t k = 0; k < hints.size(); ++k) {
     EXPECT_TRUE(corridor.overlaps[k].contains(hints[k].position, 1e-9)) << k;
-    if (hints[k].time >= 0.0) {
-      EXPECT_GE(hints[k].time, last);
-      last = hints[k].time;
-      const FlatState s = first.trajectory.state(t0 + hints[k].time);
-      EXPECT_LT((s.position - hints[k].position).norm(), 1e-12);
+    double best = -1.0, gap = 1e9;
+    for (double t = t0; t <= first.trajectory.duration(); t += 0.001) {
+      const double d = (first.trajectory.state(t).position - hints[k].position).norm();
+      if (d < gap) gap = d, best = t;
+    }
+    if (gap < 1e-3) {
+      EXPECT_GE(best, last - 1e-3) << k;
+      last = best;
     }
   }
   EXPECT_GT(found, 0);
@@ -94,6 +98,24 @@ TEST(Replan, TheBudgetStopsTheRun) {
   const ReplanResult r = replan(first.trajectory, slot(), o);
   EXPECT_LT(r.plan.summary.iterations, 40);
   EXPECT_LT(r.latency_ms, 500.0);  // the budget, model building and one check; not a timing
+}
+
+TEST(Replan, PolytopesPassedBeforeT0AreDropped) {
+  const PlanResult first = plan_of(slot());
+  ASSERT_TRUE(first.usable());
+  const double t0 = 0.95 * first.trajectory.duration();
+  const BoundaryState at = state_on(first.trajectory, t0);
+  const int k = first_polytope_holding(slot(), at);
+  ASSERT_GT(k, 0) << "the slot's plan should have left corridor[0] near its end";
+  ReplanOptions o;
+  o.t0 = t0;
+  o.budget = 5.0;
+  const ReplanResult r = replan(first.trajectory, slot(), o);
+  EXPECT_EQ(r.skipped_polytopes, k);
+  EXPECT_TRUE(r.plan.usable()) << r.plan.summary.message;
+  o.skip_passed_polytopes = false;
+  EXPECT_THROW((void)replan(first.trajectory, slot(), o), InputError);
+  EXPECT_EQ(first_polytope_holding(slot(), state_on(first.trajectory, 0.0)), 0);
 }
 
 TEST(Replan, MeasuredStateReplacesThePlans) {
