@@ -85,8 +85,8 @@ function(omnitraj_layer folder)
 endfunction()
 
 # Bottom to top; a folder may use only those above it in this list.
-foreach(layer core math state attitude penalties solvers plugins problem planner io frontend
-              verify sim fly bench study)
+foreach(layer core math state attitude penalties solvers plugins problem planner io flight
+              frontend verify sim fly bench study)
   add_subdirectory(${layer})
 endforeach()
 
@@ -104,6 +104,7 @@ target_include_directories(omnitraj PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DI
 target_link_libraries(omnitraj PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:omnitraj_solver_deps> $<BUILD_INTERFACE:omnitraj_math_deps>
   $<BUILD_INTERFACE:omnitraj_io_deps> $<BUILD_INTERFACE:omnitraj_frontend_deps>
+  $<BUILD_INTERFACE:omnitraj_flight_deps>
   ${CMAKE_DL_LIBS})
 if(OMNITRAJ_WITH_SQLITE)
   target_link_libraries(omnitraj PRIVATE SQLite::SQLite3)

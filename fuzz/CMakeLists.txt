@@ -18,6 +18,7 @@ add_custom_target(omnitraj_fuzzers)
 omnitraj_fuzzer(fuzz_problem_reader)
 omnitraj_fuzzer(fuzz_trajectory_reader)
 omnitraj_fuzzer(fuzz_plan)
+omnitraj_fuzzer(fuzz_export)
 # The map reader belongs to the front end (frontend/obstacle_map.hpp).
 if(TARGET omnitraj_frontend AND EXISTS ${PROJECT_SOURCE_DIR}/frontend/obstacle_map.hpp)
   omnitraj_fuzzer(fuzz_map_reader)
@@ -29,8 +30,8 @@ endif()
 # regression tests, under the same sanitizers.
 if(OMNITRAJ_BUILD_TESTS)
   enable_testing()
-  foreach(target fuzz_problem_reader fuzz_trajectory_reader fuzz_plan fuzz_map_reader
-                 fuzz_world_reader)
+  foreach(target fuzz_problem_reader fuzz_trajectory_reader fuzz_plan fuzz_export
+                 fuzz_map_reader fuzz_world_reader)
     if(TARGET ${target})
       add_test(NAME ${target}_corpus
                COMMAND ${target} -runs=0 -timeout=120 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})

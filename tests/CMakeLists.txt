@@ -156,6 +156,20 @@ omnitraj_test(refinement_test LIBS omnitraj)
 omnitraj_test(certificate_test LIBS omnitraj)
 omnitraj_test(replan_test LIBS omnitraj)
 omnitraj_test(fly_test LIBS omnitraj)
+omnitraj_test(frames_test LIBS omnitraj)
+
+# The exports, each read back by an independent reader (tests/js: @mcap/core, node-mavlink;
+# tests/python: python3-rosbag, csv) against the values export_reference computes without
+# flight/ (docs/flying.md). They need node and tests/js/node_modules (tools/test.sh: npm ci).
+add_executable(export_reference tools/export_reference.cpp)
+target_link_libraries(export_reference PRIVATE omnitraj)
+add_dependencies(export_reference omnitraj_cli)
+foreach(kind ros px4)
+  add_test(NAME export_${kind}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_${kind}_test.sh
+                   $<TARGET_FILE:omnitraj_cli> $<TARGET_FILE:export_reference> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/export_${kind})
+endforeach()
 if(OMNITRAJ_SANITIZE OR OMNITRAJ_FUZZ)  # 100 000 samples per random trajectory: a share of them
   target_compile_definitions(certificate_test PRIVATE OMNITRAJ_SANITIZED_BUILD=1)
 endif()

@@ -246,6 +246,15 @@ void expect_trajectory_refused(const std::string& label, const std::string& text
                  run(dir, {"simulate", example("open_space"), dir.file("t.json"), "-o",
                            dir.file("sim.json")}),
                  field, dir.file("sim.json"));
+  // The other commands that read a trajectory file refuse it alike.
+  expect_refused(label + " (export)",
+                 run(dir, {"export", dir.file("t.json"), "--format", "px4-csv", "-o",
+                           dir.file("x.csv"), "--max-thrust", "60"}),
+                 field, dir.file("x.csv"));
+  expect_refused(label + " (replan)",
+                 run(dir, {"replan", dir.file("t.json"), example("open_space"), "--at", "0", "-o",
+                           dir.file("r.json")}),
+                 field, dir.file("r.json"));
 }
 
 TEST(HostileTrajectory, DeepNestingAndHugeCountsAreRefused) {
@@ -302,6 +311,9 @@ void expect_map_refused(const std::string& label, const std::string& file_name,
   write_text(dir.file(file_name), text);
   expect_refused(label, run(dir, {"corridor", dir.file(file_name), "-o", dir.file("p.json")}),
                  field, dir.file("p.json"));
+  // `fly` reads a world the same way.
+  expect_refused(label + " (fly)", run(dir, {"fly", dir.file(file_name), "-o", dir.file("f.json")}),
+                 field, dir.file("f.json"));
 }
 
 TEST(HostileMap, DeepNestingAndHugeCountsAreRefused) {

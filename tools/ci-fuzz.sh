@@ -36,7 +36,7 @@ for exe in "$build"/bin/fuzz_*; do
   mkdir -p "$work/$target"
   cp fuzz/corpus/"$target"/* "$work/$target"/ 2>/dev/null || true
   dict=()
-  case "$target" in *_reader) dict=(-dict=fuzz/json.dict) ;; esac
+  case "$target" in *_reader | fuzz_export) dict=(-dict=fuzz/json.dict) ;; esac
   echo "ci-fuzz: $target for ${seconds} s"
   if ! "$exe" "$work/$target" "${dict[@]}" -max_total_time="$seconds" -timeout=30 \
       -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \

@@ -6,7 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
-bash tools/build.sh --figures --python
+bash tools/build.sh --figures --python --readers
+# The export tests' independent readers (tests/js/package.json, pinned by its lock file).
+npm ci --prefix tests/js --no-audit --no-fund --loglevel=error
 built=$(date +%s)
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 tested=$(date +%s)
