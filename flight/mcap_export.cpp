@@ -101,16 +101,11 @@ ros2::JointTrajectory rotors_message(const SetpointStream& stream, const ExportO
                                      const ros2::Time& start) {
   ros2::JointTrajectory m;
   m.header = {start, options.body_frame_id};
-  for (int i = 0; i < stream.rotors; ++i)
-    m.joint_names.push_back("rotor_" + std::to_string(i) + "_thrust");
-  if (stream.tilting)
-    for (int i = 0; i < stream.rotors; ++i)
-      m.joint_names.push_back("rotor_" + std::to_string(i) + "_tilt");
+  m.joint_names = rotor_joint_names(stream);
   m.points.reserve(stream.setpoints.size());
   for (const Setpoint& s : stream.setpoints) {
     ros2::JointTrajectoryPoint p;
-    p.positions = s.rotor_thrust;
-    p.positions.insert(p.positions.end(), s.rotor_tilt.begin(), s.rotor_tilt.end());
+    p.positions = rotor_joint_values(s);
     p.time_from_start = ros2_time(std::llround(s.t * 1e9));
     m.points.push_back(std::move(p));
   }

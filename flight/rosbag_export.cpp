@@ -162,16 +162,11 @@ trajectory_msgs::JointTrajectory rotors_message(const SetpointStream& stream,
   trajectory_msgs::JointTrajectory m;
   m.header.stamp = start;
   m.header.frame_id = options.body_frame_id;
-  for (int i = 0; i < stream.rotors; ++i)
-    m.joint_names.push_back("rotor_" + std::to_string(i) + "_thrust");
-  if (stream.tilting)
-    for (int i = 0; i < stream.rotors; ++i)
-      m.joint_names.push_back("rotor_" + std::to_string(i) + "_tilt");
+  m.joint_names = rotor_joint_names(stream);
   m.points.reserve(stream.setpoints.size());
   for (const Setpoint& s : stream.setpoints) {
     trajectory_msgs::JointTrajectoryPoint p;
-    p.positions = s.rotor_thrust;
-    p.positions.insert(p.positions.end(), s.rotor_tilt.begin(), s.rotor_tilt.end());
+    p.positions = rotor_joint_values(s);
     p.time_from_start = ros_duration(s.t);
     m.points.push_back(std::move(p));
   }

@@ -103,6 +103,20 @@ void check_setpoints(const SetpointStream& stream) {
   }
 }
 
+std::vector<std::string> rotor_joint_names(const SetpointStream& stream) {
+  std::vector<std::string> names;
+  for (int i = 0; i < stream.rotors; ++i) names.push_back("rotor_" + std::to_string(i) + "_thrust");
+  if (stream.tilting)
+    for (int i = 0; i < stream.rotors; ++i) names.push_back("rotor_" + std::to_string(i) + "_tilt");
+  return names;
+}
+
+std::vector<double> rotor_joint_values(const Setpoint& s) {
+  std::vector<double> values = s.rotor_thrust;
+  values.insert(values.end(), s.rotor_tilt.begin(), s.rotor_tilt.end());
+  return values;
+}
+
 std::uint64_t microseconds(double t) {
   return static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * 1e6));
 }

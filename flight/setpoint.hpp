@@ -50,6 +50,11 @@ SetpointStream sample_setpoints(const Trajectory& trajectory, double rate, Frame
 // (a stream made in code; sample_setpoints always gives one).
 void check_setpoints(const SetpointStream& stream);
 
+// The rotor commands as joints (the ROS formats' JointTrajectory): the names
+// rotor_<i>_thrust, then (tilt-rotor) rotor_<i>_tilt, and a setpoint's values in that order.
+std::vector<std::string> rotor_joint_names(const SetpointStream& stream);
+std::vector<double> rotor_joint_values(const Setpoint& s);
+
 // The same setpoint in the other frames (ENU/FLU <-> NED/FRD; rotor commands are unchanged).
 Setpoint convert(const Setpoint& s, Frame from, Frame to);
 

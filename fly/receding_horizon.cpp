@@ -23,26 +23,19 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-Vec4 conjugate(const Vec4& q) { return Vec4(q[0], -q[1], -q[2], -q[3]); }
-
-Vec4 multiply(const Vec4& a, const Vec4& b) {
-  return Vec4(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-              a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-              a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-              a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
+Eigen::Quaterniond quaternion(const Vec4& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
 }
 
-// The rotation vector r with exp(r) = q (the shorter way round).
-Vec3 rotation_vector(Vec4 q) {
-  if (q[0] < 0.0) q = -q;
-  const Vec3 v = q.tail<3>();
-  const double s = v.norm();
-  if (s < 1e-12) return 2.0 * v;
-  return 2.0 * std::atan2(s, q[0]) * v / s;
+// The rotation vector r (body frame) with q_from exp(r) = q_to, the shorter way round.
+Vec3 rotation_between_as_vector(const Vec4& q_from, const Vec4& q_to) {
+  const Eigen::AngleAxisd d(quaternion(q_from).conjugate() * quaternion(q_to));
+  const double angle = d.angle() > M_PI ? d.angle() - 2.0 * M_PI : d.angle();
+  return angle * d.axis();
 }
 
 Mat3 rotation(const Vec4& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  return quaternion(q).toRotationMatrix();
 }
 
 struct Body {
@@ -225,7 +218,7 @@ FlightLog fly(const ObstacleMap& world, const Vec3& start, const Vec3& goal,
         fo.clearance = o.front.clearance;
         fo.front_end = FrontEnd::automatic;
         fo.se3.time_budget = std::min(fo.se3.time_budget, kSe3Budget);
-        for (const Vec3& c : goal_candidates(local, from.position, goal, reach, keep)) {
+        for (const Vec3& c : candidates) {
           try {
             front = run_frontend(local, from.position, c, fo, vehicle);
             aim = c;
@@ -355,7 +348,7 @@ FlightLog fly(const ObstacleMap& world, const Vec3& start, const Vec3& goal,
     const FlatState ref = plan->state(so.from);
     so.initial_position_offset = body.p - ref.position;
     so.initial_velocity_offset = body.v - ref.velocity;
-    so.initial_attitude_offset = rotation_vector(multiply(conjugate(ref.attitude), body.q));
+    so.initial_attitude_offset = rotation_between_as_vector(ref.attitude, body.q);
     so.initial_angular_velocity_offset =
         body.w - rotation(body.q).transpose() * ref.angular_velocity;
     const SimulationReport flown = simulate(*plan, plan_problem, so);
